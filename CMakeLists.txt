@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(SkinGraph VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+option(SKINGRAPH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SKINGRAPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+# Our own code is built with warnings as errors-in-spirit: -Wall -Wextra, and
+# third-party headers are included as SYSTEM so their warnings do not count.
+add_library(skingraph_warnings INTERFACE)
+target_compile_options(skingraph_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local)
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
+find_package(OpenImageIO REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(glm REQUIRED)
+
+set(SKINGRAPH_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Real test data (DiLiGenT, head meshes); tests skip when it is absent")
+set(SKINGRAPH_PRESET_DIR "${CMAKE_SOURCE_DIR}/presets")
+
+add_subdirectory(graph_runtime)
+add_subdirectory(nodes)
+add_subdirectory(app)
+
+if(SKINGRAPH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SKINGRAPH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

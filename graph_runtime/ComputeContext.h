@@ -1,0 +1,98 @@
+#pragma once
+// What a kernel sees while it computes: its parameters, its inputs, where to
+// put its outputs, and the cook's progress, cancellation and folders.
+
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "Errors.h"
+#include "NodeType.h"
+#include "Parameter.h"
+#include "Value.h"
+
+namespace skg {
+
+// Shared by everything a cook runs; cancel() is safe from any thread.
+class CancelToken {
+public:
+  void cancel() { flag_.store(true, std::memory_order_relaxed); }
+  bool cancelled() const { return flag_.load(std::memory_order_relaxed); }
+
+private:
+  std::atomic<bool> flag_{false};
+};
+
+struct ResolvedInput {
+  std::string port;
+  std::string key;  // multi-inputs
+  ValuePtr value;
+};
+
+class ComputeContext {
+public:
+  ComputeContext(const std::string& nodeId, const NodeTypeInfo& type, const ParamSet& params,
+                 std::vector<ResolvedInput> inputs, const CancelToken* cancel,
+                 std::function<void(double)> onProgress, std::filesystem::path baseDir,
+                 std::filesystem::path outputDir);
+
+  const std::string& nodeId() const { return nodeId_; }
+  const NodeTypeInfo& type() const { return type_; }
+  const ParamSet& params() const { return params_; }
+
+  // The value on a single input; nullptr when an optional input is unlinked.
+  ValuePtr inputValue(const std::string& port) const;
+  // Typed access; throws std::runtime_error naming the port when the input is missing.
+  template <class T>
+  std::shared_ptr<const T> input(const std::string& port) const {
+    auto v = std::dynamic_pointer_cast<const T>(inputValue(port));
+    if (!v) throw std::runtime_error("input '" + port + "' has no value of the expected type");
+    return v;
+  }
+  template <class T>
+  std::shared_ptr<const T> optionalInput(const std::string& port) const {
+    return std::dynamic_pointer_cast<const T>(inputValue(port));
+  }
+  // All entries of a multi-input, sorted by key.
+  std::vector<std::pair<std::string, ValuePtr>> multiInput(const std::string& port) const;
+
+  // Throws std::logic_error (a node bug) when the port is unknown or the type is wrong.
+  void setOutput(const std::string& port, ValuePtr value);
+  const std::vector<ValuePtr>& outputs() const { return outputs_; }
+
+  // Reports progress 0..1 and polls cancellation (throws CancelledError).
+  void progress(double fraction);
+  bool cancelled() const { return cancel_ && cancel_->cancelled(); }
+  void checkCancelled() const {
+    if (cancelled()) throw CancelledError();
+  }
+
+  // Relative paths in parameters resolve against the graph file's folder
+  // (inputs) or the cook's output folder (outputs).
+  std::filesystem::path resolveInputPath(const std::string& path) const;
+  std::filesystem::path resolveOutputPath(const std::string& path) const;
+  void recordFileWritten(const std::filesystem::path& path) { filesWritten_.push_back(path.string()); }
+  const std::vector<std::string>& filesWritten() const { return filesWritten_; }
+
+private:
+  const std::string& nodeId_;
+  const NodeTypeInfo& type_;
+  const ParamSet& params_;
+  std::vector<ResolvedInput> inputs_;
+  std::vector<ValuePtr> outputs_;
+  const CancelToken* cancel_;
+  std::function<void(double)> onProgress_;
+  std::filesystem::path baseDir_, outputDir_;
+  std::vector<std::string> filesWritten_;
+};
+
+// Path resolution shared by the context and the hasher: absolute paths stay,
+// relative ones join `base` (or stay relative to the working folder if empty).
+std::filesystem::path resolveAgainst(const std::filesystem::path& base, const std::string& path);
+
+}  // namespace skg

@@ -1,0 +1,309 @@
+#include "Evaluator.h"
+
+#include <algorithm>
+#include <mutex>
+#include <set>
+#include <unordered_map>
+
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
+
+#include "Errors.h"
+#include "NodeHash.h"
+
+namespace skg {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+int outputIndex(const NodeTypeInfo& type, const std::string& port) {
+  for (std::size_t i = 0; i < type.outputs.size(); ++i)
+    if (type.outputs[i].name == port) return static_cast<int>(i);
+  throw std::logic_error("link from unknown output '" + port + "'");  // Graph forbids this
+}
+
+struct PlanInput {
+  const Link* link;
+  int source;
+  int output;
+};
+
+struct PlanNode {
+  const GraphNode* node = nullptr;
+  Hash128 hash;
+  std::vector<PlanInput> inputs;
+  std::vector<int> sources;    // distinct computed sources
+  std::vector<int> consumers;  // distinct computed consumers
+  bool needed = false;
+  bool compute = false;
+  bool target = false;
+  int pending = 0;        // computed sources not finished yet
+  int consumersLeft = 0;  // computed consumers not finished yet
+  CachedResultPtr result;
+  NodeStatus status;
+};
+
+// Hashes every node upstream of the targets, depth first, so each node's
+// hash is formed after the hashes of all its inputs.
+class Planner {
+public:
+  Planner(const Graph& g, const std::filesystem::path& outputDir) : graph_(g), outputDir_(outputDir) {}
+
+  int visit(const std::string& id) {
+    if (auto it = index_.find(id); it != index_.end()) return it->second;
+    const GraphNode& n = graph_.node(id);
+    std::vector<PlanInput> inputs;
+    inputs.reserve(n.inputs.size());
+    for (const Link& l : n.inputs) {
+      const int s = visit(l.fromNode);
+      inputs.push_back({&l, s, outputIndex(*plan[s].node->type, l.fromPort)});
+    }
+    std::vector<InputHash> hashes;
+    hashes.reserve(inputs.size());
+    for (const PlanInput& in : inputs) hashes.push_back({in.link, plan[in.source].hash});
+    PlanNode p;
+    p.node = &n;
+    p.hash = hashNode(n, hashes, graph_.baseDir, outputDir_);
+    p.inputs = std::move(inputs);
+    const int me = static_cast<int>(plan.size());
+    plan.push_back(std::move(p));
+    index_.emplace(id, me);
+    return me;
+  }
+
+  std::vector<PlanNode> plan;
+
+private:
+  const Graph& graph_;
+  const std::filesystem::path& outputDir_;
+  std::unordered_map<std::string, int> index_;
+};
+
+std::string missingRequiredInput(const GraphNode& n) {
+  for (const InputPortSpec& in : n.type->inputs) {
+    if (!in.required) continue;
+    const bool linked = std::any_of(n.inputs.begin(), n.inputs.end(), [&](const Link& l) { return l.toPort == in.name; });
+    if (!linked) return "required input '" + in.name + "' is not connected";
+  }
+  return {};
+}
+
+class CookRun {
+public:
+  CookRun(const Graph& g, const CookOptions& o, MemoryCache& cache, DiskCache* disk, StatusBoard* board)
+      : graph_(g), options_(o), cache_(cache), disk_(disk), board_(board), planner_(g, o.outputDir) {}
+
+  CookResult run(const std::vector<std::string>& targets) {
+    const auto t0 = Clock::now();
+    for (const auto& t : targets) {
+      if (!graph_.hasNode(t)) throw GraphError("cannot cook '" + t + "': no such node");
+    }
+    std::vector<int> targetIdx;
+    for (const auto& t : targets) targetIdx.push_back(planner_.visit(t));
+    plan_ = &planner_.plan;
+    for (int i : targetIdx) (*plan_)[i].target = true;
+    for (int i : targetIdx) need(i);
+    link();
+    execute();
+
+    CookResult result;
+    for (PlanNode& p : *plan_) {
+      if (!p.needed) continue;
+      result.nodes[p.node->id] = p.status;
+      if (p.status.source == ResultSource::Computed) ++result.computed;
+      if (p.status.source == ResultSource::MemoryCache || p.status.source == ResultSource::DiskCache) ++result.fromCache;
+      if (p.status.message == "cancelled") result.cancelled = true;
+    }
+    result.ok = true;
+    for (int i : targetIdx) {
+      PlanNode& p = (*plan_)[i];
+      if (p.status.state == NodeState::Clean && p.result) result.results[p.node->id] = p.result;
+      else result.ok = false;
+    }
+    result.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    return result;
+  }
+
+private:
+  // Marks what must be computed: a node whose result is cached needs nothing upstream.
+  void need(int i) {
+    PlanNode& p = (*plan_)[i];
+    if (p.needed) return;
+    p.needed = true;
+    p.status.hash = p.hash;
+    if (const std::string missing = missingRequiredInput(*p.node); !missing.empty()) {
+      finalize(p, NodeState::Error, ResultSource::None, missing);
+      return;
+    }
+    if (!p.node->type->sink) {
+      if (CachedResultPtr r = cache_.find(p.hash)) {
+        p.result = std::move(r);
+        finalize(p, NodeState::Clean, ResultSource::MemoryCache, {});
+        return;
+      }
+      if (disk_) {
+        if (CachedResultPtr r = disk_->load(p.hash)) {
+          cache_.insert(p.hash, r);
+          p.result = std::move(r);
+          finalize(p, NodeState::Clean, ResultSource::DiskCache, {});
+          return;
+        }
+      }
+    }
+    p.compute = true;
+    for (const PlanInput& in : p.inputs) need(in.source);
+  }
+
+  void link() {
+    auto& plan = *plan_;
+    for (int i = 0; i < static_cast<int>(plan.size()); ++i) {
+      PlanNode& p = plan[i];
+      if (!p.compute) continue;
+      std::set<int> sources;
+      for (const PlanInput& in : p.inputs) sources.insert(in.source);
+      for (int s : sources) {
+        p.sources.push_back(s);
+        plan[s].consumers.push_back(i);
+        ++plan[s].consumersLeft;
+        if (plan[s].compute) ++p.pending;
+      }
+    }
+  }
+
+  void execute() {
+    const int threads = options_.threads > 0 ? options_.threads : tbb::this_task_arena::max_concurrency();
+    tbb::task_arena arena(threads);
+    arena.execute([&] {
+      std::vector<int> ready;
+      for (int i = 0; i < static_cast<int>(plan_->size()); ++i)
+        if ((*plan_)[i].compute && (*plan_)[i].pending == 0) ready.push_back(i);
+      for (int i : ready) group_.run([this, i] { runNode(i); });
+      group_.wait();
+    });
+  }
+
+  void runNode(int i) {
+    PlanNode& p = (*plan_)[i];
+    std::string upstream;
+    for (const PlanInput& in : p.inputs) {
+      const PlanNode& s = (*plan_)[in.source];
+      if (s.status.state != NodeState::Clean || !s.result) {
+        upstream = "input '" + in.link->toPort + "' has no value: node '" + s.node->id + "' " +
+                   (s.status.message == "cancelled" ? "was cancelled" : "failed");
+        break;
+      }
+    }
+    const bool cancelled = options_.cancel && options_.cancel->cancelled();
+    if (cancelled) finalize(p, NodeState::Dirty, ResultSource::None, "cancelled");
+    else if (!upstream.empty()) finalize(p, NodeState::Error, ResultSource::None, upstream);
+    else compute(p);
+    finish(i);
+  }
+
+  void compute(PlanNode& p) {
+    const GraphNode& n = *p.node;
+    std::vector<ResolvedInput> inputs;
+    inputs.reserve(p.inputs.size());
+    for (const PlanInput& in : p.inputs)
+      inputs.push_back({in.link->toPort, in.link->key, (*plan_)[in.source].result->outputs[in.output]});
+    NodeStatus computing;
+    computing.state = NodeState::Computing;
+    computing.hash = p.hash;
+    if (board_) board_->set(n.id, computing);
+    auto onProgress = [this, &n](double f) {
+      if (board_) board_->setProgress(n.id, f);
+    };
+    ComputeContext ctx(n.id, *n.type, n.params, std::move(inputs), options_.cancel.get(), onProgress, graph_.baseDir,
+                       options_.outputDir);
+    const auto t0 = Clock::now();
+    try {
+      n.type->kernel->compute(ctx);
+      for (std::size_t o = 0; o < n.type->outputs.size(); ++o)
+        if (!ctx.outputs()[o]) throw std::logic_error("the node did not produce its output '" + n.type->outputs[o].name + "'");
+    } catch (const CancelledError&) {
+      p.status.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      finalize(p, NodeState::Dirty, ResultSource::None, "cancelled");
+      return;
+    } catch (const std::exception& e) {
+      p.status.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      finalize(p, NodeState::Error, ResultSource::None, e.what());
+      return;
+    } catch (...) {
+      finalize(p, NodeState::Error, ResultSource::None, "unknown exception");
+      return;
+    }
+    p.status.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    p.status.filesWritten = ctx.filesWritten();
+    auto result = std::make_shared<CachedResult>();
+    result->outputs = ctx.outputs();
+    if (!n.type->sink) {
+      cache_.insert(p.hash, result);
+      if (disk_) disk_->store(p.hash, *result);
+    }
+    p.result = std::move(result);
+    finalize(p, NodeState::Clean, ResultSource::Computed, {});
+  }
+
+  // Consumers whose last computed input this was become ready; inputs no
+  // longer needed by anyone in this cook are released (the cache may keep them).
+  void finish(int i) {
+    std::vector<int> ready;
+    {
+      std::lock_guard lock(mutex_);
+      PlanNode& p = (*plan_)[i];
+      for (int c : p.consumers)
+        if (--(*plan_)[c].pending == 0) ready.push_back(c);
+      for (int s : p.sources) {
+        PlanNode& src = (*plan_)[s];
+        if (--src.consumersLeft == 0 && !src.target) src.result.reset();
+      }
+    }
+    for (int c : ready) group_.run([this, c] { runNode(c); });
+  }
+
+  void finalize(PlanNode& p, NodeState state, ResultSource source, std::string message) {
+    p.status.state = state;
+    p.status.source = source;
+    p.status.message = std::move(message);
+    p.status.progress = state == NodeState::Clean ? 1.0 : 0.0;
+    p.status.hash = p.hash;
+    if (board_) board_->set(p.node->id, p.status);
+    if (options_.onNodeDone) options_.onNodeDone(p.node->id, p.status);
+  }
+
+  const Graph& graph_;
+  const CookOptions& options_;
+  MemoryCache& cache_;
+  DiskCache* disk_;
+  StatusBoard* board_;
+  Planner planner_;
+  std::vector<PlanNode>* plan_ = nullptr;
+  std::mutex mutex_;
+  tbb::task_group group_;
+};
+
+}  // namespace
+
+CookResult Evaluator::cook(const Graph& graph, const std::vector<std::string>& targets, const CookOptions& options) {
+  CookRun run(graph, options, cache_, disk_, board_);
+  return run.run(targets);
+}
+
+Hash128 Evaluator::hashOf(const Graph& graph, const std::string& node) const {
+  const std::filesystem::path none;
+  Planner planner(graph, none);
+  return planner.plan[planner.visit(node)].hash;
+}
+
+ValuePtr pullOutput(Evaluator& evaluator, const Graph& graph, const std::string& node, const std::string& port,
+                    const CookOptions& options) {
+  const CookResult r = evaluator.cook(graph, {node}, options);
+  auto it = r.results.find(node);
+  if (it == r.results.end()) {
+    const auto st = r.nodes.find(node);
+    throw std::runtime_error("node '" + node + "' did not cook: " + (st == r.nodes.end() ? std::string("unknown") : st->second.message));
+  }
+  return it->second->outputs.at(outputIndex(*graph.node(node).type, port));
+}
+
+}  // namespace skg

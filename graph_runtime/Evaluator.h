@@ -1,0 +1,66 @@
+#pragma once
+// Pull evaluation of a graph: hashes, cache lookups, parallel computation.
+// Runtime.h states the contract this implements.
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ComputeContext.h"
+#include "DiskCache.h"
+#include "Graph.h"
+#include "MemoryCache.h"
+#include "NodeStatus.h"
+
+namespace skg {
+
+struct CookOptions {
+  int threads = 0;                       // worker threads; 0 = all cores
+  std::filesystem::path outputDir;       // where relative Write paths go (sinks)
+  std::shared_ptr<CancelToken> cancel;   // optional; cancel() stops the cook promptly
+  // Called on a worker thread as each node reaches a final state in this cook.
+  std::function<void(const std::string& node, const NodeStatus&)> onNodeDone;
+};
+
+struct CookResult {
+  // Every node the cook visited (the requested ones and all upstream of them).
+  std::map<std::string, NodeStatus> nodes;
+  // Outputs of the requested nodes that ended clean, by output port order.
+  std::map<std::string, CachedResultPtr> results;
+  bool ok = false;         // every requested node ended clean
+  bool cancelled = false;
+  int computed = 0;        // kernels run
+  int fromCache = 0;       // results served from the memory or disk cache
+  double seconds = 0.0;
+};
+
+class Evaluator {
+public:
+  // The caches outlive the evaluator; disk and board are optional.
+  explicit Evaluator(MemoryCache& cache, DiskCache* disk = nullptr, StatusBoard* board = nullptr)
+      : cache_(cache), disk_(disk), board_(board) {}
+
+  // Brings the requested nodes up to date and returns their outputs. The graph
+  // must not be edited while a cook reads it (copy it for background cooks).
+  // Unknown target ids throw GraphError; everything else is reported per node.
+  CookResult cook(const Graph& graph, const std::vector<std::string>& targets, const CookOptions& options = {});
+
+  // The identity of a node's outputs for the graph as it is (files included).
+  Hash128 hashOf(const Graph& graph, const std::string& node) const;
+
+private:
+  MemoryCache& cache_;
+  DiskCache* disk_;
+  StatusBoard* board_;
+};
+
+// Convenience for tests and tools: cook one node and return one of its outputs.
+// Throws std::runtime_error with the node's message when it did not end clean.
+ValuePtr pullOutput(Evaluator& evaluator, const Graph& graph, const std::string& node, const std::string& port,
+                    const CookOptions& options = {});
+
+}  // namespace skg

@@ -1,0 +1,188 @@
+#include "GraphFile.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include "Errors.h"
+
+namespace skg {
+namespace {
+
+using nlohmann::json;
+
+// Format history (docs/graph-format.md):
+//   v1  nodes {id, type, params, ui}; links {from, to}.
+//   v2  nodes record "type_version", the version of their type their params
+//       were written for, so node types can upgrade their own parameters.
+//       Links into multi-inputs may carry "key".
+void upgradeV1toV2(json& doc) {
+  for (json& n : doc["nodes"])
+    if (n.is_object() && !n.contains("type_version")) n["type_version"] = 1;
+}
+
+const std::vector<std::function<void(json&)>>& upgraders() {
+  // upgraders()[v - 1] takes a document from version v to v + 1.
+  static const std::vector<std::function<void(json&)>> chain{upgradeV1toV2};
+  static_assert(kGraphFormatVersion == 2, "add an upgrader for the new format version");
+  return chain;
+}
+
+std::string errnoText() { return std::strerror(errno); }
+
+}  // namespace
+
+json upgradeGraphDocument(json doc, const std::string& source) {
+  if (!doc.is_object()) throw GraphError(source + ": a graph file holds a JSON object");
+  if (doc.value("format", "") != "skingraph")
+    throw GraphError(source + ": not a SkinGraph graph (\"format\" must be \"skingraph\")");
+  if (!doc.contains("version") || !doc["version"].is_number_integer())
+    throw GraphError(source + ": \"version\" must be an integer");
+  const int version = doc["version"].get<int>();
+  if (version < 1) throw GraphError(source + ": invalid format version " + std::to_string(version));
+  if (version > kGraphFormatVersion)
+    throw GraphError(source + ": written by a newer SkinGraph (format version " + std::to_string(version) +
+                     "); this program reads versions up to " + std::to_string(kGraphFormatVersion) + ": update SkinGraph");
+  if (!doc.contains("nodes") || !doc["nodes"].is_array()) throw GraphError(source + ": \"nodes\" must be an array");
+  if (doc.contains("links") && !doc["links"].is_array()) throw GraphError(source + ": \"links\" must be an array");
+  for (int v = version; v < kGraphFormatVersion; ++v) upgraders()[v - 1](doc);
+  doc["version"] = kGraphFormatVersion;
+  return doc;
+}
+
+Graph graphFromJson(const json& input, const NodeRegistry& registry, const std::string& source) {
+  const json doc = upgradeGraphDocument(input, source);
+  Graph g(registry);
+  if (doc.contains("metadata")) {
+    if (!doc["metadata"].is_object()) throw GraphError(source + ": \"metadata\" must be an object");
+    g.metadata = doc["metadata"];
+  }
+  for (std::size_t i = 0; i < doc["nodes"].size(); ++i) {
+    const json& n = doc["nodes"][i];
+    const std::string where = source + ": node " + std::to_string(i);
+    if (!n.is_object() || !n.contains("id") || !n["id"].is_string() || !n.contains("type") || !n["type"].is_string())
+      throw GraphError(where + ": needs string fields \"id\" and \"type\"");
+    const std::string id = n["id"].get<std::string>();
+    const std::string type = n["type"].get<std::string>();
+    const NodeTypeInfo* info = registry.find(type);
+    if (!info) throw GraphError(source + ": node '" + id + "': unknown node type '" + type + "'");
+    json params = n.value("params", json::object());
+    if (!params.is_object()) throw GraphError(source + ": node '" + id + "': \"params\" must be an object");
+    const int typeVersion = n.value("type_version", 1);
+    if (typeVersion > info->version)
+      throw GraphError(source + ": node '" + id + "': written for " + type + " version " + std::to_string(typeVersion) +
+                       ", newer than this program's version " + std::to_string(info->version));
+    for (int v = typeVersion; v < info->version; ++v)
+      if (info->upgradeParams) info->upgradeParams(params, v);
+    try {
+      g.addNode(type, id);
+      for (auto it = params.begin(); it != params.end(); ++it) g.setParamJson(id, it.key(), it.value());
+      if (n.contains("ui")) g.setUi(id, n["ui"]);
+    } catch (const GraphError& e) {
+      throw GraphError(source + ": " + e.what());
+    }
+  }
+  if (doc.contains("links")) {
+    for (std::size_t i = 0; i < doc["links"].size(); ++i) {
+      const json& l = doc["links"][i];
+      if (!l.is_object() || !l.contains("from") || !l.contains("to") || !l["from"].is_string() || !l["to"].is_string())
+        throw GraphError(source + ": link " + std::to_string(i) + ": needs string fields \"from\" and \"to\" (NODE.PORT)");
+      try {
+        g.connect(l["from"].get<std::string>(), l["to"].get<std::string>(), l.value("key", ""));
+      } catch (const GraphError& e) {
+        throw GraphError(source + ": link " + std::to_string(i) + ": " + e.what());
+      }
+    }
+  }
+  return g;
+}
+
+json graphToJson(const Graph& g) {
+  json nodes = json::array();
+  json links = json::array();
+  for (const auto& [id, n] : g.nodes()) {
+    json params = json::object();
+    for (const auto& [name, value] : n.params.values()) params[name] = paramToJson(value);
+    json node = {{"id", id}, {"type", n.type->name}, {"type_version", n.type->version}, {"params", params}};
+    if (!n.ui.empty()) node["ui"] = n.ui;
+    nodes.push_back(std::move(node));
+    for (const Link& l : n.inputs) {
+      json link = {{"from", l.fromNode + "." + l.fromPort}, {"to", l.toNode + "." + l.toPort}};
+      if (n.type->findInput(l.toPort)->multi) link["key"] = l.key;
+      links.push_back(std::move(link));
+    }
+  }
+  json doc = {{"format", "skingraph"}, {"version", kGraphFormatVersion}};
+  if (!g.metadata.empty()) doc["metadata"] = g.metadata;
+  doc["nodes"] = nodes;
+  doc["links"] = links;
+  return doc;
+}
+
+Graph loadGraph(const std::filesystem::path& path, const NodeRegistry& registry) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw GraphError(path.string() + ": cannot open the graph file (" + errnoText() + ")");
+  std::stringstream text;
+  text << in.rdbuf();
+  json doc;
+  try {
+    doc = json::parse(text.str());
+  } catch (const json::parse_error& e) {
+    throw GraphError(path.string() + ": invalid JSON: " + e.what());
+  }
+  Graph g = graphFromJson(doc, registry, path.string());
+  g.baseDir = std::filesystem::absolute(path).parent_path();
+  return g;
+}
+
+void writeFileAtomically(const std::filesystem::path& path, const std::string& contents) {
+  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  std::string tmpl = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
+  const int fd = ::mkstemp(tmpl.data());
+  if (fd < 0) throw GraphError(path.string() + ": cannot create a temporary file beside it (" + errnoText() + ")");
+  auto fail = [&](const std::string& what) {
+    const std::string err = errnoText();
+    ::close(fd);
+    ::unlink(tmpl.c_str());
+    throw GraphError(path.string() + ": " + what + " (" + err + "); the previous file is unchanged");
+  };
+  std::size_t done = 0;
+  while (done < contents.size()) {
+    const ssize_t n = ::write(fd, contents.data() + done, contents.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("write failed");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) fail("flush to disk failed");
+  // mkstemp creates 0600; graph files are ordinary documents.
+  ::fchmod(fd, 0644);
+  if (::close(fd) != 0) {
+    ::unlink(tmpl.c_str());
+    throw GraphError(path.string() + ": closing the temporary file failed; the previous file is unchanged");
+  }
+  if (::rename(tmpl.c_str(), path.c_str()) != 0) {
+    const std::string err = errnoText();
+    ::unlink(tmpl.c_str());
+    throw GraphError(path.string() + ": rename failed (" + err + "); the previous file is unchanged");
+  }
+  // Make the rename itself durable.
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+void saveGraph(const Graph& graph, const std::filesystem::path& path) {
+  writeFileAtomically(path, graphToJson(graph).dump(2) + "\n");
+}
+
+}  // namespace skg

@@ -1,0 +1,33 @@
+#pragma once
+// Graph files: versioned JSON (docs/graph-format.md), read through a chained
+// upgrader and written atomically.
+//
+// Upgrading happens at two levels, in the manner of MaterialX's
+// upgradeVersion(): the document is first brought to the current format
+// version one step at a time (v1 -> v2 -> ...), then each node's parameters are
+// brought to its type's current version by that type's ParamUpgrader.
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "Graph.h"
+
+namespace skg {
+
+inline constexpr int kGraphFormatVersion = 2;
+
+// Throws GraphError whose message starts with `source` (usually the file path).
+nlohmann::json upgradeGraphDocument(nlohmann::json doc, const std::string& source);
+Graph graphFromJson(const nlohmann::json& doc, const NodeRegistry& registry, const std::string& source);
+nlohmann::json graphToJson(const Graph& graph);
+
+// Reads, upgrades and validates a graph file; sets graph.baseDir to its folder.
+Graph loadGraph(const std::filesystem::path& path, const NodeRegistry& registry);
+// Writes to a temporary file beside `path`, flushes it to disk, then renames it
+// over `path`: a crash at any point leaves either the old or the new file.
+void saveGraph(const Graph& graph, const std::filesystem::path& path);
+void writeFileAtomically(const std::filesystem::path& path, const std::string& contents);
+
+}  // namespace skg

@@ -1,0 +1,78 @@
+#include "NodeHash.h"
+
+#include <algorithm>
+
+#include "ComputeContext.h"
+
+namespace skg {
+namespace {
+
+void fingerprintEntry(Hasher& h, const std::filesystem::path& p) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(p, ec);
+  if (ec || !std::filesystem::exists(st)) {
+    h.append(std::string_view("missing"));
+    return;
+  }
+  h.append(static_cast<std::uint64_t>(std::filesystem::is_directory(st) ? 1 : 0));
+  const auto size = std::filesystem::is_regular_file(st) ? std::filesystem::file_size(p, ec) : 0;
+  h.append(static_cast<std::uint64_t>(ec ? 0 : size));
+  const auto mtime = std::filesystem::last_write_time(p, ec);
+  h.append(static_cast<std::int64_t>(ec ? 0 : mtime.time_since_epoch().count()));
+}
+
+}  // namespace
+
+void fingerprintPath(Hasher& h, const std::filesystem::path& path, bool folder) {
+  std::error_code ec;
+  const std::filesystem::path abs = std::filesystem::absolute(path, ec);
+  h.append(std::string_view((ec ? path : abs).string()));
+  fingerprintEntry(h, path);
+  if (!folder && !std::filesystem::is_directory(path, ec)) return;
+  std::vector<std::filesystem::path> entries;
+  for (const auto& e : std::filesystem::directory_iterator(path, ec)) entries.push_back(e.path());
+  std::sort(entries.begin(), entries.end());
+  h.append(static_cast<std::uint64_t>(entries.size()));
+  for (const auto& e : entries) {
+    h.append(std::string_view(e.filename().string()));
+    fingerprintEntry(h, e);
+  }
+}
+
+Hash128 hashNode(const GraphNode& node, const std::vector<InputHash>& inputs, const std::filesystem::path& baseDir,
+                 const std::filesystem::path& outputDir) {
+  Hasher h;
+  h.append(std::string_view("skingraph-node"));
+  h.append(std::string_view(node.type->name));
+  h.append(static_cast<std::int64_t>(node.type->version));
+  for (const auto& [name, value] : node.params.values()) {
+    h.append(std::string_view(name));
+    hashParam(h, value);
+    const ParamSpec* spec = node.type->findParam(name);
+    if (!spec || spec->type != ParamType::FilePath) continue;
+    const std::string& path = std::get<std::string>(value);
+    if (path.empty()) continue;
+    if (spec->fileRole == FileRole::Write) {
+      std::error_code ec;
+      h.append(std::string_view(std::filesystem::absolute(resolveAgainst(outputDir, path), ec).string()));
+    } else {
+      fingerprintPath(h, resolveAgainst(baseDir, path), spec->fileRole == FileRole::ReadFolder);
+    }
+  }
+  // Inputs in a canonical order, so link insertion order does not matter.
+  std::vector<const InputHash*> sorted;
+  for (const InputHash& in : inputs) sorted.push_back(&in);
+  std::sort(sorted.begin(), sorted.end(), [](const InputHash* a, const InputHash* b) {
+    return std::tie(a->link->toPort, a->link->key) < std::tie(b->link->toPort, b->link->key);
+  });
+  h.append(static_cast<std::uint64_t>(sorted.size()));
+  for (const InputHash* in : sorted) {
+    h.append(std::string_view(in->link->toPort));
+    h.append(std::string_view(in->link->key));
+    h.append(in->sourceHash);
+    h.append(std::string_view(in->link->fromPort));
+  }
+  return h.finish();
+}
+
+}  // namespace skg

@@ -1,0 +1,5 @@
+#include "BuiltinNodes.h"
+
+namespace skg {
+void registerBuiltinNodes(NodeRegistry&) {}
+}  // namespace skg
