@@ -68,6 +68,15 @@ json listFromText(const std::string& text) {
   return arr;
 }
 
+ParamSpec makeSpec(std::string name, ParamType type, ParamValue def, std::string doc) {
+  ParamSpec s;
+  s.name = std::move(name);
+  s.type = type;
+  s.defaultValue = std::move(def);
+  s.doc = std::move(doc);
+  return s;
+}
+
 }  // namespace
 
 std::string_view paramTypeName(ParamType type) {
@@ -87,45 +96,45 @@ std::string_view paramTypeName(ParamType type) {
 }
 
 ParamSpec ParamSpec::boolean(std::string name, bool def, std::string doc) {
-  return {std::move(name), ParamType::Bool, def, std::move(doc)};
+  return makeSpec(std::move(name), ParamType::Bool, def, std::move(doc));
 }
 ParamSpec ParamSpec::integer(std::string name, std::int64_t def, std::int64_t min, std::int64_t max, std::string doc) {
-  ParamSpec s{std::move(name), ParamType::Int, def, std::move(doc)};
+  ParamSpec s = makeSpec(std::move(name), ParamType::Int, def, std::move(doc));
   s.min = static_cast<double>(min);
   s.max = static_cast<double>(max);
   return s;
 }
 ParamSpec ParamSpec::real(std::string name, double def, double min, double max, std::string doc) {
-  ParamSpec s{std::move(name), ParamType::Float, def, std::move(doc)};
+  ParamSpec s = makeSpec(std::move(name), ParamType::Float, def, std::move(doc));
   s.min = min;
   s.max = max;
   return s;
 }
 ParamSpec ParamSpec::choice(std::string name, std::string def, std::vector<std::string> options, std::string doc) {
-  ParamSpec s{std::move(name), ParamType::Enum, std::move(def), std::move(doc)};
+  ParamSpec s = makeSpec(std::move(name), ParamType::Enum, std::move(def), std::move(doc));
   s.options = std::move(options);
   return s;
 }
 ParamSpec ParamSpec::text(std::string name, std::string def, std::string doc) {
-  return {std::move(name), ParamType::String, std::move(def), std::move(doc)};
+  return makeSpec(std::move(name), ParamType::String, std::move(def), std::move(doc));
 }
 ParamSpec ParamSpec::file(std::string name, std::string def, FileRole role, std::string doc, std::string filter) {
-  ParamSpec s{std::move(name), ParamType::FilePath, std::move(def), std::move(doc)};
+  ParamSpec s = makeSpec(std::move(name), ParamType::FilePath, std::move(def), std::move(doc));
   s.fileRole = role;
   s.fileFilter = std::move(filter);
   return s;
 }
 ParamSpec ParamSpec::color(std::string name, glm::dvec4 def, std::string doc) {
-  return {std::move(name), ParamType::Color, def, std::move(doc)};
+  return makeSpec(std::move(name), ParamType::Color, def, std::move(doc));
 }
 ParamSpec ParamSpec::vec2(std::string name, glm::dvec2 def, std::string doc) {
-  return {std::move(name), ParamType::Vec2, def, std::move(doc)};
+  return makeSpec(std::move(name), ParamType::Vec2, def, std::move(doc));
 }
 ParamSpec ParamSpec::vec3(std::string name, glm::dvec3 def, std::string doc) {
-  return {std::move(name), ParamType::Vec3, def, std::move(doc)};
+  return makeSpec(std::move(name), ParamType::Vec3, def, std::move(doc));
 }
 ParamSpec ParamSpec::points(std::string name, std::vector<NamedPoint> def, std::string doc) {
-  return {std::move(name), ParamType::Points, std::move(def), std::move(doc)};
+  return makeSpec(std::move(name), ParamType::Points, std::move(def), std::move(doc));
 }
 
 ParamValue paramFromJson(const ParamSpec& spec, const json& v) {

@@ -1,4 +1,15 @@
+# Node types. Each node is a file pair: the algorithm as free functions on
+# plain data (cv::Mat, glm), and a thin NodeTypeInfo adaptor over it.
 add_library(skingraph_nodes STATIC
   BuiltinNodes.cpp
+  LoadImageNode.cpp
+  LoadNormalMapNode.cpp
+  SaveImageNode.cpp
+  io/ImageFile.cpp
+  io/ImageParams.cpp
+  io/NormalEncoding.cpp
 )
-target_link_libraries(skingraph_nodes PUBLIC skingraph_runtime PRIVATE skingraph_warnings)
+target_include_directories(skingraph_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(skingraph_nodes
+  PUBLIC skingraph_runtime opencv_core opencv_imgproc
+  PRIVATE OpenImageIO::OpenImageIO skingraph_warnings)

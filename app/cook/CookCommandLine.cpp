@@ -1,0 +1,90 @@
+#include "CookCommandLine.h"
+
+#include <stdexcept>
+
+namespace skg {
+namespace {
+
+long parseCount(const std::string& flag, const std::string& text, long min, long max) {
+  std::size_t used = 0;
+  long v = 0;
+  try {
+    v = std::stol(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty()) throw std::invalid_argument(flag + ": expected a whole number, got '" + text + "'");
+  if (v < min || v > max)
+    throw std::invalid_argument(flag + ": " + text + " is outside " + std::to_string(min) + ".." + std::to_string(max));
+  return v;
+}
+
+ParamOverride parseSet(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos) throw std::invalid_argument("--set: expected NODE.PARAM=VALUE, got '" + text + "'");
+  const std::string lhs = text.substr(0, eq);
+  const auto dot = lhs.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == lhs.size())
+    throw std::invalid_argument("--set: expected NODE.PARAM=VALUE, got '" + text + "'");
+  return {lhs.substr(0, dot), lhs.substr(dot + 1), text.substr(eq + 1)};
+}
+
+}  // namespace
+
+std::string cookUsage() {
+  return "usage: skingraph-cook GRAPH.json [options]\n"
+         "       skingraph-cook --list-nodes\n"
+         "\n"
+         "Cooks every sink node (SaveImage...) of a SkinGraph graph, headless.\n"
+         "\n"
+         "  --set NODE.PARAM=VALUE  override a parameter (repeatable); the value is parsed by the\n"
+         "                          parameter's type: 1.5, true, name, 0.2,0.3, #ff8800 or JSON\n"
+         "  --output-dir DIR        folder for relative output paths (created if needed)\n"
+         "  --report FILE.json      write a JSON report: per node status, seconds, cache use, files\n"
+         "  --threads N             worker threads (default: all cores)\n"
+         "  --cache-mb N            in-memory result cache budget in MiB (default 4096)\n"
+         "  --cache-dir DIR         on-disk result cache, reused across runs\n"
+         "  --list-nodes            print every node type as JSON and exit\n"
+         "  --quiet                 no progress lines\n"
+         "\n"
+         "exit codes: 0 every sink cooked, 1 a node failed, 2 invalid graph or command line\n";
+}
+
+CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
+  CookCommandLine cl;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](const std::string& flag) -> std::string {
+      if (i + 1 >= args.size()) throw std::invalid_argument(flag + " needs a value");
+      return args[++i];
+    };
+    auto inlineOr = [&](const std::string& flag, std::string& out) {
+      if (a.rfind(flag + "=", 0) == 0) {
+        out = a.substr(flag.size() + 1);
+        return true;
+      }
+      if (a == flag) {
+        out = value(flag);
+        return true;
+      }
+      return false;
+    };
+    std::string v;
+    if (a == "--help" || a == "-h") cl.help = true;
+    else if (a == "--list-nodes") cl.listNodes = true;
+    else if (a == "--quiet" || a == "-q") cl.quiet = true;
+    else if (inlineOr("--set", v)) cl.overrides.push_back(parseSet(v));
+    else if (inlineOr("--output-dir", v)) cl.outputDir = v;
+    else if (inlineOr("--report", v)) cl.reportPath = v;
+    else if (inlineOr("--cache-dir", v)) cl.cacheDir = v;
+    else if (inlineOr("--threads", v)) cl.threads = static_cast<int>(parseCount("--threads", v, 1, 1024));
+    else if (inlineOr("--cache-mb", v)) cl.cacheMB = static_cast<std::size_t>(parseCount("--cache-mb", v, 0, 1 << 24));
+    else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option '" + a + "'");
+    else if (cl.graph.empty()) cl.graph = a;
+    else throw std::invalid_argument("only one graph file can be cooked at a time (got '" + cl.graph.string() + "' and '" + a + "')");
+  }
+  if (!cl.help && !cl.listNodes && cl.graph.empty()) throw std::invalid_argument("no graph file given");
+  return cl;
+}
+
+}  // namespace skg

@@ -1,0 +1,32 @@
+#pragma once
+// skingraph-cook's command line, parsed into plain options.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace skg {
+
+struct ParamOverride {
+  std::string node, param, text;  // from --set NODE.PARAM=TEXT
+};
+
+struct CookCommandLine {
+  std::filesystem::path graph;
+  std::vector<ParamOverride> overrides;
+  std::filesystem::path outputDir;
+  std::filesystem::path reportPath;
+  std::filesystem::path cacheDir;
+  int threads = 0;
+  std::size_t cacheMB = 4096;
+  bool listNodes = false;
+  bool help = false;
+  bool quiet = false;
+};
+
+// Throws std::invalid_argument with a message that names the bad argument.
+CookCommandLine parseCookCommandLine(const std::vector<std::string>& args);
+std::string cookUsage();
+
+}  // namespace skg

@@ -1,0 +1,144 @@
+#include "CookRunner.h"
+
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <set>
+
+#include <opencv2/core.hpp>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include "CookReport.h"
+#include "graph_runtime/Runtime.h"
+
+namespace skg {
+namespace {
+
+std::set<std::string> upstreamOf(const Graph& g, const std::vector<std::string>& targets) {
+  std::set<std::string> seen;
+  std::vector<std::string> stack(targets.begin(), targets.end());
+  while (!stack.empty()) {
+    const std::string id = stack.back();
+    stack.pop_back();
+    if (!seen.insert(id).second) continue;
+    for (const Link& l : g.node(id).inputs) stack.push_back(l.fromNode);
+  }
+  return seen;
+}
+
+void writeReport(const CookCommandLine& cl, const nlohmann::json& report, std::ostream& err) {
+  if (cl.reportPath.empty()) return;
+  try {
+    if (cl.reportPath.has_parent_path()) std::filesystem::create_directories(cl.reportPath.parent_path());
+    writeFileAtomically(cl.reportPath, report.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    err << "skingraph-cook: cannot write the report: " << e.what() << "\n";
+  }
+}
+
+}  // namespace
+
+int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostream& out, std::ostream& err) {
+  if (cl.help) {
+    out << cookUsage();
+    return kCookOk;
+  }
+  if (cl.listNodes) {
+    out << registry.describe().dump(2) << "\n";
+    return kCookOk;
+  }
+
+  std::optional<Graph> loaded;
+  std::vector<std::string> sinks;
+  try {
+    loaded.emplace(loadGraph(cl.graph, registry));
+    for (const ParamOverride& o : cl.overrides) {
+      if (!loaded->hasNode(o.node)) throw GraphError("--set " + o.node + "." + o.param + ": no node '" + o.node + "' in the graph");
+      loaded->setParamText(o.node, o.param, o.text);
+    }
+    sinks = loaded->sinks();
+    if (sinks.empty()) throw GraphError(cl.graph.string() + ": the graph has no sink node (SaveImage...) to cook");
+    const std::set<std::string> used = upstreamOf(*loaded, sinks);
+    std::string problems;
+    for (const std::string& p : loaded->validate()) {
+      const auto q = p.find('\'');
+      const std::string id = p.substr(q + 1, p.find('\'', q + 1) - q - 1);
+      if (used.count(id)) problems += "\n  " + p;
+    }
+    if (!problems.empty()) throw GraphError(cl.graph.string() + ": the graph cannot be cooked:" + problems);
+  } catch (const GraphError& e) {
+    err << "skingraph-cook: " << e.what() << "\n";
+    return kCookInvalid;
+  }
+  const Graph& graph = *loaded;
+
+  const int threads = cl.threads > 0 ? cl.threads : tbb::info::default_concurrency();
+  tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  cv::setNumThreads(threads);
+
+  std::unique_ptr<DiskCache> disk;
+  if (!cl.cacheDir.empty()) {
+    try {
+      disk = std::make_unique<DiskCache>(cl.cacheDir);
+    } catch (const std::exception& e) {
+      err << "skingraph-cook: --cache-dir: " << e.what() << "\n";
+      return kCookInvalid;
+    }
+  }
+  if (!cl.outputDir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(cl.outputDir, ec);
+    if (ec) {
+      err << "skingraph-cook: --output-dir " << cl.outputDir.string() << ": " << ec.message() << "\n";
+      return kCookInvalid;
+    }
+  }
+
+  MemoryCache cache(cl.cacheMB * 1024 * 1024);
+  Evaluator evaluator(cache, disk.get());
+  CookOptions options;
+  options.threads = threads;
+  options.outputDir = cl.outputDir;
+  const std::size_t total = upstreamOf(graph, sinks).size();
+  std::mutex printMutex;
+  std::size_t done = 0;
+  options.onNodeDone = [&](const std::string& id, const NodeStatus& s) {
+    std::lock_guard lock(printMutex);
+    ++done;
+    if (cl.quiet) return;
+    const int width = static_cast<int>(std::to_string(total).size());
+    out << "[" << std::setw(width) << done << "/" << total << "] " << std::left << std::setw(18) << id << std::right << " "
+        << std::left << std::setw(18) << graph.node(id).type->name << std::right << " " << reportStatusOf(s);
+    if (s.source == ResultSource::Computed) out << " " << std::fixed << std::setprecision(3) << s.seconds << " s";
+    if (!s.message.empty()) out << ": " << s.message;
+    out << std::endl;
+  };
+
+  CookResult result;
+  try {
+    result = evaluator.cook(graph, sinks, options);
+  } catch (const GraphError& e) {
+    err << "skingraph-cook: " << e.what() << "\n";
+    return kCookInvalid;
+  }
+  const int code = result.ok ? kCookOk : kCookNodeFailed;
+  writeReport(cl, makeCookReport(graph, cl.graph, result, code, threads, cache.stats()), err);
+
+  for (const auto& [id, s] : result.nodes)
+    if (s.state == NodeState::Error) err << "skingraph-cook: node '" << id << "' (" << graph.node(id).type->name << ") failed: " << s.message << "\n";
+  if (!cl.quiet) {
+    out << (result.ok ? "cooked " : "FAILED: cooked ") << result.computed << " node(s), " << result.fromCache << " from cache, in "
+        << std::fixed << std::setprecision(2) << result.seconds << " s\n";
+    std::size_t nFiles = 0;
+    for (const auto& [id, s] : result.nodes)
+      for (const auto& f : s.filesWritten) {
+        if (nFiles++ == 0) out << "wrote:\n";
+        out << "  " << f << "\n";
+      }
+    if (!cl.reportPath.empty()) out << "report: " << cl.reportPath.string() << "\n";
+  }
+  return code;
+}
+
+}  // namespace skg

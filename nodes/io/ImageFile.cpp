@@ -1,0 +1,135 @@
+#include "ImageFile.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <stdexcept>
+
+#include <OpenImageIO/imageio.h>
+
+namespace skg {
+namespace {
+
+std::string lowerExtension(const std::filesystem::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
+}
+
+bool isFloatFormat(const std::string& ext) { return ext == ".exr" || ext == ".hdr" || ext == ".pfm"; }
+
+// The sRGB transfer function (IEC 61966-2-1), per channel.
+float srgbToLinear(float s) { return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f); }
+float linearToSrgb(float l) { return l <= 0.0031308f ? l * 12.92f : 1.055f * std::pow(l, 1.0f / 2.4f) - 0.055f; }
+
+template <class F>
+void applyToColour(cv::Mat& image, F f) {
+  CV_Assert(image.depth() == CV_32F);
+  const int ch = image.channels();
+  const int colour = ch == 4 ? 3 : ch == 2 ? 1 : ch;
+  cv::parallel_for_(cv::Range(0, image.rows), [&](const cv::Range& r) {
+    for (int y = r.start; y < r.end; ++y) {
+      float* p = image.ptr<float>(y);
+      for (int x = 0; x < image.cols; ++x)
+        for (int c = 0; c < colour; ++c) p[x * ch + c] = f(p[x * ch + c]);
+    }
+  });
+}
+
+}  // namespace
+
+void srgbToLinearInPlace(cv::Mat& image) { applyToColour(image, srgbToLinear); }
+
+void linearToSrgbInPlace(cv::Mat& image) {
+  applyToColour(image, [](float v) { return linearToSrgb(std::clamp(v, 0.0f, 1.0f)); });
+}
+
+cv::Mat readImageFile(const std::filesystem::path& path, ColorSpace colorSpace, ImageReadInfo* info) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw std::runtime_error(name + ": no such file");
+  if (std::filesystem::is_directory(path, ec)) throw std::runtime_error(name + ": is a folder, not an image");
+  auto in = OIIO::ImageInput::open(name);
+  if (!in) throw std::runtime_error(name + ": cannot read the image (" + OIIO::geterror() + ")");
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width <= 0 || spec.height <= 0) throw std::runtime_error(name + ": the image is empty");
+  const int channels = std::min(spec.nchannels, 4);
+  cv::Mat image(spec.height, spec.width, CV_32FC(channels));
+  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, image.data)) {
+    const std::string err = in->geterror();
+    throw std::runtime_error(name + ": reading the pixels failed (" + err + ")");
+  }
+  const bool fileFloat = spec.format.is_floating_point();
+  if (info) {
+    info->fileBits = static_cast<int>(spec.format.size() * 8);
+    info->fileIsFloat = fileFloat;
+    info->formatName = in->format_name();
+  }
+  in->close();
+  if (fileFloat && !cv::checkRange(image)) throw std::runtime_error(name + ": the image holds NaN or infinite pixels");
+  const bool srgb = colorSpace == ColorSpace::SRGB || (colorSpace == ColorSpace::Auto && !fileFloat);
+  if (srgb) srgbToLinearInPlace(image);
+  return image;
+}
+
+BitDepth resolveBitDepth(const std::filesystem::path& path, BitDepth requested, bool isData) {
+  const std::string ext = lowerExtension(path);
+  if (requested != BitDepth::Auto) return requested;
+  if (ext == ".jpg" || ext == ".jpeg") return BitDepth::U8;
+  if (isFloatFormat(ext)) return isData ? BitDepth::Float : BitDepth::Half;
+  return BitDepth::U16;
+}
+
+void writeImageFile(const std::filesystem::path& path, const cv::Mat& image, const ImageWriteOptions& options) {
+  const std::string name = path.string();
+  if (image.empty() || image.depth() != CV_32F || image.channels() > 4)
+    throw std::runtime_error(name + ": only float32 images of 1-4 channels can be written");
+  const std::string ext = lowerExtension(path);
+  const BitDepth depth = resolveBitDepth(path, options.bitDepth, options.isData);
+  const bool floatFile = depth == BitDepth::Half || depth == BitDepth::Float;
+  if ((ext == ".jpg" || ext == ".jpeg") && depth != BitDepth::U8)
+    throw std::runtime_error(name + ": JPEG stores 8 bits per channel only; choose PNG, TIFF or EXR for more");
+  if (ext == ".png" && floatFile) throw std::runtime_error(name + ": PNG stores 8 or 16-bit integers; use EXR or TIFF for float");
+  if (isFloatFormat(ext) && !floatFile) throw std::runtime_error(name + ": EXR stores half or float; choose bit depth half or float");
+
+  cv::Mat pixels = image.isContinuous() ? image : image.clone();
+  const bool srgb = !options.isData &&
+                    (options.colorSpace == ColorSpace::SRGB || (options.colorSpace == ColorSpace::Auto && !floatFile));
+  if (srgb) {
+    pixels = pixels.clone();
+    linearToSrgbInPlace(pixels);
+  }
+
+  std::error_code ec;
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
+  // Keep the extension on the temporary name: OpenImageIO picks the format from it.
+  const std::filesystem::path tmp = path.parent_path() / ("." + path.stem().string() + ".tmp" + std::to_string(::getpid()) + ext);
+  auto out = OIIO::ImageOutput::create(tmp.string());
+  if (!out) throw std::runtime_error(name + ": no writer for this file type (" + OIIO::geterror() + ")");
+  const OIIO::TypeDesc type = depth == BitDepth::U8    ? OIIO::TypeDesc::UINT8
+                              : depth == BitDepth::U16 ? OIIO::TypeDesc::UINT16
+                              : depth == BitDepth::Half ? OIIO::TypeDesc::HALF
+                                                        : OIIO::TypeDesc::FLOAT;
+  OIIO::ImageSpec spec(pixels.cols, pixels.rows, pixels.channels(), type);
+  if (isFloatFormat(ext)) spec.attribute("compression", "zip");
+  spec.attribute("oiio:ColorSpace", srgb ? "sRGB" : "Linear");
+  if (!out->open(tmp.string(), spec)) {
+    const std::string err = out->geterror();
+    throw std::runtime_error(name + ": cannot open for writing (" + err + ")");
+  }
+  const bool ok = out->write_image(OIIO::TypeDesc::FLOAT, pixels.data) && out->close();
+  if (!ok) {
+    const std::string err = out->geterror();
+    std::filesystem::remove(tmp, ec);
+    throw std::runtime_error(name + ": writing failed (" + err + ")");
+  }
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw std::runtime_error(name + ": cannot move the written file into place (" + ec.message() + ")");
+  }
+}
+
+}  // namespace skg

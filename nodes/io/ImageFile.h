@@ -1,0 +1,43 @@
+#pragma once
+// Reading and writing image files through OpenImageIO, as plain functions on
+// cv::Mat so they are usable (and tested) without the graph.
+//
+// Conventions: in memory, images are float32, linear, channels in file order
+// (R, G, B, A: never OpenCV's BGR), row 0 at the top of the picture.
+
+#include <filesystem>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace skg {
+
+enum class ColorSpace { Auto, Linear, SRGB };
+enum class BitDepth { Auto, U8, U16, Half, Float };
+
+struct ImageReadInfo {
+  int fileBits = 0;            // bits per channel in the file (8, 16, 32...)
+  bool fileIsFloat = false;
+  std::string formatName;      // "png", "openexr", ...
+};
+
+// Reads any format OpenImageIO reads into float32, 1-4 channels. With Auto,
+// integer files are taken as sRGB-encoded and float files as linear. Throws
+// std::runtime_error naming the file (missing, unreadable, non-finite pixels).
+cv::Mat readImageFile(const std::filesystem::path& path, ColorSpace colorSpace, ImageReadInfo* info = nullptr);
+
+struct ImageWriteOptions {
+  BitDepth bitDepth = BitDepth::Auto;  // Auto: 8 for JPEG, 16 for PNG/TIFF, half for EXR
+  ColorSpace colorSpace = ColorSpace::Auto;  // Auto: sRGB for integer formats, linear for float
+  bool isData = false;  // normal maps and label maps: never colour-encoded
+};
+
+// Writes atomically (temporary file beside it, then rename). The format is
+// chosen by the extension. Throws std::runtime_error naming the file.
+void writeImageFile(const std::filesystem::path& path, const cv::Mat& image, const ImageWriteOptions& options);
+BitDepth resolveBitDepth(const std::filesystem::path& path, BitDepth requested, bool isData);
+
+void srgbToLinearInPlace(cv::Mat& image);  // float32; alpha (4th channel) untouched
+void linearToSrgbInPlace(cv::Mat& image);
+
+}  // namespace skg
