@@ -1,1 +1,39 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_library(skingraph_test_support STATIC support/TestNodes.cpp support/TestPaths.cpp)
+target_include_directories(skingraph_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(skingraph_test_support PUBLIC skingraph_runtime GTest::gtest PRIVATE skingraph_warnings)
+target_compile_definitions(skingraph_test_support PRIVATE
+  SKINGRAPH_SHARED_DATA="${SKINGRAPH_SHARED_DATA}"
+  SKINGRAPH_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+  SKINGRAPH_PRESETS="${SKINGRAPH_PRESET_DIR}"
+  SKINGRAPH_COOK_EXE="$<TARGET_FILE:skingraph-cook>")
+
+# One executable per module, mirroring the source tree.
+function(skingraph_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE skingraph_test_support ${T_LIBS} GTest::gtest_main skingraph_warnings)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+skingraph_test(test_graph_runtime
+  SOURCES
+    graph_runtime/test_hash.cpp
+    graph_runtime/test_parameters.cpp
+    graph_runtime/test_graph.cpp
+    graph_runtime/test_evaluator.cpp
+    graph_runtime/test_caches.cpp
+    graph_runtime/test_graph_file.cpp)
+
+skingraph_test(test_nodes
+  SOURCES
+    nodes/test_image_io.cpp
+  LIBS skingraph_nodes)
+
+skingraph_test(test_app
+  SOURCES
+    app/test_cook_cli.cpp
+  LIBS skingraph_nodes)
+add_dependencies(test_app skingraph-cook)

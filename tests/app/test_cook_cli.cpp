@@ -1,0 +1,114 @@
+// skingraph-cook end to end: the real executable, real files, real exit codes.
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "io/ImageFile.h"
+#include "support/TestPaths.h"
+
+using namespace skg;
+using nlohmann::json;
+
+namespace {
+
+struct CookCli : ::testing::Test {
+  void SetUp() override {
+    cv::Mat img(16, 16, CV_32FC3);
+    cv::randu(img, 0.0f, 1.0f);
+    writeImageFile(dir / "albedo.exr", img, ImageWriteOptions{BitDepth::Float, ColorSpace::Linear, false});
+    writeGraph("graph.json", R"({"format":"skingraph","version":2,"nodes":[
+      {"id":"load","type":"LoadImage","params":{"path":"albedo.exr"}},
+      {"id":"save","type":"SaveImage","params":{"path":"albedo.png"}},
+      {"id":"save_exr","type":"SaveImage","params":{"path":"albedo_copy.exr"}}],
+     "links":[{"from":"load.image","to":"save.image"},{"from":"load.image","to":"save_exr.image"}]})");
+  }
+  void writeGraph(const std::string& name, const std::string& text) { std::ofstream(dir / name) << text; }
+  test::CommandResult cook(const std::string& args) {
+    return test::runCommand(test::cookExecutable().string() + " " + args);
+  }
+  json report(const std::string& name = "report.json") { return json::parse(test::readText(dir / name)); }
+  std::string d(const std::string& name) const { return "'" + (dir / name).string() + "'"; }
+  test::TempDir dir;
+};
+
+}  // namespace
+
+TEST_F(CookCli, CooksEverySinkAndReportsPerNode) {
+  const auto r = cook(d("graph.json") + " --output-dir " + d("out") + " --report " + d("report.json"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "albedo.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "albedo_copy.exr"));
+  EXPECT_NE(r.output.find("load"), std::string::npos) << "a progress line per node";
+  const json rep = report();
+  EXPECT_EQ(rep["exit_code"], 0);
+  EXPECT_EQ(rep["nodes"]["load"]["status"], "computed");
+  EXPECT_EQ(rep["nodes"]["save"]["files"][0], (dir / "out" / "albedo.png").string());
+  EXPECT_GE(rep["nodes"]["load"]["seconds"].get<double>(), 0.0);
+  EXPECT_EQ(rep["files"].size(), 2u);
+}
+
+TEST_F(CookCli, SetOverridesAreParsedByTypeAndValidated) {
+  auto r = cook(d("graph.json") + " --output-dir " + d("out") + " --set save.bit_depth=8 --set save.path=small.png");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  ImageReadInfo info;
+  readImageFile(dir / "out" / "small.png", ColorSpace::Auto, &info);
+  EXPECT_EQ(info.fileBits, 8);
+
+  r = cook(d("graph.json") + " --set save.bit_depth=12");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("node 'save' parameter 'bit_depth'"), std::string::npos) << r.output;
+  r = cook(d("graph.json") + " --set save.nope=1");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("no parameter 'nope'"), std::string::npos) << r.output;
+  r = cook(d("graph.json") + " --set ghost.path=x");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("no node 'ghost'"), std::string::npos) << r.output;
+}
+
+TEST_F(CookCli, ExitCodeOneNamesTheFailedNodeInTheReport) {
+  const auto r = cook(d("graph.json") + " --output-dir " + d("out") + " --report " + d("report.json") +
+                      " --set load.path=missing.exr");
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_NE(r.output.find("missing.exr: no such file"), std::string::npos) << r.output;
+  const json rep = report();
+  EXPECT_EQ(rep["exit_code"], 1);
+  EXPECT_EQ(rep["nodes"]["load"]["status"], "error");
+  EXPECT_NE(rep["nodes"]["load"]["error"].get<std::string>().find("missing.exr"), std::string::npos);
+  EXPECT_EQ(rep["nodes"]["save"]["status"], "error");
+}
+
+TEST_F(CookCli, ExitCodeTwoForInvalidGraphsAndCommandLines) {
+  EXPECT_EQ(cook("").exitCode, 2);
+  EXPECT_EQ(cook(d("graph.json") + " --frobnicate").exitCode, 2);
+  EXPECT_EQ(cook(d("graph.json") + " --threads zero").exitCode, 2);
+  EXPECT_EQ(cook(d("absent.json")).exitCode, 2);
+  writeGraph("cycle.json", R"({"format":"skingraph","version":2,"nodes":[{"id":"a","type":"SaveImage"}],"links":[]})");
+  const auto r = cook(d("cycle.json"));
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("required input 'image' is not connected"), std::string::npos) << r.output;
+  writeGraph("nosink.json", R"({"format":"skingraph","version":2,"nodes":[{"id":"a","type":"LoadImage","params":{"path":"x.png"}}]})");
+  EXPECT_NE(cook(d("nosink.json")).output.find("no sink"), std::string::npos);
+}
+
+TEST_F(CookCli, CacheDirReusesUpstreamResultsAcrossRuns) {
+  const std::string common = d("graph.json") + " --output-dir " + d("out") + " --cache-dir " + d("cache");
+  ASSERT_EQ(cook(common + " --report " + d("first.json")).exitCode, 0);
+  EXPECT_EQ(report("first.json")["nodes"]["load"]["status"], "computed");
+  const auto r = cook(common + " --set save.bit_depth=8 --report " + d("second.json"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const json second = report("second.json");
+  EXPECT_EQ(second["nodes"]["load"]["status"], "cached");
+  EXPECT_EQ(second["nodes"]["load"]["cache"], "disk");
+  EXPECT_EQ(second["nodes"]["save"]["status"], "computed");
+}
+
+TEST_F(CookCli, ListNodesDescribesEveryType) {
+  const auto r = cook("--list-nodes");
+  ASSERT_EQ(r.exitCode, 0);
+  const json doc = json::parse(r.output);
+  std::set<std::string> names;
+  for (const auto& t : doc["types"]) names.insert(t["name"].get<std::string>());
+  EXPECT_TRUE(names.count("LoadImage"));
+  EXPECT_TRUE(names.count("SaveImage"));
+}

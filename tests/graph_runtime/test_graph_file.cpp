@@ -1,0 +1,150 @@
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "graph_runtime/Runtime.h"
+#include "support/TestNodes.h"
+#include "support/TestPaths.h"
+
+using namespace skg;
+using nlohmann::json;
+
+namespace {
+
+struct GraphFileTest : ::testing::Test {
+  GraphFileTest() { test::registerTestNodes(registry); }
+  NodeRegistry registry;
+};
+
+std::string loadError(const NodeRegistry& r, const std::filesystem::path& p) {
+  try {
+    loadGraph(p, r);
+  } catch (const GraphError& e) {
+    return e.what();
+  }
+  return {};
+}
+
+}  // namespace
+
+TEST_F(GraphFileTest, RoundTripPreservesEverything) {
+  Graph g(registry);
+  g.addNode("Constant", "c");
+  g.addNode("Scale", "s");
+  g.addNode("Collect", "col");
+  g.setParamJson("c", "value", 0.25);
+  g.setParamJson("s", "gain", -3.5);
+  g.connect("c.out", "s.in");
+  g.connect("s.out", "col.items", "forehead");
+  g.setUi("s", {{"x", 120.5}, {"y", -40}, {"color", "#aa3300"}});
+  g.metadata = {{"name", "round trip"}};
+  test::TempDir dir;
+  saveGraph(g, dir / "g.json");
+  const Graph back = loadGraph(dir / "g.json", registry);
+  EXPECT_EQ(graphToJson(back), graphToJson(g));
+  EXPECT_EQ(back.node("s").params.getFloat("gain"), -3.5);
+  EXPECT_EQ(back.node("col").inputs.at(0).key, "forehead");
+  EXPECT_EQ(back.node("s").ui["color"], "#aa3300");
+  EXPECT_EQ(back.baseDir, std::filesystem::absolute(dir.path()));
+  MemoryCache mem(1 << 20);
+  Evaluator ev(mem);
+  EXPECT_EQ(ev.hashOf(back, "col"), ev.hashOf(g, "col")) << "a saved and reloaded graph computes the same results";
+}
+
+TEST_F(GraphFileTest, UpgradesAVersion1FileIncludingNodeParameters) {
+  const Graph g = loadGraph(test::fixtures() / "graph_v1.json", registry);
+  // Format v1 -> v2, then Scale v1 -> v2 renamed "factor" to "gain".
+  EXPECT_EQ(g.node("gain").params.getFloat("gain"), 4.0);
+  EXPECT_EQ(g.node("collect").inputs.at(0).key, "gain") << "v1 multi-input entries are keyed by their source";
+  const json saved = graphToJson(g);
+  EXPECT_EQ(saved["version"], kGraphFormatVersion);
+  for (const auto& n : saved["nodes"]) {
+    if (n["id"] == "gain") {
+      EXPECT_EQ(n["type_version"], 2);
+    }
+  }
+  MemoryCache mem(1 << 20);
+  Evaluator ev(mem);
+  auto v = std::static_pointer_cast<const ImageValue>(pullOutput(ev, g, "collect", "out"));
+  EXPECT_FLOAT_EQ(v->image().at<float>(0, 0), 8.0f);
+}
+
+TEST_F(GraphFileTest, NewerFilesAndNodeVersionsAreRefused) {
+  test::TempDir dir;
+  std::ofstream(dir / "future.json") << R"({"format":"skingraph","version":99,"nodes":[]})";
+  const std::string why = loadError(registry, dir / "future.json");
+  EXPECT_NE(why.find("newer SkinGraph"), std::string::npos) << why;
+  EXPECT_NE(why.find("future.json"), std::string::npos) << why;
+  std::ofstream(dir / "node.json") << R"({"format":"skingraph","version":2,"nodes":[{"id":"s","type":"Scale","type_version":7}]})";
+  EXPECT_NE(loadError(registry, dir / "node.json").find("Scale version 7"), std::string::npos);
+}
+
+TEST_F(GraphFileTest, MalformedFilesGetMessagesThatSayWhere) {
+  test::TempDir dir;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"{not json", "invalid JSON"},
+      {R"({"format":"other","version":1,"nodes":[]})", "not a SkinGraph graph"},
+      {R"({"format":"skingraph","version":2,"nodes":[{"id":"x","type":"Nope"}]})", "node 'x': unknown node type 'Nope'"},
+      {R"({"format":"skingraph","version":2,"nodes":[{"id":"c","type":"Constant","params":{"value":"high"}}]})",
+       "node 'c' parameter 'value'"},
+      {R"({"format":"skingraph","version":2,"nodes":[{"id":"c","type":"Constant"}],"links":[{"from":"c.out","to":"d.in"}]})",
+       "link 0: no node 'd'"},
+      {R"({"format":"skingraph","version":2,"nodes":[{"id":"c","type":"Constant"}],"links":[{"from":"cout","to":"d.in"}]})",
+       "expected NODE.PORT"},
+  };
+  for (const auto& [text, expected] : cases) {
+    std::ofstream(dir / "bad.json") << text;
+    const std::string why = loadError(registry, dir / "bad.json");
+    EXPECT_NE(why.find(expected), std::string::npos) << "for " << text << "\n got: " << why;
+  }
+  EXPECT_NE(loadError(registry, dir / "absent.json").find("cannot open"), std::string::npos);
+}
+
+TEST_F(GraphFileTest, AKillDuringSaveLeavesThePreviousFileIntact) {
+  test::TempDir dir;
+  const auto path = dir / "graph.json";
+  const std::string previous = R"({"format":"skingraph","version":2,"nodes":[]})";
+  std::ofstream(path) << previous;
+  const std::string huge(256u << 20, 'x');  // long enough to be caught mid-write
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      writeFileAtomically(path, huge);
+      ::_exit(0);
+    }
+    ::usleep(20000 + attempt * 30000);
+    ::kill(child, SIGKILL);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    const std::string now = test::readText(path);
+    EXPECT_TRUE(now == previous || now == huge) << "a partial file of " << now.size() << " bytes replaced the graph";
+    if (now == huge) std::ofstream(path, std::ios::trunc) << previous;
+  }
+  // Leftover temporaries never masquerade as the graph itself.
+  EXPECT_EQ(test::readText(path), previous);
+}
+
+TEST_F(GraphFileTest, RelativePathsResolveAgainstTheGraphFolder) {
+  NodeRegistry r;
+  NodeTypeInfo t;
+  t.name = "Where";
+  t.params = {ParamSpec::file("path", "x", FileRole::Read, "")};
+  t.outputs = {{"out", ValueType::Report, ""}};
+  t.kernel = std::make_shared<FunctionKernel>([](ComputeContext& ctx) {
+    ctx.setOutput("out", std::make_shared<ReportValue>(json{{"resolved", ctx.resolveInputPath(ctx.params().getString("path")).string()}}));
+  });
+  r.add(t);
+  test::TempDir dir;
+  std::filesystem::create_directories(dir / "sub");
+  std::ofstream(dir / "sub" / "g.json") << R"({"format":"skingraph","version":2,"nodes":[{"id":"w","type":"Where","params":{"path":"photos/a.png"}}]})";
+  const Graph g = loadGraph(dir / "sub" / "g.json", r);
+  MemoryCache mem(1 << 20);
+  Evaluator ev(mem);
+  const auto rep = std::static_pointer_cast<const ReportValue>(pullOutput(ev, g, "w", "out"));
+  EXPECT_EQ(rep->doc()["resolved"], (std::filesystem::absolute(dir / "sub") / "photos/a.png").string());
+}

@@ -1,0 +1,60 @@
+#include "TestPaths.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace skg::test {
+
+std::filesystem::path sharedData() {
+  if (const char* env = std::getenv("SKINGRAPH_SHARED_DATA"); env && *env) return env;
+  const std::filesystem::path p = SKINGRAPH_SHARED_DATA;
+  std::error_code ec;
+  return std::filesystem::is_directory(p, ec) ? std::filesystem::canonical(p, ec) : std::filesystem::path();
+}
+
+std::filesystem::path fixtures() { return SKINGRAPH_FIXTURES; }
+std::filesystem::path presets() { return SKINGRAPH_PRESETS; }
+std::filesystem::path cookExecutable() { return SKINGRAPH_COOK_EXE; }
+
+TempDir::TempDir() {
+  std::random_device rd;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    path_ = std::filesystem::temp_directory_path() / ("skingraph-test-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
+    if (std::filesystem::create_directory(path_)) return;
+  }
+  throw std::runtime_error("cannot create a temporary folder");
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
+CommandResult runCommand(const std::string& commandLine) {
+  CommandResult r;
+  const std::string cmd = commandLine + " 2>&1";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string readText(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace skg::test

@@ -1,0 +1,42 @@
+#pragma once
+#include <filesystem>
+#include <string>
+
+namespace skg::test {
+
+// ../shared/data from the project root; empty when absent (tests then GTEST_SKIP).
+std::filesystem::path sharedData();
+std::filesystem::path fixtures();
+std::filesystem::path presets();
+std::filesystem::path cookExecutable();
+
+// A fresh empty folder under the system temp dir, removed when destroyed.
+class TempDir {
+public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+private:
+  std::filesystem::path path_;
+};
+
+struct CommandResult {
+  int exitCode = -1;
+  std::string output;  // stdout and stderr together
+};
+// Runs a shell command line, capturing its output.
+CommandResult runCommand(const std::string& commandLine);
+std::string readText(const std::filesystem::path& path);
+
+}  // namespace skg::test
+
+// Skips the current test with a clear message when the shared data is absent.
+#define SKG_REQUIRE_SHARED_DATA(sub)                                                                   \
+  do {                                                                                                 \
+    if (skg::test::sharedData().empty() || !std::filesystem::exists(skg::test::sharedData() / (sub)))  \
+      GTEST_SKIP() << "shared test data not found (" << (sub) << "): ../shared/data is absent";        \
+  } while (0)
