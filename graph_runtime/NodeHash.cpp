@@ -29,8 +29,11 @@ void fingerprintPath(Hasher& h, const std::filesystem::path& path, bool folder) 
   h.append(std::string_view((ec ? path : abs).string()));
   fingerprintEntry(h, path);
   if (!folder && !std::filesystem::is_directory(path, ec)) return;
+  // A folder parameter may name a file inside the folder (a lights.json):
+  // the files beside it are inputs too.
+  const std::filesystem::path dir = std::filesystem::is_directory(path, ec) ? path : path.parent_path();
   std::vector<std::filesystem::path> entries;
-  for (const auto& e : std::filesystem::directory_iterator(path, ec)) entries.push_back(e.path());
+  for (const auto& e : std::filesystem::directory_iterator(dir.empty() ? "." : dir, ec)) entries.push_back(e.path());
   std::sort(entries.begin(), entries.end());
   h.append(static_cast<std::uint64_t>(entries.size()));
   for (const auto& e : entries) {

@@ -20,7 +20,8 @@ Hash128 hashNode(const GraphNode& node, const std::vector<InputHash>& inputs, co
                  const std::filesystem::path& outputDir);
 
 // Path, size and modification time of a file; a folder by its entries' names,
-// sizes and times (not recursive); a missing path hashes as missing.
+// sizes and times (not recursive; a file named as a folder parameter brings
+// the entries of its own folder); a missing path hashes as missing.
 void fingerprintPath(Hasher& h, const std::filesystem::path& path, bool folder);
 
 }  // namespace skg

@@ -18,8 +18,11 @@ void NodeRegistry::add(NodeTypeInfo info) {
     if (!names.insert(p.name).second) throw std::logic_error(where + "duplicate port '" + p.name + "'");
     if (p.accepts.empty()) throw std::logic_error(where + "input '" + p.name + "' accepts no type");
   }
+  // An output may share its input's name (Flatten: normals -> normals): links
+  // name outputs in "from" and inputs in "to", so they never clash.
+  std::set<std::string> outputs;
   for (const auto& p : info.outputs)
-    if (!names.insert(p.name).second) throw std::logic_error(where + "duplicate port '" + p.name + "'");
+    if (!outputs.insert(p.name).second) throw std::logic_error(where + "duplicate output '" + p.name + "'");
   std::set<std::string> params;
   for (const auto& p : info.params) {
     if (!params.insert(p.name).second) throw std::logic_error(where + "duplicate parameter '" + p.name + "'");

@@ -1,6 +1,10 @@
 #include "BuiltinNodes.h"
 
 #include "LoadImageNode.h"
+#include "capture/FlattenNode.h"
+#include "capture/PhotoSetNode.h"
+#include "capture/PhotometricStereoNode.h"
+#include "capture/VirtualMoldNode.h"
 #include "LoadNormalMapNode.h"
 #include "SaveImageNode.h"
 
@@ -10,6 +14,10 @@ void registerBuiltinNodes(NodeRegistry& registry) {
   registry.add(makeLoadImageNode());
   registry.add(makeLoadNormalMapNode());
   registry.add(makeSaveImageNode());
+  registry.add(makePhotoSetNode());
+  registry.add(makeVirtualMoldNode());
+  registry.add(makePhotometricStereoNode());
+  registry.add(makeFlattenNode());
 }
 
 }  // namespace skg

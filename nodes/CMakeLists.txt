@@ -13,3 +13,18 @@ target_include_directories(skingraph_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(skingraph_nodes
   PUBLIC skingraph_runtime opencv_core opencv_imgproc
   PRIVATE OpenImageIO::OpenImageIO skingraph_warnings)
+target_sources(skingraph_nodes PRIVATE
+  capture/LightRig.cpp
+  capture/PhotoSetLoader.cpp
+  capture/PhotometricStereo.cpp
+)
+target_sources(skingraph_nodes PRIVATE
+  capture/Flatten.cpp
+  capture/VirtualMold.cpp
+)
+target_sources(skingraph_nodes PRIVATE
+  capture/FlattenNode.cpp
+  capture/PhotoSetNode.cpp
+  capture/PhotometricStereoNode.cpp
+  capture/VirtualMoldNode.cpp
+)

@@ -30,6 +30,7 @@ skingraph_test(test_graph_runtime
 skingraph_test(test_nodes
   SOURCES
     nodes/test_image_io.cpp
+    nodes/test_diligent.cpp
   LIBS skingraph_nodes)
 
 skingraph_test(test_app

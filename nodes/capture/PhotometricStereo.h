@@ -1,0 +1,61 @@
+#pragma once
+// Calibrated photometric stereo: per-pixel normals and albedo from N photos
+// under known lights. Plain functions on cv::Mat.
+//
+// Model: I_i = rho * max(0, n . L_i) per pixel (Lambertian), with the image
+// already divided by the light's intensity. Least squares solves
+// L g = I for g = rho n (the paper's method). The robust solver re-fits each
+// pixel without the samples that the Lambertian model cannot explain:
+// attached and cast shadows (too dark) and highlights (too bright).
+
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <opencv2/core.hpp>
+
+#include "graph_runtime/values/PhotoSetValue.h"
+
+namespace skg {
+
+struct PhotometricResult {
+  cv::Mat normals;   // CV_32FC3 unit; (0, 0, 1) outside the mask or where invalid
+  cv::Mat albedo;    // CV_32FC1 or CV_32FC3 (one per photo channel); 0 outside the mask
+  cv::Mat residual;  // CV_32FC1: RMS of the fit over the samples used
+  cv::Mat mask;      // CV_8UC1: 255 where the normal was determined
+};
+
+// Least squares over every light. When all lights are directional the 3xN
+// pseudo-inverse is computed once and applied to every pixel in one pass.
+PhotometricResult solveLeastSquares(const PhotoSetValue& photos);
+
+struct RobustOptions {
+  // Fraction of the darkest and brightest samples left out of the first fit.
+  double initialDarkFraction = 0.3;
+  double initialBrightFraction = 0.1;
+  // Samples whose predicted shading n.L is below this are attached shadows.
+  double shadowCosine = 0.05;
+  // A sample is an outlier when its residual exceeds this many robust scales.
+  double outlierScale = 2.5;
+  // Samples whose half-vector between light and camera lies within this angle
+  // of the normal sit on the specular peak; 0 disables the test.
+  double highlightHalfAngleDeg = 0.0;
+  // Samples at or above this value were clipped (saturated) and carry no information.
+  double saturation = 0.999;
+  int iterations = 4;
+  int minSamples = 3;  // fewer valid samples: the pixel is flagged invalid
+};
+
+// Iteratively reweighted fit: starts from a trimmed fit, then alternates
+// between classifying each sample (shadow, highlight, inlier) against the
+// current normal and re-solving on the inliers.
+PhotometricResult solveRobust(const PhotoSetValue& photos, const RobustOptions& options = {});
+
+// Per-pixel light directions and fall-off for point lights (positions in
+// units of the image width, origin at the image centre, y up); directional
+// lights return their direction and 1.
+glm::vec3 lightAt(const PhotoLight& light, float px, float py, cv::Size size, float* falloff);
+
+// Mean angular error in degrees between two normal maps over a mask (empty = all).
+double meanAngularErrorDeg(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask);
+
+}  // namespace skg

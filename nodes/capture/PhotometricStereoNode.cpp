@@ -1,0 +1,37 @@
+#include "PhotometricStereoNode.h"
+
+#include "PhotometricStereo.h"
+#include "graph_runtime/ComputeContext.h"
+#include "graph_runtime/values/ImageValue.h"
+#include "graph_runtime/values/NormalMapValue.h"
+
+namespace skg {
+
+NodeTypeInfo makePhotometricStereoNode() {
+  NodeTypeInfo t;
+  t.name = "PhotometricStereo";
+  t.category = "Capture";
+  t.doc = "Per-pixel normals and albedo from photographs under known lights (least squares or robust).";
+  t.inputs = {{"photos", {ValueType::PhotoSet}, true, false, "the photographs and their lights"}};
+  t.outputs = {
+      {"normals", ValueType::NormalMap, "unit normals; the mask marks pixels where they were determined"},
+      {"albedo", ValueType::Image, "albedo, RGB when the photographs are RGB"},
+      {"residual", ValueType::Image, "RMS error of the Lambertian fit per pixel"},
+  };
+  t.params = {
+      ParamSpec::choice("method", "least_squares", {"least_squares", "robust"},
+                        "least_squares: the paper's solve over every light; robust: leaves out shadowed, saturated and "
+                        "specular samples per pixel (captures without polarizers)"),
+  };
+  t.kernel = std::make_shared<FunctionKernel>([](ComputeContext& ctx) {
+    const auto photos = ctx.input<PhotoSetValue>("photos");
+    const PhotometricResult r =
+        ctx.params().getString("method") == "robust" ? solveRobust(*photos) : solveLeastSquares(*photos);
+    ctx.setOutput("normals", std::make_shared<NormalMapValue>(r.normals, r.mask));
+    ctx.setOutput("albedo", std::make_shared<ImageValue>(r.albedo));
+    ctx.setOutput("residual", std::make_shared<ImageValue>(r.residual));
+  });
+  return t;
+}
+
+}  // namespace skg

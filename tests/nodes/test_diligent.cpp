@@ -1,0 +1,111 @@
+// Photometric stereo on the real DiLiGenT objects (../shared/data/diligent).
+#include <gtest/gtest.h>
+
+#include "capture/PhotoSetLoader.h"
+#include "capture/PhotometricStereo.h"
+#include "io/ImageFile.h"
+#include "support/TestPaths.h"
+
+using namespace skg;
+
+namespace {
+
+struct DiligentCase {
+  const char* object;
+  double leastSquares96;  // data/README.md, "measured on these 8-bit crops"
+};
+const DiligentCase kCases[] = {{"ballPNG", 4.41}, {"catPNG", 8.76}, {"pot1PNG", 9.83}, {"readingPNG", 20.55}};
+
+cv::Mat groundTruth(const std::filesystem::path& dir) { return readImageFile(dir / "normal_gt.exr", ColorSpace::Linear); }
+
+// The paper's set-up: 8 lights in a ring. DiLiGenT's lights lie on a grid of
+// directions; take the 8 at the largest common elevation spread around the view axis.
+std::shared_ptr<PhotoSetValue> ringOf8(const PhotoSetValue& all) {
+  std::vector<int> chosen;
+  for (int k = 0; k < 8; ++k) {
+    const double az = 2 * CV_PI * k / 8;
+    const glm::vec3 want(std::cos(az) * 0.5f, std::sin(az) * 0.5f, 0.866f);
+    int best = -1;
+    float bestDot = -2;
+    for (int i = 0; i < static_cast<int>(all.lights().size()); ++i) {
+      const float d = glm::dot(glm::normalize(want), all.lights()[i].direction);
+      if (d > bestDot && std::find(chosen.begin(), chosen.end(), i) == chosen.end()) {
+        bestDot = d;
+        best = i;
+      }
+    }
+    chosen.push_back(best);
+  }
+  std::vector<cv::Mat> images;
+  std::vector<PhotoLight> lights;
+  for (int i : chosen) {
+    images.push_back(all.images()[i]);
+    lights.push_back(all.lights()[i]);
+  }
+  return std::make_shared<PhotoSetValue>(images, lights, all.mask());
+}
+
+}  // namespace
+
+TEST(DiligentSweep, Sweep) {
+  SKG_REQUIRE_SHARED_DATA("diligent");
+  if (!std::getenv("SKG_SWEEP")) GTEST_SKIP();
+  std::vector<std::shared_ptr<const PhotoSetValue>> sets;
+  std::vector<std::shared_ptr<PhotoSetValue>> rings;
+  std::vector<cv::Mat> gts;
+  for (const auto& c : kCases) {
+    const auto dir = test::sharedData() / "diligent" / c.object;
+    sets.push_back(loadPhotoSet(dir, PhotoSetOptions{}));
+    rings.push_back(ringOf8(*sets.back()));
+    gts.push_back(groundTruth(dir));
+  }
+  for (double dark : {0.4, 0.5})
+    for (double bright : {0.25, 0.35})
+      for (double scale : {1.0, 1.5})
+        for (double sh : {0.05, 0.2})
+          for (double hl : {12.0}) {
+            RobustOptions o;
+            o.initialDarkFraction = dark;
+            o.initialBrightFraction = bright;
+            o.outlierScale = scale;
+            o.shadowCosine = sh;
+            o.highlightHalfAngleDeg = hl;
+            double e[4], e8[4], sum = 0, sum8 = 0;
+            for (int k = 0; k < 4; ++k) {
+              e[k] = meanAngularErrorDeg(solveRobust(*sets[k], o).normals, gts[k], sets[k]->mask());
+              e8[k] = meanAngularErrorDeg(solveRobust(*rings[k], o).normals, gts[k], sets[k]->mask());
+              sum += e[k];
+              sum8 += e8[k];
+            }
+            std::printf("dark %.2f bright %.2f scale %.1f shadow %.2f hl %4.1f | %5.2f %5.2f %5.2f %5.2f mean %5.2f | 8: %5.2f %5.2f %5.2f %5.2f mean %5.2f\n",
+                        dark, bright, scale, sh, hl, e[0], e[1], e[2], e[3], sum / 4, e8[0], e8[1], e8[2], e8[3], sum8 / 4);
+            std::fflush(stdout);
+          }
+}
+
+TEST(Diligent, LeastSquaresReproducesTheBenchmarkAndRobustBeatsIt) {
+  SKG_REQUIRE_SHARED_DATA("diligent");
+  double sumLs = 0, sumRobust = 0, sumLs8 = 0, sumRobust8 = 0;
+  for (const auto& c : kCases) {
+    const auto dir = test::sharedData() / "diligent" / c.object;
+    const auto photos = loadPhotoSet(dir, PhotoSetOptions{});
+    const cv::Mat gt = groundTruth(dir);
+    const double ls = meanAngularErrorDeg(solveLeastSquares(*photos).normals, gt, photos->mask());
+    const double robust = meanAngularErrorDeg(solveRobust(*photos).normals, gt, photos->mask());
+    const auto ring = ringOf8(*photos);
+    const double ls8 = meanAngularErrorDeg(solveLeastSquares(*ring).normals, gt, photos->mask());
+    const double robust8 = meanAngularErrorDeg(solveRobust(*ring).normals, gt, photos->mask());
+    std::printf("%-11s least squares %6.2f (table %5.2f)  robust %6.2f | 8 lights: least squares %6.2f  robust %6.2f\n", c.object, ls,
+                c.leastSquares96, robust, ls8, robust8);
+    EXPECT_NEAR(ls, c.leastSquares96, 0.05) << c.object;
+    EXPECT_LT(robust, ls) << c.object;
+    EXPECT_LT(robust8, ls8) << c.object;
+    sumLs += ls;
+    sumRobust += robust;
+    sumLs8 += ls8;
+    sumRobust8 += robust8;
+  }
+  std::printf("mean        least squares %6.2f  robust %6.2f (%.0f %% better) | 8 lights %6.2f -> %6.2f\n", sumLs / 4, sumRobust / 4,
+              100 * (1 - sumRobust / sumLs), sumLs8 / 4, sumRobust8 / 4);
+  EXPECT_LE(sumRobust, 0.75 * sumLs) << "robust must beat least squares by at least 25 % on the mean";
+}
