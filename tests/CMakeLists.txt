@@ -31,6 +31,7 @@ skingraph_test(test_nodes
   SOURCES
     nodes/test_image_io.cpp
     nodes/test_diligent.cpp
+    nodes/test_capture.cpp
   LIBS skingraph_nodes)
 
 skingraph_test(test_app

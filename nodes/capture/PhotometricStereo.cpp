@@ -174,6 +174,10 @@ struct PixelSamples {
   std::vector<glm::vec3> L;    // falloff folded in
   std::vector<float> I;
   std::vector<unsigned char> use;
+  // Scratch for the robust solver, kept per worker so no pixel allocates.
+  std::vector<unsigned char> valid, next;
+  std::vector<int> order;
+  std::vector<float> resid, inliers;
 };
 
 bool fitPixel(const PixelSamples& s, double g[3], double* rms) {
@@ -207,7 +211,8 @@ void gatherPixel(const PhotoSetValue& p, const std::vector<cv::Mat>& gray, int x
   s.use.assign(n, 1);
   for (int i = 0; i < n; ++i) {
     float fall = 1.0f;
-    s.L[i] = lightAt(p.lights()[i], float(x), float(y), p.size(), &fall) * fall;
+    const glm::vec3 dir = lightAt(p.lights()[i], float(x), float(y), p.size(), &fall);  // sets fall: sequence it first
+    s.L[i] = dir * fall;
     s.I[i] = gray[i].at<float>(y, x);
   }
 }
@@ -274,14 +279,16 @@ PhotometricResult solveRobust(const PhotoSetValue& p, const RobustOptions& o) {
     int n;
     double cosHighlight;
     bool solve(PixelSamples& s, double g[3], double* rms) const {
-      std::vector<unsigned char> valid(n, 1);
+      std::vector<unsigned char>& valid = s.valid;
+      valid.resize(n);
       int nValid = 0;
       for (int i = 0; i < n; ++i) {
         valid[i] = s.I[i] < o.saturation;
         nValid += valid[i];
       }
       // 1. Trimmed start: drop the darkest and brightest valid samples by rank.
-      std::vector<int> order;
+      std::vector<int>& order = s.order;
+      order.clear();
       for (int i = 0; i < n; ++i)
         if (valid[i]) order.push_back(i);
       std::sort(order.begin(), order.end(), [&](int a, int b) { return s.I[a] < s.I[b]; });
@@ -296,9 +303,11 @@ PhotometricResult solveRobust(const PhotoSetValue& p, const RobustOptions& o) {
       if (kept < o.minSamples) s.use = valid;
       if (!fitPixel(s, g, rms)) return false;
       // 2. Classify every sample against the current fit and re-solve on the inliers.
-      std::vector<float> resid(n), shade(n);
-      std::vector<float> inl;
-      std::vector<unsigned char> next(n);
+      std::vector<float>& resid = s.resid;
+      std::vector<float>& inl = s.inliers;
+      std::vector<unsigned char>& next = s.next;
+      resid.resize(n);
+      next.resize(n);
       for (int it = 0; it < o.iterations; ++it) {
         const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
         if (!(len > 1e-12)) return false;
@@ -307,9 +316,9 @@ PhotometricResult solveRobust(const PhotoSetValue& p, const RobustOptions& o) {
         for (int i = 0; i < n; ++i) {
           const glm::dvec3 l(s.L[i]);
           const double ll = glm::length(l);
-          shade[i] = static_cast<float>(glm::dot(nrm, l) / std::max(1e-12, ll));
+          const double shade = glm::dot(nrm, l) / std::max(1e-12, ll);
           resid[i] = static_cast<float>(s.I[i] - len * std::max(0.0, glm::dot(nrm, l)));
-          bool ok = valid[i] && shade[i] > o.shadowCosine;
+          bool ok = valid[i] && shade > o.shadowCosine;
           if (ok && cosHighlight < 1.0) {
             const glm::dvec3 h = glm::normalize(l / ll + glm::dvec3(0, 0, 1));
             if (glm::dot(nrm, h) > cosHighlight) ok = false;

@@ -30,15 +30,17 @@ PhotometricResult solveLeastSquares(const PhotoSetValue& photos);
 
 struct RobustOptions {
   // Fraction of the darkest and brightest samples left out of the first fit.
-  double initialDarkFraction = 0.3;
-  double initialBrightFraction = 0.1;
+  // Defaults from a sweep on DiLiGenT (docs/capture.md): the same set is best
+  // for 96 lights and for the paper's ring of 8.
+  double initialDarkFraction = 0.4;
+  double initialBrightFraction = 0.25;
   // Samples whose predicted shading n.L is below this are attached shadows.
   double shadowCosine = 0.05;
   // A sample is an outlier when its residual exceeds this many robust scales.
-  double outlierScale = 2.5;
+  double outlierScale = 1.0;
   // Samples whose half-vector between light and camera lies within this angle
   // of the normal sit on the specular peak; 0 disables the test.
-  double highlightHalfAngleDeg = 0.0;
+  double highlightHalfAngleDeg = 12.0;
   // Samples at or above this value were clipped (saturated) and carry no information.
   double saturation = 0.999;
   int iterations = 4;

@@ -47,42 +47,6 @@ std::shared_ptr<PhotoSetValue> ringOf8(const PhotoSetValue& all) {
 
 }  // namespace
 
-TEST(DiligentSweep, Sweep) {
-  SKG_REQUIRE_SHARED_DATA("diligent");
-  if (!std::getenv("SKG_SWEEP")) GTEST_SKIP();
-  std::vector<std::shared_ptr<const PhotoSetValue>> sets;
-  std::vector<std::shared_ptr<PhotoSetValue>> rings;
-  std::vector<cv::Mat> gts;
-  for (const auto& c : kCases) {
-    const auto dir = test::sharedData() / "diligent" / c.object;
-    sets.push_back(loadPhotoSet(dir, PhotoSetOptions{}));
-    rings.push_back(ringOf8(*sets.back()));
-    gts.push_back(groundTruth(dir));
-  }
-  for (double dark : {0.4, 0.5})
-    for (double bright : {0.25, 0.35})
-      for (double scale : {1.0, 1.5})
-        for (double sh : {0.05, 0.2})
-          for (double hl : {12.0}) {
-            RobustOptions o;
-            o.initialDarkFraction = dark;
-            o.initialBrightFraction = bright;
-            o.outlierScale = scale;
-            o.shadowCosine = sh;
-            o.highlightHalfAngleDeg = hl;
-            double e[4], e8[4], sum = 0, sum8 = 0;
-            for (int k = 0; k < 4; ++k) {
-              e[k] = meanAngularErrorDeg(solveRobust(*sets[k], o).normals, gts[k], sets[k]->mask());
-              e8[k] = meanAngularErrorDeg(solveRobust(*rings[k], o).normals, gts[k], sets[k]->mask());
-              sum += e[k];
-              sum8 += e8[k];
-            }
-            std::printf("dark %.2f bright %.2f scale %.1f shadow %.2f hl %4.1f | %5.2f %5.2f %5.2f %5.2f mean %5.2f | 8: %5.2f %5.2f %5.2f %5.2f mean %5.2f\n",
-                        dark, bright, scale, sh, hl, e[0], e[1], e[2], e[3], sum / 4, e8[0], e8[1], e8[2], e8[3], sum8 / 4);
-            std::fflush(stdout);
-          }
-}
-
 TEST(Diligent, LeastSquaresReproducesTheBenchmarkAndRobustBeatsIt) {
   SKG_REQUIRE_SHARED_DATA("diligent");
   double sumLs = 0, sumRobust = 0, sumLs8 = 0, sumRobust8 = 0;

@@ -1,0 +1,391 @@
+// PhotoSet, VirtualMold, PhotometricStereo and Flatten against ground truth.
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "capture/Flatten.h"
+#include "capture/LightRig.h"
+#include "capture/PhotoSetLoader.h"
+#include "capture/PhotometricStereo.h"
+#include "capture/VirtualMold.h"
+#include "io/ImageFile.h"
+#include "support/TestPaths.h"
+
+using namespace skg;
+using nlohmann::json;
+
+namespace {
+
+struct Mold {
+  cv::Mat height, normals;
+  std::shared_ptr<PhotoSetValue> photos;
+};
+
+Mold makeMold(SkinRegion region, double curvature, MoldLighting lighting = {}, int lights = 8, int size = 192) {
+  MoldOptions o;
+  o.region = region;
+  o.size = size;
+  o.curvatureDeg = curvature;
+  o.seed = 7;
+  Mold m;
+  m.height = moldHeight(o);
+  m.normals = normalsFromHeight(m.height);
+  TurntableRig rig;
+  rig.count = lights;
+  lighting.directions = turntableDirections(rig);
+  auto images = photographMold(m.height, m.normals, lighting);
+  std::vector<PhotoLight> ls;
+  for (const auto& d : lighting.directions) ls.push_back(PhotoLight{d, glm::vec3(1), false, {}, "virtual"});
+  m.photos = std::make_shared<PhotoSetValue>(images, ls);
+  return m;
+}
+
+// Writes gray images and a lights.json; returns the json path.
+std::filesystem::path writeCapture(const std::filesystem::path& dir, const std::vector<cv::Mat>& images, const json& lights) {
+  json doc = {{"lights", json::array()}, {"color_space", "linear"}};
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    const std::string name = "photo_" + std::to_string(i) + ".exr";
+    writeImageFile(dir / name, images[i], ImageWriteOptions{BitDepth::Float, ColorSpace::Linear, true});
+    json l = lights[i];
+    l["image"] = name;
+    doc["lights"].push_back(l);
+  }
+  std::ofstream(dir / "lights.json") << doc.dump(2);
+  return dir / "lights.json";
+}
+
+std::string loadError(const std::filesystem::path& p, PhotoSetOptions o = {}) {
+  try {
+    loadPhotoSet(p, o);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
+}
+
+cv::Mat flatPlanePhoto(cv::Size size, const std::function<float(int, int)>& shade) {
+  cv::Mat img(size, CV_32FC1);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) img.at<float>(y, x) = shade(x, y);
+  return img;
+}
+
+}  // namespace
+
+TEST(VirtualMold, NoiselessLambertianLeastSquaresIsWithinHalfADegree) {
+  for (const std::string& name : skinRegionNames()) {
+    const Mold m = makeMold(skinRegionFromName(name), 12.0);
+    const PhotometricResult r = solveLeastSquares(*m.photos);
+    const double err = meanAngularErrorDeg(r.normals, m.normals, {});
+    EXPECT_LE(err, 0.5) << name;
+    EXPECT_NEAR(cv::mean(r.albedo)[0], 0.8, 0.01) << name;
+  }
+}
+
+TEST(VirtualMold, SameSeedSameMoldAndRegionsDiffer) {
+  MoldOptions o;
+  o.size = 64;
+  EXPECT_EQ(cv::norm(moldHeight(o), moldHeight(o), cv::NORM_INF), 0.0);
+  MoldOptions other = o;
+  other.seed = 2;
+  EXPECT_GT(cv::norm(moldHeight(o), moldHeight(other), cv::NORM_INF), 0.1);
+  other = o;
+  other.region = SkinRegion::Nose;
+  EXPECT_GT(cv::norm(moldHeight(o), moldHeight(other), cv::NORM_INF), 0.1);
+}
+
+TEST(VirtualMold, LooksLikeSkinNotATestPattern) {
+  // Pores (compact steep pits, not furrow segments) are far denser on the nose
+  // than on the cheek, and the forehead's relief is anisotropic (horizontal
+  // furrows: slopes mostly in y).
+  auto poresPer1000 = [](const cv::Mat& n) {
+    cv::Mat z;
+    cv::extractChannel(n, z, 2);
+    cv::Mat steep = z < 0.93;
+    cv::Mat labels, stats, centroids;
+    const int count = cv::connectedComponentsWithStats(steep, labels, stats, centroids, 8);
+    int blobs = 0;
+    for (int i = 1; i < count; ++i) {
+      const int area = stats.at<int>(i, cv::CC_STAT_AREA);
+      const int w = stats.at<int>(i, cv::CC_STAT_WIDTH), h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
+      const bool compact = std::max(w, h) <= 2 * std::min(w, h) && area >= w * h / 2;
+      if (area >= 3 && compact) ++blobs;
+    }
+    return 1000.0 * blobs / double(n.total());
+  };
+  const Mold nose = makeMold(SkinRegion::Nose, 0), cheek = makeMold(SkinRegion::Cheek, 0), fore = makeMold(SkinRegion::Forehead, 0);
+  EXPECT_GT(poresPer1000(nose.normals), 2.0 * poresPer1000(cheek.normals));
+  cv::Mat gx, gy;
+  cv::Sobel(fore.height, gx, CV_32F, 1, 0);
+  cv::Sobel(fore.height, gy, CV_32F, 0, 1);
+  EXPECT_GT(cv::norm(gy), 1.3 * cv::norm(gx)) << "forehead furrows run horizontally";
+}
+
+TEST(Flatten, CurvedMoldRecoversTheDetailOnlyNormalsWithinTwoDegrees) {
+  for (const std::string& name : skinRegionNames()) {
+    const Mold curved = makeMold(skinRegionFromName(name), 20.0, {}, 8, 256);
+    const Mold flat = makeMold(skinRegionFromName(name), 0.0, {}, 8, 256);
+    const cv::Mat recovered = solveLeastSquares(*curved.photos).normals;
+    const double before = meanAngularErrorDeg(recovered, flat.normals, {});
+    const double after = meanAngularErrorDeg(flattenNormals(recovered, {}, 50), flat.normals, {});
+    EXPECT_LE(after, 2.0) << name;
+    EXPECT_GT(before, 5.0) << name << ": the curvature should be visible before flattening";
+  }
+}
+
+TEST(Flatten, TiltedPlaneBecomesFlatEverywhereIncludingBorders) {
+  const cv::Vec3f tilt = cv::normalize(cv::Vec3f(0.3f, -0.2f, 0.9f));
+  const cv::Mat n(40, 60, CV_32FC3, cv::Scalar(tilt[0], tilt[1], tilt[2]));
+  const cv::Mat out = flattenNormals(n, {}, 25);
+  for (int y = 0; y < out.rows; ++y)
+    for (int x = 0; x < out.cols; ++x) ASSERT_NEAR(out.at<cv::Vec3f>(y, x)[2], 1.0f, 1e-5f) << x << "," << y;
+  // rotateMeanToZ is a rotation: lengths and angles are kept.
+  const cv::Vec3f a = cv::normalize(cv::Vec3f(0.1f, 0.5f, 0.8f));
+  EXPECT_NEAR(cv::norm(rotateMeanToZ(tilt, a)), 1.0, 1e-6);
+  EXPECT_NEAR(rotateMeanToZ(tilt, a).dot(rotateMeanToZ(tilt, tilt)), a.dot(tilt), 1e-6);
+}
+
+TEST(Flatten, MaskedPixelsDoNotLeakIntoTheMean) {
+  cv::Mat n(30, 30, CV_32FC3, cv::Scalar(0, 0, 1));
+  cv::Mat mask(30, 30, CV_8UC1, cv::Scalar(255));
+  n(cv::Rect(0, 0, 10, 30)).setTo(cv::Scalar(0.8, 0, 0.6));  // garbage outside the object
+  mask(cv::Rect(0, 0, 10, 30)).setTo(0);
+  const cv::Mat out = flattenNormals(n, mask, 15);
+  EXPECT_NEAR(out.at<cv::Vec3f>(15, 11)[2], 1.0f, 1e-6f) << "a pixel beside the masked area is unchanged";
+  EXPECT_EQ(out.at<cv::Vec3f>(15, 2), cv::Vec3f(0, 0, 1)) << "outside the mask: (0, 0, 1)";
+}
+
+TEST(PhotometricStereo, RobustBeatsLeastSquaresOnShadowsAndHighlights) {
+  MoldLighting l;
+  l.specular = 0.5;
+  l.shininess = 30;
+  l.castShadows = true;
+  const Mold m = makeMold(SkinRegion::Nose, 10.0, l, 12);
+  const double ls = meanAngularErrorDeg(solveLeastSquares(*m.photos).normals, m.normals, {});
+  const PhotometricResult robust = solveRobust(*m.photos);
+  const double rb = meanAngularErrorDeg(robust.normals, m.normals, robust.mask);
+  EXPECT_LT(rb, 0.75 * ls) << "least squares " << ls << ", robust " << rb;
+}
+
+TEST(PhotometricStereo, PixelsWithTooFewValidSamplesAreFlaggedNotGuessed) {
+  // Every light saturates the left half: no information there.
+  std::vector<cv::Mat> images;
+  std::vector<PhotoLight> lights;
+  TurntableRig rig;
+  for (const auto& d : turntableDirections(rig)) {
+    cv::Mat img(8, 8, CV_32FC1, cv::Scalar(0.5f * d.z));
+    img(cv::Rect(0, 0, 4, 8)).setTo(1.0f);
+    images.push_back(img);
+    lights.push_back(PhotoLight{d, glm::vec3(1), false, {}, ""});
+  }
+  const PhotometricResult r = solveRobust(PhotoSetValue(images, lights));
+  EXPECT_EQ(r.mask.at<unsigned char>(3, 1), 0);
+  EXPECT_EQ(r.mask.at<unsigned char>(3, 6), 255);
+  EXPECT_EQ(r.normals.at<cv::Vec3f>(3, 1), cv::Vec3f(0, 0, 1));
+}
+
+TEST(PhotometricStereo, RgbPhotosGiveColouredAlbedo) {
+  const Mold m = makeMold(SkinRegion::Cheek, 0.0, {}, 8, 32);
+  const cv::Vec3f tint(0.9f, 0.6f, 0.5f);
+  std::vector<cv::Mat> rgb;
+  for (const cv::Mat& g : m.photos->images()) {
+    cv::Mat c;
+    cv::merge(std::vector<cv::Mat>{g * tint[0], g * tint[1], g * tint[2]}, c);
+    rgb.push_back(c);
+  }
+  const PhotoSetValue photos(rgb, m.photos->lights());
+  const PhotometricResult r = solveLeastSquares(photos);
+  ASSERT_EQ(r.albedo.type(), CV_32FC3);
+  const cv::Scalar mean = cv::mean(r.albedo);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(mean[c], 0.8 * tint[c], 0.01);
+}
+
+TEST(PhotoSet, LightsJsonWithDirectionsIntensitiesAndMask) {
+  test::TempDir dir;
+  const Mold m = makeMold(SkinRegion::Chin, 0.0, {}, 8, 48);
+  json lights = json::array();
+  std::vector<cv::Mat> scaled;
+  for (std::size_t i = 0; i < m.photos->lights().size(); ++i) {
+    const glm::vec3 d = m.photos->lights()[i].direction * 3.0f;  // need not be unit length
+    const float intensity = 0.5f + 0.25f * i;
+    lights.push_back({{"direction", {d.x, d.y, d.z}}, {"intensity", intensity}});
+    scaled.push_back(m.photos->images()[i] * intensity);
+  }
+  const auto path = writeCapture(dir.path(), scaled, lights);
+  cv::Mat mask(48, 48, CV_32FC1, cv::Scalar(1.0f));
+  mask(cv::Rect(0, 0, 8, 8)).setTo(0.0f);
+  writeImageFile(dir / "mask.png", mask, ImageWriteOptions{BitDepth::U8, ColorSpace::Linear, true});
+  json doc = json::parse(test::readText(path));
+  doc["mask"] = "mask.png";
+  std::ofstream(path) << doc.dump();
+  PhotoSetOptions o;
+  o.clipAtOne = false;
+  const auto photos = loadPhotoSet(path, o);
+  ASSERT_EQ(photos->images().size(), 8u);
+  EXPECT_NEAR(glm::length(photos->lights()[3].direction), 1.0f, 1e-6f);
+  EXPECT_EQ(photos->mask().at<unsigned char>(2, 2), 0);
+  const PhotometricResult r = solveLeastSquares(*photos);
+  EXPECT_LE(meanAngularErrorDeg(r.normals, m.normals, photos->mask()), 0.5) << "intensities were divided out";
+  EXPECT_EQ(r.normals.at<cv::Vec3f>(2, 2), cv::Vec3f(0, 0, 1)) << "outside the mask: (0, 0, 1)";
+  EXPECT_EQ(r.albedo.at<float>(2, 2), 0.0f);
+}
+
+TEST(PhotoSet, PointLightsAreHandledPerPixel) {
+  // A flat white plane (n = +z) lit by close point lights: the direction and
+  // the inverse-square fall-off change across the image.
+  test::TempDir dir;
+  const cv::Size size(64, 64);
+  const std::vector<glm::vec3> positions{{1.0f, 0.0f, 1.0f}, {-0.7f, 0.7f, 1.2f}, {-0.5f, -0.9f, 0.8f}, {0.2f, 0.3f, 1.5f}};
+  std::vector<cv::Mat> images;
+  json lights = json::array();
+  for (const auto& p : positions) {
+    PhotoLight l;
+    l.isPoint = true;
+    l.position = p;
+    images.push_back(flatPlanePhoto(size, [&](int x, int y) {
+      float fall;
+      const glm::vec3 L = lightAt(l, float(x), float(y), size, &fall);
+      return 0.7f * L.z * fall;
+    }));
+    lights.push_back({{"position", {p.x, p.y, p.z}}});
+  }
+  const auto photos = loadPhotoSet(writeCapture(dir.path(), images, lights), PhotoSetOptions{false, "auto", {}, {}, {}, false});
+  const PhotometricResult r = solveLeastSquares(*photos);
+  const cv::Mat up(size, CV_32FC3, cv::Scalar(0, 0, 1));
+  EXPECT_LT(meanAngularErrorDeg(r.normals, up, {}), 0.05);
+  EXPECT_NEAR(cv::mean(r.albedo)[0], 0.7, 1e-3);
+  // Treating the same lights as directional gets it measurably wrong.
+  std::vector<PhotoLight> directional = photos->lights();
+  for (auto& l : directional) {
+    l.isPoint = false;
+    l.direction = glm::normalize(l.position);
+  }
+  const PhotometricResult naive = solveLeastSquares(PhotoSetValue(photos->images(), directional));
+  EXPECT_GT(meanAngularErrorDeg(naive.normals, up, {}), 2.0);
+}
+
+TEST(PhotoSet, TurntableFolderInFileNameOrder) {
+  test::TempDir dir;
+  const Mold m = makeMold(SkinRegion::Cheek, 0.0, {}, 8, 40);
+  for (int i = 0; i < 8; ++i)
+    writeImageFile(dir / ("shot_" + std::to_string(i) + ".exr"), m.photos->images()[i],
+                   ImageWriteOptions{BitDepth::Float, ColorSpace::Linear, true});
+  const auto photos = loadPhotoSet(dir.path(), PhotoSetOptions{});
+  EXPECT_LE(meanAngularErrorDeg(solveLeastSquares(*photos).normals, m.normals, {}), 0.5);
+  PhotoSetOptions cw;
+  cw.turntable.clockwise = true;
+  EXPECT_GT(meanAngularErrorDeg(solveLeastSquares(*loadPhotoSet(dir.path(), cw)).normals, m.normals, {}), 5.0)
+      << "the turntable's direction matters";
+  PhotoSetOptions wrong;
+  wrong.turntable.count = 6;
+  EXPECT_NE(loadError(dir.path(), wrong).find("8 images but the turntable has 6 lights"), std::string::npos);
+}
+
+TEST(PhotoSet, ChromeSphereCalibrationFindsTheLights) {
+  // Mirror-ball images: a bright spot where the sphere's normal bisects the
+  // light and the view direction.
+  test::TempDir dir;
+  std::filesystem::create_directories(dir / "sphere");
+  const cv::Point2f centre(50.0f, 47.0f);
+  const float radius = 36.0f;
+  TurntableRig rig;
+  rig.elevationDeg = 40;
+  const auto truth = turntableDirections(rig);
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const glm::vec3 h = glm::normalize(truth[i] + glm::vec3(0, 0, 1));
+    const cv::Point2f spot(centre.x + h.x * radius, centre.y - h.y * radius);
+    cv::Mat img(100, 100, CV_32FC1, cv::Scalar(0));
+    cv::circle(img, cv::Point(50, 47), 36, cv::Scalar(0.1), -1, cv::LINE_AA);
+    for (int y = 0; y < 100; ++y)
+      for (int x = 0; x < 100; ++x) {
+        const float d2 = (x - spot.x) * (x - spot.x) + (y - spot.y) * (y - spot.y);
+        img.at<float>(y, x) += std::exp(-d2 / 2.0f);
+      }
+    writeImageFile(dir / "sphere" / ("s" + std::to_string(i) + ".exr"), img, ImageWriteOptions{BitDepth::Float, ColorSpace::Linear, true});
+    writeImageFile(dir / ("p" + std::to_string(i) + ".exr"), cv::Mat(20, 20, CV_32FC1, cv::Scalar(0.5 * truth[i].z)),
+                   ImageWriteOptions{BitDepth::Float, ColorSpace::Linear, true});
+  }
+  PhotoSetOptions o;
+  o.chromeSphere = dir / "sphere";
+  o.turntable.elevationDeg = 70;  // deliberately wrong: the sphere must override it
+  const auto photos = loadPhotoSet(dir.path(), o);
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const double angle = std::acos(std::clamp(glm::dot(photos->lights()[i].direction, truth[i]), -1.0f, 1.0f)) * 180 / CV_PI;
+    EXPECT_LT(angle, 2.0) << "light " << i;
+  }
+}
+
+TEST(PhotoSet, DiligentLayoutLoads) {
+  SKG_REQUIRE_SHARED_DATA("diligent/ballPNG");
+  const auto photos = loadPhotoSet(test::sharedData() / "diligent" / "ballPNG", PhotoSetOptions{});
+  EXPECT_EQ(photos->images().size(), 96u);
+  EXPECT_FALSE(photos->mask().empty());
+  EXPECT_EQ(photos->channels(), 1);
+}
+
+TEST(PhotoSet, BadInputsGetMessagesNamingTheFileOrLight) {
+  test::TempDir dir;
+  const Mold m = makeMold(SkinRegion::Cheek, 0.0, {}, 4, 16);
+  json lights = json::array();
+  for (const auto& l : m.photos->lights()) lights.push_back({{"direction", {l.direction.x, l.direction.y, l.direction.z}}});
+  auto capture = [&](const std::string& name, std::vector<cv::Mat> images, json ls) {
+    std::filesystem::create_directories(dir / name);
+    return writeCapture(dir / name, images, ls);
+  };
+  const auto& imgs = m.photos->images();
+
+  // Images of different sizes.
+  {
+    auto bad = imgs;
+    bad[2] = cv::Mat(20, 16, CV_32FC1, cv::Scalar(0.5));
+    const std::string why = loadError(capture("sizes", bad, lights));
+    EXPECT_NE(why.find("photo_2.exr"), std::string::npos) << why;
+    EXPECT_NE(why.find("same size"), std::string::npos) << why;
+  }
+  // Fewer than 3 lights.
+  {
+    const std::string why = loadError(capture("two", {imgs[0], imgs[1]}, json::array({lights[0], lights[1]})));
+    EXPECT_NE(why.find("at least 3 lights"), std::string::npos) << why;
+  }
+  // Coplanar lights (all at the same elevation... and azimuth 0/180: one plane).
+  {
+    json flat = json::array({{{"direction", {1, 0, 1}}}, {{"direction", {-1, 0, 1}}}, {{"direction", {0.5, 0, 1}}}, {{"direction", {0, 0, 1}}}});
+    const std::string why = loadError(capture("coplanar", imgs, flat));
+    EXPECT_NE(why.find("coplanar or repeated"), std::string::npos) << why;
+  }
+  // Repeated lights.
+  {
+    json same = json::array({lights[0], lights[0], lights[0], lights[1]});
+    EXPECT_NE(loadError(capture("repeated", imgs, same)).find("coplanar or repeated"), std::string::npos);
+  }
+  // A missing image and an unreadable one.
+  {
+    const auto p = capture("missing", imgs, lights);
+    std::filesystem::remove(dir / "missing" / "photo_1.exr");
+    const std::string why = loadError(p);
+    EXPECT_NE(why.find("photo_1.exr: no such file"), std::string::npos) << why;
+    std::ofstream(dir / "missing" / "photo_1.exr") << "not an image";
+    EXPECT_NE(loadError(p).find("photo_1.exr"), std::string::npos);
+  }
+  // Light and image counts that differ (DiLiGenT layout).
+  {
+    std::filesystem::create_directories(dir / "dil");
+    std::ofstream(dir / "dil" / "filenames.txt") << "a.png\nb.png\nc.png\n";
+    std::ofstream(dir / "dil" / "light_directions.txt") << "0 0 1\n0.5 0 0.8\n";
+    const std::string why = loadError(dir / "dil");
+    EXPECT_NE(why.find("2 lights for 3 images"), std::string::npos) << why;
+  }
+  // NaN pixels.
+  {
+    auto bad = imgs;
+    bad[3] = bad[3].clone();
+    bad[3].at<float>(4, 4) = std::numeric_limits<float>::quiet_NaN();
+    const std::string why = loadError(capture("nan", bad, lights));
+    EXPECT_NE(why.find("photo_3.exr"), std::string::npos) << why;
+    EXPECT_NE(why.find("NaN"), std::string::npos) << why;
+  }
+  // Nothing there at all.
+  EXPECT_NE(loadError(dir / "nowhere").find("no such file or folder"), std::string::npos);
+}
