@@ -21,6 +21,16 @@ option(SKINGRAPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 # third-party headers are included as SYSTEM so their warnings do not count.
 add_library(skingraph_warnings INTERFACE)
 target_compile_options(skingraph_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local)
+# Our code never reads errno after maths calls nor traps on floating-point
+# exceptions; without these GCC keeps branches around every sqrt and compare,
+# which stops per-pixel loops from vectorising. (Results are unchanged:
+# these are not -ffast-math.)
+target_compile_options(skingraph_warnings INTERFACE -fno-math-errno -fno-trapping-math)
+# GCC 12 at -O3 reports -Wrestrict inside libstdc++'s own std::string code
+# (GCC bug 105329), not in ours: silence that one false positive.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(skingraph_warnings INTERFACE -Wno-restrict)
+endif()
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 find_package(OpenImageIO REQUIRED)

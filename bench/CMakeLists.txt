@@ -2,3 +2,6 @@ find_package(benchmark REQUIRED)
 
 add_executable(bench_runtime bench_runtime.cpp)
 target_link_libraries(bench_runtime PRIVATE skingraph_runtime benchmark::benchmark skingraph_warnings)
+
+add_executable(bench_capture bench_capture.cpp)
+target_link_libraries(bench_capture PRIVATE skingraph_nodes benchmark::benchmark skingraph_warnings)

@@ -5,6 +5,8 @@
 //   bench_runtime --benchmark_filter=PerNode  overhead per computed node (target <= 20 us)
 #include <benchmark/benchmark.h>
 
+#include "graph_runtime/Memory.h"
+
 #include "graph_runtime/Runtime.h"
 
 using namespace skg;
@@ -95,4 +97,11 @@ BENCHMARK(BM_PerNodeOverhead)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  skg::tuneAllocatorForLargeImages();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

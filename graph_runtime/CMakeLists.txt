@@ -8,6 +8,7 @@ add_library(skingraph_runtime STATIC
   Graph.cpp
   GraphFile.cpp
   Hash.cpp
+  Memory.cpp
   MemoryCache.cpp
   NodeHash.cpp
   NodeRegistry.cpp

@@ -3,8 +3,10 @@
 
 #include "BuiltinNodes.h"
 #include "CookRunner.h"
+#include "graph_runtime/Memory.h"
 
 int main(int argc, char** argv) {
+  skg::tuneAllocatorForLargeImages();
   std::vector<std::string> args(argv + 1, argv + argc);
   skg::CookCommandLine cl;
   try {

@@ -110,57 +110,62 @@ PhotometricResult leastSquaresDirectional(const PhotoSetValue& p, const std::vec
   r.normals = cv::Mat(size, CV_32FC3);
   r.albedo = cv::Mat(size, CV_32FC1);
   r.residual = cv::Mat(size, CV_32FC1);
+  // Rows in parallel; each row in chunks that keep the four accumulators and
+  // the chunk's inputs in L1 while every light is added.
+  constexpr int kChunk = 256;
+  const float invN = 1.0f / float(n);
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
-    const int w = size.width;
-    std::vector<float> bx(w), by(w), bz(w), ss(w);
+    alignas(64) float bx[kChunk], by[kChunk], bz[kChunk], ss[kChunk];
     for (int y = rows.start; y < rows.end; ++y) {
-      std::fill(bx.begin(), bx.end(), 0.0f);
-      std::fill(by.begin(), by.end(), 0.0f);
-      std::fill(bz.begin(), bz.end(), 0.0f);
-      std::fill(ss.begin(), ss.end(), 0.0f);
-      for (int i = 0; i < n; ++i) {
-        const float* I = gray[i].ptr<float>(y);
-        const float lx = L[i].x, ly = L[i].y, lz = L[i].z;
-        float* __restrict px = bx.data();
-        float* __restrict py = by.data();
-        float* __restrict pz = bz.data();
-        float* __restrict ps = ss.data();
-        for (int x = 0; x < w; ++x) {
-          const float v = I[x];
-          px[x] += lx * v;
-          py[x] += ly * v;
-          pz[x] += lz * v;
-          ps[x] += v * v;
+      const unsigned char* mkRow = r.mask.ptr<unsigned char>(y);
+      float* nrmRow = r.normals.ptr<float>(y);
+      float* albRow = r.albedo.ptr<float>(y);
+      float* resRow = r.residual.ptr<float>(y);
+      for (int x0 = 0; x0 < size.width; x0 += kChunk) {
+        const int len = std::min(kChunk, size.width - x0);
+        {
+          const float* I = gray[0].ptr<float>(y) + x0;
+          const float lx = L[0].x, ly = L[0].y, lz = L[0].z;
+          for (int x = 0; x < len; ++x) {
+            const float v = I[x];
+            bx[x] = lx * v;
+            by[x] = ly * v;
+            bz[x] = lz * v;
+            ss[x] = v * v;
+          }
         }
-      }
-      const unsigned char* mk = r.mask.ptr<unsigned char>(y);
-      float* nrm = r.normals.ptr<float>(y);
-      float* alb = r.albedo.ptr<float>(y);
-      float* res = r.residual.ptr<float>(y);
-      for (int x = 0; x < w; ++x) {
-        if (!mk[x]) {
-          nrm[3 * x] = nrm[3 * x + 1] = 0.0f;
-          nrm[3 * x + 2] = 1.0f;
-          alb[x] = 0.0f;
-          res[x] = 0.0f;
-          continue;
+        for (int i = 1; i < n; ++i) {
+          const float* I = gray[i].ptr<float>(y) + x0;
+          const float lx = L[i].x, ly = L[i].y, lz = L[i].z;
+          for (int x = 0; x < len; ++x) {
+            const float v = I[x];
+            bx[x] += lx * v;
+            by[x] += ly * v;
+            bz[x] += lz * v;
+            ss[x] += v * v;
+          }
         }
-        const float gx = m[0] * bx[x] + m[1] * by[x] + m[2] * bz[x];
-        const float gy = m[3] * bx[x] + m[4] * by[x] + m[5] * bz[x];
-        const float gz = m[6] * bx[x] + m[7] * by[x] + m[8] * bz[x];
-        const float len2 = gx * gx + gy * gy + gz * gz;
-        const float e2 = ss[x] - (bx[x] * gx + by[x] * gy + bz[x] * gz);
-        res[x] = std::sqrt(std::max(0.0f, e2) / float(n));
-        if (len2 > 1e-24f) {
-          const float inv = 1.0f / std::sqrt(len2);
-          nrm[3 * x] = gx * inv;
-          nrm[3 * x + 1] = gy * inv;
-          nrm[3 * x + 2] = gz * inv;
-          alb[x] = len2 * inv;
-        } else {
-          nrm[3 * x] = nrm[3 * x + 1] = 0.0f;
-          nrm[3 * x + 2] = 1.0f;
-          alb[x] = 0.0f;
+        const unsigned char* mk = mkRow + x0;
+        float* nrm = nrmRow + 3 * x0;
+        float* alb = albRow + x0;
+        float* res = resRow + x0;
+        // Branch-free so the compiler vectorises it: invalid pixels select
+        // (0, 0, 1) and zero albedo instead of skipping.
+        const float m0 = m[0], m1 = m[1], m2 = m[2], m3 = m[3], m4 = m[4], m5 = m[5], m6 = m[6], m7 = m[7], m8 = m[8];
+        for (int x = 0; x < len; ++x) {
+          const float gx = m0 * bx[x] + m1 * by[x] + m2 * bz[x];
+          const float gy = m3 * bx[x] + m4 * by[x] + m5 * bz[x];
+          const float gz = m6 * bx[x] + m7 * by[x] + m8 * bz[x];
+          const float len2 = gx * gx + gy * gy + gz * gz;
+          const float e2 = ss[x] - (bx[x] * gx + by[x] * gy + bz[x] * gz);
+          const float inv = 1.0f / std::sqrt(std::max(len2, 1e-30f));
+          const float inside = static_cast<float>(mk[x] != 0);
+          const float ok = inside * static_cast<float>(len2 > 1e-24f);
+          nrm[3 * x] = ok * gx * inv;
+          nrm[3 * x + 1] = ok * gy * inv;
+          nrm[3 * x + 2] = ok * gz * inv + (1.0f - ok);
+          alb[x] = ok * len2 * inv;
+          res[x] = inside * std::sqrt(std::max(0.0f, e2) * invN);
         }
       }
     }

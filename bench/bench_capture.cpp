@@ -1,0 +1,71 @@
+// Capture kernels at production size: 8 lights x 2048^2 float32.
+//   least squares <= 25 ms, robust <= 0.5 s, Flatten (block 50) <= 40 ms, on 2 cores.
+#include <benchmark/benchmark.h>
+
+#include "graph_runtime/Memory.h"
+
+#include "capture/Flatten.h"
+#include "capture/LightRig.h"
+#include "capture/PhotometricStereo.h"
+#include "capture/VirtualMold.h"
+
+using namespace skg;
+
+namespace {
+
+const int kSide = 2048;
+
+// A 256^2 virtual mold tiled to 2048^2: realistic values, quick to make.
+const PhotoSetValue& photos() {
+  static const PhotoSetValue set = [] {
+    MoldOptions o;
+    o.size = 256;
+    o.region = SkinRegion::Nose;
+    const cv::Mat h = moldHeight(o);
+    const cv::Mat n = normalsFromHeight(h);
+    MoldLighting l;
+    l.directions = turntableDirections(TurntableRig{});
+    l.specular = 0.3;
+    l.castShadows = true;
+    std::vector<cv::Mat> images;
+    std::vector<PhotoLight> lights;
+    const auto small = photographMold(h, n, l);
+    for (std::size_t i = 0; i < small.size(); ++i) {
+      cv::Mat big;
+      cv::repeat(small[i], kSide / 256, kSide / 256, big);
+      images.push_back(big);
+      lights.push_back(PhotoLight{l.directions[i], glm::vec3(1), false, {}, ""});
+    }
+    return PhotoSetValue(images, lights);
+  }();
+  return set;
+}
+
+void BM_LeastSquares8x2048(benchmark::State& state) {
+  const PhotoSetValue& p = photos();
+  for (auto _ : state) benchmark::DoNotOptimize(solveLeastSquares(p));
+}
+BENCHMARK(BM_LeastSquares8x2048)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Robust8x2048(benchmark::State& state) {
+  const PhotoSetValue& p = photos();
+  for (auto _ : state) benchmark::DoNotOptimize(solveRobust(p));
+}
+BENCHMARK(BM_Robust8x2048)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Flatten2048Block50(benchmark::State& state) {
+  static const cv::Mat normals = solveLeastSquares(photos()).normals;
+  for (auto _ : state) benchmark::DoNotOptimize(flattenNormals(normals, {}, 50));
+}
+BENCHMARK(BM_Flatten2048Block50)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  skg::tuneAllocatorForLargeImages();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
