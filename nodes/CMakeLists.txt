@@ -17,6 +17,7 @@ target_sources(skingraph_nodes PRIVATE
   capture/LightRig.cpp
   capture/PhotoSetLoader.cpp
   capture/PhotometricStereo.cpp
+  capture/RobustPixel.cpp
 )
 target_sources(skingraph_nodes PRIVATE
   capture/Flatten.cpp

@@ -1,5 +1,7 @@
 #include "PhotometricStereo.h"
 
+#include "RobustPixel.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -276,9 +278,67 @@ PhotometricResult solveLeastSquares(const PhotoSetValue& p) {
   return r;
 }
 
+namespace {
+
+// The common case, a rig of up to 12 directional lights: tabulated subset
+// inverses, no allocation per pixel.
+PhotometricResult robustDirectional(const PhotoSetValue& p, const std::vector<cv::Mat>& gray, const RobustOptions& o) {
+  std::vector<glm::vec3> L;
+  for (const PhotoLight& l : p.lights()) L.push_back(glm::normalize(l.direction));
+  const RobustPixelSolver solver(L, o);
+  const int n = solver.lightCount();
+  PhotometricResult r;
+  r.mask = maskOrAll(p);
+  r.normals = cv::Mat(p.size(), CV_32FC3);
+  r.albedo = cv::Mat(p.size(), CV_32FC1);
+  r.residual = cv::Mat(p.size(), CV_32FC1);
+  cv::parallel_for_(cv::Range(0, p.size().height), [&](const cv::Range& rows) {
+    float I[SubsetInverses::kMaxLights];
+    std::vector<const float*> src(n);
+    for (int y = rows.start; y < rows.end; ++y) {
+      for (int i = 0; i < n; ++i) src[i] = gray[i].ptr<float>(y);
+      unsigned char* mk = r.mask.ptr<unsigned char>(y);
+      float* nrm = r.normals.ptr<float>(y);
+      float* alb = r.albedo.ptr<float>(y);
+      float* res = r.residual.ptr<float>(y);
+      for (int x = 0; x < p.size().width; ++x) {
+        float g[3], rms = 0;
+        bool ok = mk[x] != 0;
+        if (ok) {
+          for (int i = 0; i < n; ++i) I[i] = src[i][x];
+          ok = solver.solve(I, g, &rms);
+          if (!ok) mk[x] = 0;
+        }
+        const float len2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+        if (ok && len2 > 1e-24f) {
+          const float inv = 1.0f / std::sqrt(len2);
+          nrm[3 * x] = g[0] * inv;
+          nrm[3 * x + 1] = g[1] * inv;
+          nrm[3 * x + 2] = g[2] * inv;
+          alb[x] = len2 * inv;
+          res[x] = rms;
+        } else {
+          nrm[3 * x] = nrm[3 * x + 1] = 0.0f;
+          nrm[3 * x + 2] = 1.0f;
+          alb[x] = 0.0f;
+          res[x] = 0.0f;
+        }
+      }
+    }
+  });
+  return r;
+}
+
+}  // namespace
+
 PhotometricResult solveRobust(const PhotoSetValue& p, const RobustOptions& o) {
   const std::vector<cv::Mat> gray = grayPhotos(p);
   const int n = static_cast<int>(gray.size());
+  if (n <= SubsetInverses::kMaxLights && !anyPointLight(p)) {
+    PhotometricResult r = robustDirectional(p, gray, o);
+    if (p.channels() == 3) fitColourAlbedo(p, r, nullptr);
+    return r;
+  }
   struct Robust {
     const RobustOptions& o;
     int n;

@@ -43,7 +43,7 @@ struct RobustOptions {
   double highlightHalfAngleDeg = 12.0;
   // Samples at or above this value were clipped (saturated) and carry no information.
   double saturation = 0.999;
-  int iterations = 4;
+  int iterations = 3;
   int minSamples = 3;  // fewer valid samples: the pixel is flagged invalid
 };
 
