@@ -37,5 +37,6 @@ skingraph_test(test_nodes
 skingraph_test(test_app
   SOURCES
     app/test_cook_cli.cpp
+    app/test_presets.cpp
   LIBS skingraph_nodes)
 add_dependencies(test_app skingraph-cook)

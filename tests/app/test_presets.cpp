@@ -1,0 +1,57 @@
+// Every shipped preset cooks headless, through the real skingraph-cook.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "capture/PhotometricStereo.h"
+#include "io/ImageFile.h"
+#include "support/TestPaths.h"
+
+using namespace skg;
+
+namespace {
+
+test::CommandResult cook(const std::string& args) { return test::runCommand(test::cookExecutable().string() + " " + args); }
+
+}  // namespace
+
+TEST(Presets, CaptureCooksItsBundledExample) {
+  test::TempDir out;
+  const auto r = cook((test::presets() / "capture.json").string() + " --output-dir " + out.path().string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  for (const char* f : {"normals.exr", "normals_raw.exr", "albedo.exr"}) EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  const cv::Mat flat = readImageFile(out / "normals.exr", ColorSpace::Auto);
+  const cv::Mat raw = readImageFile(out / "normals_raw.exr", ColorSpace::Auto);
+  // The example mold is curved: flattening brings the mean normal to +Z.
+  EXPECT_GT(cv::mean(flat)[2], cv::mean(raw)[2]);
+  EXPECT_NEAR(cv::mean(flat)[0], 0.0, 0.02);
+}
+
+TEST(Presets, CaptureProcessesADiligentFolderWithTheRobustSolver) {
+  SKG_REQUIRE_SHARED_DATA("diligent/catPNG");
+  const auto dir = test::sharedData() / "diligent" / "catPNG";
+  test::TempDir out;
+  const auto r = cook((test::presets() / "capture.json").string() + " --set photos.path=" + dir.string() +
+                      " --set ps.method=robust --output-dir " + out.path().string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const cv::Mat normals = readImageFile(out / "normals_raw.exr", ColorSpace::Auto);
+  const cv::Mat gt = readImageFile(dir / "normal_gt.exr", ColorSpace::Auto);
+  cv::Mat mask = readImageFile(dir / "mask.png", ColorSpace::Linear), m8;
+  cv::extractChannel(mask, mask, 0);
+  cv::compare(mask, 0.5, m8, cv::CMP_GT);
+  EXPECT_LT(meanAngularErrorDeg(normals, gt, m8), 8.0) << "least squares gives 8.76 on cat";
+}
+
+TEST(Presets, FullFaceCooksAtReducedSize) {
+  test::TempDir out;
+  std::string sets;
+  for (const char* r : {"forehead", "nose", "cheek", "chin"}) sets += std::string(" --set mold_") + r + ".size=128";
+  const auto res = cook((test::presets() / "full_face.json").string() + sets + " --output-dir " + out.path().string() +
+                        " --report " + (out / "report.json").string());
+  ASSERT_EQ(res.exitCode, 0) << res.output;
+  const auto report = nlohmann::json::parse(test::readText(out / "report.json"));
+  EXPECT_EQ(report["files"].size(), 8u);
+  ImageReadInfo info;
+  const cv::Mat n = readImageFile(out / "nose_normals.png", ColorSpace::Linear, &info);
+  EXPECT_EQ(info.fileBits, 16) << "normal maps are 16-bit PNG by default";
+  EXPECT_EQ(n.cols, 128);
+}
