@@ -4,6 +4,7 @@
 #include "capture/FlattenNode.h"
 #include "capture/PhotoSetNode.h"
 #include "capture/PhotometricStereoNode.h"
+#include "capture/PickPhotoNode.h"
 #include "capture/VirtualMoldNode.h"
 #include "LoadNormalMapNode.h"
 #include "SaveImageNode.h"
@@ -18,6 +19,7 @@ void registerBuiltinNodes(NodeRegistry& registry) {
   registry.add(makeVirtualMoldNode());
   registry.add(makePhotometricStereoNode());
   registry.add(makeFlattenNode());
+  registry.add(makePickPhotoNode());
 }
 
 }  // namespace skg

@@ -27,5 +27,6 @@ target_sources(skingraph_nodes PRIVATE
   capture/FlattenNode.cpp
   capture/PhotoSetNode.cpp
   capture/PhotometricStereoNode.cpp
+  capture/PickPhotoNode.cpp
   capture/VirtualMoldNode.cpp
 )
