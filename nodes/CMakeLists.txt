@@ -30,3 +30,9 @@ target_sources(skingraph_nodes PRIVATE
   capture/PickPhotoNode.cpp
   capture/VirtualMoldNode.cpp
 )
+target_sources(skingraph_nodes PRIVATE
+  synthesis/PatchSynthesis.cpp
+  synthesis/TextureMetrics.cpp
+  synthesis/WeiLevoy.cpp
+)
+target_link_libraries(skingraph_nodes PUBLIC opencv_flann)

@@ -1,0 +1,313 @@
+#include "PatchSynthesis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+namespace skg {
+namespace {
+
+// Deterministic per-patch random numbers: independent of thread scheduling.
+struct Rng {
+  std::uint64_t s;
+  explicit Rng(std::uint64_t seed) : s(seed * 0x9E3779B97F4A7C15ull + 0xD1B54A32D192ED03ull) {}
+  std::uint64_t next() {
+    s += 0x9E3779B97F4A7C15ull;
+    std::uint64_t z = s;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  int below(int n) { return static_cast<int>(next() % static_cast<std::uint64_t>(n)); }
+};
+
+struct Grid {
+  std::vector<int> xs, ys;  // top-left corner of each column / row of patches, canvas coordinates
+  int canvasW = 0, canvasH = 0;
+  bool torus = false;
+};
+
+// Patch corners: every step pixels on an enlarged canvas (cropped at the end),
+// or, for a torus, spread evenly so the last patch overlaps the first.
+std::vector<int> corners(int size, int patch, int step, bool torus, int& canvas) {
+  std::vector<int> c;
+  if (torus) {
+    const int n = std::max(1, static_cast<int>(std::lround(double(size) / step)));
+    for (int i = 0; i < n; ++i) c.push_back(static_cast<int>(std::floor(double(i) * size / n)));
+    canvas = size;
+  } else {
+    const int n = std::max(1, static_cast<int>(std::ceil(double(size - (patch - step)) / step)));
+    for (int i = 0; i < n; ++i) c.push_back(i * step);
+    canvas = c.back() + patch;
+  }
+  return c;
+}
+
+class Quilter {
+public:
+  Quilter(const cv::Mat& ex, const cv::Mat& mask, const PatchSynthesisOptions& o) : ex_(ex), o_(o) {
+    P_ = o.patch;
+    O_ = o.overlap > 0 ? o.overlap : std::max(2, P_ / 4);
+    if (P_ < 4 || P_ > std::min(ex.cols, ex.rows))
+      throw std::invalid_argument("patch size " + std::to_string(P_) + " must be between 4 and the exemplar's side (" +
+                                  std::to_string(std::min(ex.cols, ex.rows)) + ")");
+    if (O_ >= P_) throw std::invalid_argument("the overlap must be smaller than the patch");
+    const int step = P_ - O_;
+    grid_.torus = o.tileable;
+    grid_.xs = corners(o.width, P_, step, o.tileable, grid_.canvasW);
+    grid_.ys = corners(o.height, P_, step, o.tileable, grid_.canvasH);
+    // Valid source corners: the whole window inside the exemplar's mask.
+    const cv::Mat valid = mask.empty() ? cv::Mat(ex.size(), CV_8UC1, cv::Scalar(1)) : cv::Mat((mask > 0) / 255);
+    cv::Mat integral;
+    cv::integral(valid, integral, CV_32S);
+    for (int v = 0; v + P_ <= ex.rows; ++v)
+      for (int u = 0; u + P_ <= ex.cols; ++u) {
+        const int sum = integral.at<int>(v + P_, u + P_) - integral.at<int>(v, u + P_) - integral.at<int>(v + P_, u) + integral.at<int>(v, u);
+        if (sum == P_ * P_) sources_.emplace_back(u, v);
+      }
+    if (sources_.empty()) throw std::invalid_argument("the exemplar has no fully valid " + std::to_string(P_) + "x" + std::to_string(P_) + " window");
+    canvas_ = cv::Mat(grid_.canvasH, grid_.canvasW, CV_32FC3, cv::Scalar(0, 0, 1));
+    filled_ = cv::Mat(grid_.canvasH, grid_.canvasW, CV_8UC1, cv::Scalar(0));
+    placedSource_.assign(grid_.xs.size() * grid_.ys.size(), cv::Point(-1, -1));
+  }
+
+  cv::Mat run() {
+    const std::vector<int> order = placementOrder();
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      place(order[k]);
+      if (o_.progress && (k % 16 == 0 || k + 1 == order.size())) o_.progress(double(k + 1) / order.size());
+    }
+    cv::Mat out = canvas_(cv::Rect(0, 0, o_.width, o_.height)).clone();
+    if (!o_.coverage.empty()) out.setTo(cv::Scalar(0, 0, 1), o_.coverage == 0);
+    return out;
+  }
+
+private:
+  int cols() const { return static_cast<int>(grid_.xs.size()); }
+  int rows() const { return static_cast<int>(grid_.ys.size()); }
+  int wrapX(int x) const { return grid_.torus ? (x % grid_.canvasW + grid_.canvasW) % grid_.canvasW : x; }
+  int wrapY(int y) const { return grid_.torus ? (y % grid_.canvasH + grid_.canvasH) % grid_.canvasH : y; }
+
+  // Scanline order without coverage; with it, the cells that touch the
+  // coverage in order of distance from the seed point (growth outward).
+  std::vector<int> placementOrder() const {
+    std::vector<int> order;
+    if (o_.coverage.empty()) {
+      for (int i = 0; i < cols() * rows(); ++i) order.push_back(i);
+      return order;
+    }
+    const double sx = o_.seedPoint.x * o_.width, sy = o_.seedPoint.y * o_.height;
+    std::vector<std::pair<double, int>> cells;
+    for (int j = 0; j < rows(); ++j)
+      for (int i = 0; i < cols(); ++i) {
+        const cv::Rect r(grid_.xs[i], grid_.ys[j], P_, P_);
+        const cv::Rect inImage = r & cv::Rect(0, 0, o_.width, o_.height);
+        if (inImage.empty() || cv::countNonZero(o_.coverage(inImage)) == 0) continue;
+        double dx = r.x + P_ / 2.0 - sx, dy = r.y + P_ / 2.0 - sy;
+        if (grid_.torus) {
+          dx = std::min(std::abs(dx), o_.width - std::abs(dx));
+          dy = std::min(std::abs(dy), o_.height - std::abs(dy));
+        }
+        cells.emplace_back(dx * dx + dy * dy, j * cols() + i);
+      }
+    std::stable_sort(cells.begin(), cells.end());
+    for (const auto& c : cells) order.push_back(c.second);
+    return order;
+  }
+
+  void place(int cell) {
+    const int ci = cell % cols(), cj = cell / cols();
+    const int x0 = grid_.xs[ci], y0 = grid_.ys[cj];
+    // The window's already-placed pixels constrain the choice.
+    std::vector<int> constrained;  // offsets dy * P + dx
+    std::vector<float> target;     // their current values
+    for (int dy = 0; dy < P_; ++dy)
+      for (int dx = 0; dx < P_; ++dx) {
+        const int x = wrapX(x0 + dx), y = wrapY(y0 + dy);
+        if (!filled_.at<unsigned char>(y, x)) continue;
+        constrained.push_back(dy * P_ + dx);
+        const cv::Vec3f v = canvas_.at<cv::Vec3f>(y, x);
+        target.insert(target.end(), {v[0], v[1], v[2]});
+      }
+    Rng rng(o_.seed * 1000003ull + static_cast<std::uint64_t>(cell));
+    std::vector<cv::Point> cand;
+    const int nRandom = constrained.empty() ? 1 : o_.candidates;
+    for (int k = 0; k < nRandom; ++k) cand.push_back(sources_[rng.below(static_cast<int>(sources_.size()))]);
+    addCoherentCandidates(ci, cj, cand);
+    cv::Point chosen = cand.front();
+    if (!constrained.empty()) chosen = choose(cand, constrained, target, rng);
+    placedSource_[cell] = chosen;
+    paste(ci, cj, chosen);
+  }
+
+  // Candidates continuing each placed neighbour's source (and one pixel
+  // around it): they tend to join seamlessly.
+  void addCoherentCandidates(int ci, int cj, std::vector<cv::Point>& cand) const {
+    const int di[4] = {-1, 1, 0, 0}, dj[4] = {0, 0, -1, 1};
+    for (int k = 0; k < 4; ++k) {
+      int ni = ci + di[k], nj = cj + dj[k];
+      if (grid_.torus) {
+        ni = (ni + cols()) % cols();
+        nj = (nj + rows()) % rows();
+      }
+      if (ni < 0 || nj < 0 || ni >= cols() || nj >= rows()) continue;
+      const cv::Point src = placedSource_[nj * cols() + ni];
+      if (src.x < 0) continue;
+      int offX = grid_.xs[ci] - grid_.xs[ni], offY = grid_.ys[cj] - grid_.ys[nj];
+      if (grid_.torus) {
+        if (offX > grid_.canvasW / 2) offX -= grid_.canvasW;
+        if (offX < -grid_.canvasW / 2) offX += grid_.canvasW;
+        if (offY > grid_.canvasH / 2) offY -= grid_.canvasH;
+        if (offY < -grid_.canvasH / 2) offY += grid_.canvasH;
+      }
+      for (int jy = -1; jy <= 1; ++jy)
+        for (int jx = -1; jx <= 1; ++jx) {
+          const cv::Point p = src + cv::Point(offX + jx, offY + jy);
+          if (p.x >= 0 && p.y >= 0 && p.x + P_ <= ex_.cols && p.y + P_ <= ex_.rows) cand.push_back(p);
+        }
+    }
+  }
+
+  cv::Point choose(const std::vector<cv::Point>& cand, const std::vector<int>& offs, const std::vector<float>& target, Rng& rng) const {
+    std::vector<float> err(cand.size());
+    const int n = static_cast<int>(offs.size());
+    cv::parallel_for_(cv::Range(0, static_cast<int>(cand.size())), [&](const cv::Range& r) {
+      for (int c = r.start; c < r.end; ++c) {
+        const cv::Point s = cand[c];
+        float e = 0;
+        for (int k = 0; k < n; ++k) {
+          const int dy = offs[k] / P_, dx = offs[k] - dy * P_;
+          const float* p = ex_.ptr<float>(s.y + dy) + 3 * (s.x + dx);
+          const float* t = &target[3 * k];
+          const float a = p[0] - t[0], b = p[1] - t[1], d = p[2] - t[2];
+          e += a * a + b * b + d * d;
+        }
+        err[c] = e;
+      }
+    });
+    const float best = *std::min_element(err.begin(), err.end());
+    const float limit = best * float(1.0 + o_.tolerance) + 1e-9f;
+    std::vector<int> good;
+    for (int c = 0; c < static_cast<int>(cand.size()); ++c)
+      if (err[c] <= limit) good.push_back(c);
+    return cand[good[rng.below(static_cast<int>(good.size()))]];
+  }
+
+  // Copies the patch in, keeping the old pixels on the far side of the
+  // minimum-error cut through each overlap with a placed neighbour.
+  void paste(int ci, int cj, cv::Point src) {
+    const int x0 = grid_.xs[ci], y0 = grid_.ys[cj];
+    cv::Mat errMap(P_, P_, CV_32F, cv::Scalar(0));
+    cv::Mat oldMask(P_, P_, CV_8UC1, cv::Scalar(0));  // already placed
+    for (int dy = 0; dy < P_; ++dy)
+      for (int dx = 0; dx < P_; ++dx) {
+        const int x = wrapX(x0 + dx), y = wrapY(y0 + dy);
+        if (!filled_.at<unsigned char>(y, x)) continue;
+        oldMask.at<unsigned char>(dy, dx) = 1;
+        const cv::Vec3f d = canvas_.at<cv::Vec3f>(y, x) - ex_.at<cv::Vec3f>(src.y + dy, src.x + dx);
+        errMap.at<float>(dy, dx) = d.dot(d);
+      }
+    cv::Mat keep(P_, P_, CV_8UC1, cv::Scalar(0));  // 1 = keep the old pixel
+    // Overlap widths with the placed neighbours on each side.
+    auto placed = [&](int i, int j) {
+      if (grid_.torus) {
+        i = (i + cols()) % cols();
+        j = (j + rows()) % rows();
+      }
+      return i >= 0 && j >= 0 && i < cols() && j < rows() && placedSource_[j * cols() + i].x >= 0 && !(i == ci && j == cj);
+    };
+    auto overlapWith = [&](int delta, const std::vector<int>& cs, int index, int canvas) {
+      const int n = static_cast<int>(cs.size());
+      int other = index + delta;
+      if (grid_.torus) other = (other + n) % n;
+      if (other < 0 || other >= n) return 0;
+      int gap = delta > 0 ? cs[other] - cs[index] : cs[index] - cs[other];
+      if (grid_.torus) gap = (gap + canvas) % canvas;
+      return std::clamp(P_ - gap, 0, P_);
+    };
+    if (placed(ci - 1, cj)) cutVertical(errMap, overlapWith(-1, grid_.xs, ci, grid_.canvasW), true, keep);
+    if (placed(ci + 1, cj)) cutVertical(errMap, overlapWith(+1, grid_.xs, ci, grid_.canvasW), false, keep);
+    if (placed(ci, cj - 1)) cutHorizontal(errMap, overlapWith(-1, grid_.ys, cj, grid_.canvasH), true, keep);
+    if (placed(ci, cj + 1)) cutHorizontal(errMap, overlapWith(+1, grid_.ys, cj, grid_.canvasH), false, keep);
+    keep &= oldMask;
+    // Feather the seam over about a pixel so it does not read as a step.
+    cv::Mat alpha;
+    keep.convertTo(alpha, CV_32F);
+    cv::Mat soft;
+    cv::blur(alpha, soft, cv::Size(3, 3), cv::Point(-1, -1), cv::BORDER_REPLICATE);
+    for (int dy = 0; dy < P_; ++dy)
+      for (int dx = 0; dx < P_; ++dx) {
+        const int x = wrapX(x0 + dx), y = wrapY(y0 + dy);
+        if (x >= grid_.canvasW || y >= grid_.canvasH) continue;
+        const float a = oldMask.at<unsigned char>(dy, dx) ? soft.at<float>(dy, dx) : 0.0f;
+        const cv::Vec3f n = ex_.at<cv::Vec3f>(src.y + dy, src.x + dx);
+        cv::Vec3f v = a > 0 ? canvas_.at<cv::Vec3f>(y, x) * a + n * (1.0f - a) : n;
+        const float len = std::sqrt(v.dot(v));
+        canvas_.at<cv::Vec3f>(y, x) = len > 1e-6f ? v / len : n;
+        filled_.at<unsigned char>(y, x) = 1;
+      }
+  }
+
+  // Minimum-error vertical path through the `width` columns at the left (or
+  // right) edge; pixels between the edge and the path keep their old values.
+  void cutVertical(const cv::Mat& err, int width, bool left, cv::Mat& keep) const {
+    if (width <= 0) return;
+    const int x0 = left ? 0 : P_ - width;
+    cv::Mat cost(P_, width, CV_32F);
+    for (int x = 0; x < width; ++x) cost.at<float>(0, x) = err.at<float>(0, x0 + x);
+    for (int y = 1; y < P_; ++y)
+      for (int x = 0; x < width; ++x) {
+        float best = cost.at<float>(y - 1, x);
+        if (x > 0) best = std::min(best, cost.at<float>(y - 1, x - 1));
+        if (x + 1 < width) best = std::min(best, cost.at<float>(y - 1, x + 1));
+        cost.at<float>(y, x) = err.at<float>(y, x0 + x) + best;
+      }
+    int x = 0;
+    for (int k = 1; k < width; ++k)
+      if (cost.at<float>(P_ - 1, k) < cost.at<float>(P_ - 1, x)) x = k;
+    for (int y = P_ - 1; y >= 0; --y) {
+      if (left) {
+        for (int k = 0; k < x; ++k) keep.at<unsigned char>(y, x0 + k) = 1;
+      } else {
+        for (int k = x + 1; k < width; ++k) keep.at<unsigned char>(y, x0 + k) = 1;
+      }
+      if (y == 0) break;
+      int nx = x;
+      for (int k = std::max(0, x - 1); k <= std::min(width - 1, x + 1); ++k)
+        if (cost.at<float>(y - 1, k) < cost.at<float>(y - 1, nx)) nx = k;
+      x = nx;
+    }
+  }
+
+  void cutHorizontal(const cv::Mat& err, int height, bool top, cv::Mat& keep) const {
+    if (height <= 0) return;
+    cv::Mat errT = err.t(), keepT = keep.t();
+    cutVertical(errT, height, top, keepT);
+    keep = keepT.t();
+  }
+
+  const cv::Mat& ex_;
+  const PatchSynthesisOptions& o_;
+  int P_ = 32, O_ = 8;
+  Grid grid_;
+  std::vector<cv::Point> sources_;
+  cv::Mat canvas_, filled_;
+  std::vector<cv::Point> placedSource_;
+};
+
+}  // namespace
+
+cv::Mat synthesizePatches(const cv::Mat& exemplar, const cv::Mat& mask, const PatchSynthesisOptions& o) {
+  if (exemplar.type() != CV_32FC3) throw std::invalid_argument("the exemplar must be a float32 xyz normal map");
+  if (o.width < 1 || o.height < 1) throw std::invalid_argument("the output size must be positive");
+  if (!o.coverage.empty() && (o.coverage.type() != CV_8UC1 || o.coverage.size() != cv::Size(o.width, o.height)))
+    throw std::invalid_argument("the coverage mask must be 8-bit and the size of the output");
+  Quilter q(exemplar, mask, o);
+  return q.run();
+}
+
+}  // namespace skg

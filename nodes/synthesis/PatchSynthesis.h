@@ -1,0 +1,43 @@
+#pragma once
+// The fast synthesis method: image quilting (Efros & Freeman 2001) adapted
+// to unit-normal maps, with the growth order, coverage and wrap-around the
+// face assembly needs.
+//
+// The output is covered by a grid of overlapping square patches copied from
+// the exemplar. Each patch is chosen among a few hundred candidates (random
+// exemplar positions plus the positions that continue its placed neighbours'
+// sources) by the squared difference over the pixels already placed in its
+// window, picked at random among those within a tolerance of the best (so
+// the output neither tiles nor collapses onto one favourite patch), and is
+// joined to each placed neighbour along the minimum-error path through their
+// overlap (dynamic programming), feathered over a pixel, renormalised.
+// Copying whole patches keeps pores, cells and furrows intact: coherence-only
+// pixel methods drift to flat skin on sparse pore patterns, this cannot.
+
+#include <cstdint>
+#include <functional>
+
+#include <opencv2/core.hpp>
+
+namespace skg {
+
+struct PatchSynthesisOptions {
+  int width = 512, height = 512;
+  std::uint64_t seed = 1;
+  int patch = 32;            // patch side, pixels
+  int overlap = 0;           // 0: patch / 4
+  int candidates = 400;      // random candidates per patch (coherent ones are added)
+  double tolerance = 0.15;   // pick among candidates within (1 + tolerance) x the best error
+  bool tileable = false;     // the output wraps seamlessly (a torus)
+  cv::Mat coverage;          // optional CV_8UC1 width x height: grow only where set
+  cv::Point2d seedPoint{0.5, 0.5};  // where growth starts, in [0,1]^2 of the output (with coverage)
+  // Called between patches with the fraction done; may throw to cancel.
+  std::function<void(double)> progress;
+};
+
+// exemplar: CV_32FC3 unit normals; mask: empty or CV_8UC1 (patches only from
+// fully valid windows). Returns CV_32FC3 unit normals of width x height;
+// where coverage is unset the result is (0, 0, 1).
+cv::Mat synthesizePatches(const cv::Mat& exemplar, const cv::Mat& mask, const PatchSynthesisOptions& options);
+
+}  // namespace skg
