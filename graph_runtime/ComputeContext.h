@@ -78,6 +78,9 @@ public:
   std::filesystem::path resolveOutputPath(const std::string& path) const;
   void recordFileWritten(const std::filesystem::path& path) { filesWritten_.push_back(path.string()); }
   const std::vector<std::string>& filesWritten() const { return filesWritten_; }
+  // A measurement for the cook report (skingraph-cook writes it under the node).
+  void setReport(nlohmann::json report) { report_ = std::move(report); }
+  const nlohmann::json& report() const { return report_; }
 
 private:
   const std::string& nodeId_;
@@ -89,6 +92,7 @@ private:
   std::function<void(double)> onProgress_;
   std::filesystem::path baseDir_, outputDir_;
   std::vector<std::string> filesWritten_;
+  nlohmann::json report_;
 };
 
 // Path resolution shared by the context and the hasher: absolute paths stay,

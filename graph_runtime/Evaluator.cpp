@@ -234,6 +234,7 @@ private:
     }
     p.status.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     p.status.filesWritten = ctx.filesWritten();
+    p.status.report = ctx.report();
     auto result = std::make_shared<CachedResult>();
     result->outputs = ctx.outputs();
     if (!n.type->sink) {

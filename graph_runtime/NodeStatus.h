@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "Hash.h"
 
 namespace skg {
@@ -31,6 +33,7 @@ struct NodeStatus {
   double seconds = 0.0;   // wall time of its last computation
   ResultSource source = ResultSource::None;
   std::vector<std::string> filesWritten;
+  nlohmann::json report;  // what a measuring node reported (TextureStats...), else null
   Hash128 hash;
 };
 

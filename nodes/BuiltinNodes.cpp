@@ -6,6 +6,8 @@
 #include "capture/PhotometricStereoNode.h"
 #include "capture/PickPhotoNode.h"
 #include "capture/VirtualMoldNode.h"
+#include "synthesis/SynthesizeNode.h"
+#include "synthesis/TextureStatsNode.h"
 #include "LoadNormalMapNode.h"
 #include "SaveImageNode.h"
 
@@ -20,6 +22,8 @@ void registerBuiltinNodes(NodeRegistry& registry) {
   registry.add(makePhotometricStereoNode());
   registry.add(makeFlattenNode());
   registry.add(makePickPhotoNode());
+  registry.add(makeSynthesizeNode());
+  registry.add(makeTextureStatsNode());
 }
 
 }  // namespace skg

@@ -32,6 +32,8 @@ target_sources(skingraph_nodes PRIVATE
 )
 target_sources(skingraph_nodes PRIVATE
   synthesis/PatchSynthesis.cpp
+  synthesis/SynthesizeNode.cpp
+  synthesis/TextureStatsNode.cpp
   synthesis/TextureMetrics.cpp
   synthesis/WeiLevoy.cpp
 )

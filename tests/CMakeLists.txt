@@ -32,6 +32,7 @@ skingraph_test(test_nodes
     nodes/test_image_io.cpp
     nodes/test_diligent.cpp
     nodes/test_capture.cpp
+    nodes/test_synthesis.cpp
   LIBS skingraph_nodes)
 
 skingraph_test(test_app

@@ -30,6 +30,7 @@ nlohmann::json makeCookReport(const Graph& graph, const std::filesystem::path& g
       entry["hash"] = s.hash.hex();
       if (!s.message.empty()) entry["error"] = s.message;
       if (!s.filesWritten.empty()) entry["files"] = s.filesWritten;
+      if (!s.report.is_null()) entry["report"] = s.report;
       for (const auto& f : s.filesWritten) files.push_back(f);
     }
     nodes[id] = entry;

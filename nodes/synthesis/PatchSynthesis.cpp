@@ -64,12 +64,17 @@ public:
     const cv::Mat valid = mask.empty() ? cv::Mat(ex.size(), CV_8UC1, cv::Scalar(1)) : cv::Mat((mask > 0) / 255);
     cv::Mat integral;
     cv::integral(valid, integral, CV_32S);
+    validCorner_ = cv::Mat(ex.size(), CV_8UC1, cv::Scalar(0));
     for (int v = 0; v + P_ <= ex.rows; ++v)
       for (int u = 0; u + P_ <= ex.cols; ++u) {
         const int sum = integral.at<int>(v + P_, u + P_) - integral.at<int>(v, u + P_) - integral.at<int>(v + P_, u) + integral.at<int>(v, u);
-        if (sum == P_ * P_) sources_.emplace_back(u, v);
+        if (sum == P_ * P_) {
+          sources_.emplace_back(u, v);
+          validCorner_.at<unsigned char>(v, u) = 1;
+        }
       }
     if (sources_.empty()) throw std::invalid_argument("the exemplar has no fully valid " + std::to_string(P_) + "x" + std::to_string(P_) + " window");
+    usage_ = cv::Mat(ex.size(), CV_32F, cv::Scalar(0));
     canvas_ = cv::Mat(grid_.canvasH, grid_.canvasW, CV_32FC3, cv::Scalar(0, 0, 1));
     filled_ = cv::Mat(grid_.canvasH, grid_.canvasW, CV_8UC1, cv::Scalar(0));
     placedSource_.assign(grid_.xs.size() * grid_.ys.size(), cv::Point(-1, -1));
@@ -141,6 +146,7 @@ private:
     cv::Point chosen = cand.front();
     if (!constrained.empty()) chosen = choose(cand, constrained, target, rng);
     placedSource_[cell] = chosen;
+    recordUse(chosen);
     paste(ci, cj, chosen);
   }
 
@@ -167,7 +173,8 @@ private:
       for (int jy = -1; jy <= 1; ++jy)
         for (int jx = -1; jx <= 1; ++jx) {
           const cv::Point p = src + cv::Point(offX + jx, offY + jy);
-          if (p.x >= 0 && p.y >= 0 && p.x + P_ <= ex_.cols && p.y + P_ <= ex_.rows) cand.push_back(p);
+          if (p.x >= 0 && p.y >= 0 && p.x + P_ <= ex_.cols && p.y + P_ <= ex_.rows && validCorner_.at<unsigned char>(p.y, p.x))
+            cand.push_back(p);
         }
     }
   }
@@ -186,7 +193,10 @@ private:
           const float a = p[0] - t[0], b = p[1] - t[1], d = p[2] - t[2];
           e += a * a + b * b + d * d;
         }
-        err[c] = e;
+        // Sources near ones already used cost more: without this the choice
+        // drifts onto the few patches that match everything (smooth ones),
+        // and the output repeats them and loses the exemplar's variety.
+        err[c] = e * (1.0f + o_.reusePenalty * usage_.at<float>(s.y, s.x));
       }
     });
     const float best = *std::min_element(err.begin(), err.end());
@@ -195,6 +205,12 @@ private:
     for (int c = 0; c < static_cast<int>(cand.size()); ++c)
       if (err[c] <= limit) good.push_back(c);
     return cand[good[rng.below(static_cast<int>(good.size()))]];
+  }
+
+  void recordUse(cv::Point src) {
+    const int r = P_ / 2;
+    const cv::Rect box = cv::Rect(src.x - r, src.y - r, 2 * r + 1, 2 * r + 1) & cv::Rect(0, 0, usage_.cols, usage_.rows);
+    usage_(box) += 1.0f;
   }
 
   // Copies the patch in, keeping the old pixels on the far side of the
@@ -295,6 +311,8 @@ private:
   int P_ = 32, O_ = 8;
   Grid grid_;
   std::vector<cv::Point> sources_;
+  cv::Mat validCorner_;  // 1 where a patch may be taken (its window is fully valid)
+  cv::Mat usage_;        // how many placed patches were taken near each source corner
   cv::Mat canvas_, filled_;
   std::vector<cv::Point> placedSource_;
 };

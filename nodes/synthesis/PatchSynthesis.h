@@ -28,6 +28,9 @@ struct PatchSynthesisOptions {
   int overlap = 0;           // 0: patch / 4
   int candidates = 400;      // random candidates per patch (coherent ones are added)
   double tolerance = 0.15;   // pick among candidates within (1 + tolerance) x the best error
+  // Each earlier use of a source within half a patch multiplies a candidate's
+  // error by (1 + reusePenalty x uses) (keeps variety, prevents repetition).
+  float reusePenalty = 0.3f;
   bool tileable = false;     // the output wraps seamlessly (a torus)
   cv::Mat coverage;          // optional CV_8UC1 width x height: grow only where set
   cv::Point2d seedPoint{0.5, 0.5};  // where growth starts, in [0,1]^2 of the output (with coverage)

@@ -1,0 +1,90 @@
+#include "SynthesizeNode.h"
+
+#include "PatchSynthesis.h"
+#include "WeiLevoy.h"
+#include "graph_runtime/ComputeContext.h"
+#include "graph_runtime/values/ImageValue.h"
+#include "graph_runtime/values/NormalMapValue.h"
+
+namespace skg {
+namespace {
+
+cv::Mat coverageMask(const ImageValue* coverage, int width, int height) {
+  if (!coverage) return {};
+  const cv::Mat& img = coverage->image();
+  if (img.cols != width || img.rows != height)
+    throw std::runtime_error("input 'coverage' is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+                             ", the output " + std::to_string(width) + "x" + std::to_string(height) + ": they must match");
+  cv::Mat first;
+  cv::extractChannel(img, first, 0);
+  return first > 0.5f;
+}
+
+}  // namespace
+
+NodeTypeInfo makeSynthesizeNode() {
+  NodeTypeInfo t;
+  t.name = "Synthesize";
+  t.category = "Synthesis";
+  t.doc = "Grows a small captured normal map into a large one with the same pores, cells and furrows, without repetition.";
+  t.inputs = {
+      {"exemplar", {ValueType::NormalMap}, true, false, "the captured normal map (its mask, if any, is respected)"},
+      {"coverage", {ValueType::Image}, false, false, "optional mask of the output size: grow only where it is > 0.5, outward from seed_point"},
+  };
+  t.outputs = {{"normals", ValueType::NormalMap, "the grown normal map (mask = coverage when given)"}};
+  t.params = {
+      ParamSpec::choice("method", "patch", {"patch", "wei_levoy"},
+                        "patch: fast patch-based quilting for production sizes; wei_levoy: the paper's pixel-based multiresolution method"),
+      ParamSpec::choice("search", "tsvq", {"tsvq", "exhaustive"}, "wei_levoy: tree-structured vector quantisation, or the exact search"),
+      ParamSpec::integer("width", 1024, 16, 16384, "output width, pixels"),
+      ParamSpec::integer("height", 1024, 16, 16384, "output height, pixels"),
+      ParamSpec::integer("seed", 1, 0, 1000000000, "random seed: the same seed gives the same output, bit for bit"),
+      ParamSpec::integer("levels", 0, 0, 8, "wei_levoy: pyramid levels (0 = automatic)"),
+      ParamSpec::integer("neighborhood", 7, 3, 15, "wei_levoy: side of the causal neighbourhood on the current level (odd)"),
+      ParamSpec::integer("patch", 32, 8, 256, "patch: patch side in pixels (larger keeps bigger structures whole)"),
+      ParamSpec::boolean("tileable", false, "the output wraps seamlessly"),
+      ParamSpec::vec2("seed_point", {0.5, 0.5}, "with coverage: where growth starts, in [0,1]^2 of the output"),
+  };
+  t.kernel = std::make_shared<FunctionKernel>([](ComputeContext& ctx) {
+    const ParamSet& p = ctx.params();
+    const auto exemplar = ctx.input<NormalMapValue>("exemplar");
+    const int width = static_cast<int>(p.getInt("width")), height = static_cast<int>(p.getInt("height"));
+    const auto coverageValue = ctx.optionalInput<ImageValue>("coverage");
+    const cv::Mat coverage = coverageMask(coverageValue.get(), width, height);
+    auto progress = [&ctx](double f) { ctx.progress(f); };
+    cv::Mat out;
+    if (p.getString("method") == "wei_levoy") {
+      if (p.getInt("neighborhood") % 2 == 0) throw std::runtime_error("parameter 'neighborhood' must be odd");
+      WeiLevoyOptions o;
+      o.width = width;
+      o.height = height;
+      o.seed = static_cast<std::uint64_t>(p.getInt("seed"));
+      o.levels = static_cast<int>(p.getInt("levels"));
+      o.neighborhood = static_cast<int>(p.getInt("neighborhood"));
+      o.search = p.getString("search") == "exhaustive" ? NeighborhoodSearch::Exhaustive : NeighborhoodSearch::Tsvq;
+      o.tileable = p.getBool("tileable");
+      o.coverage = coverage;
+      o.progress = progress;
+      out = synthesizeWeiLevoy(exemplar->normals(), exemplar->mask(), o);
+    } else {
+      PatchSynthesisOptions o;
+      o.width = width;
+      o.height = height;
+      o.seed = static_cast<std::uint64_t>(p.getInt("seed"));
+      o.patch = static_cast<int>(p.getInt("patch"));
+      o.tileable = p.getBool("tileable");
+      o.coverage = coverage;
+      const glm::dvec2 sp = p.getVec2("seed_point");
+      o.seedPoint = cv::Point2d(sp.x, sp.y);
+      o.progress = progress;
+      const int side = std::min(exemplar->normals().cols, exemplar->normals().rows);
+      if (o.patch > side)
+        throw std::runtime_error("parameter 'patch' (" + std::to_string(o.patch) + ") is larger than the exemplar (" + std::to_string(side) + " px)");
+      out = synthesizePatches(exemplar->normals(), exemplar->mask(), o);
+    }
+    ctx.setOutput("normals", std::make_shared<NormalMapValue>(std::move(out), coverage));
+  });
+  return t;
+}
+
+}  // namespace skg
