@@ -5,3 +5,6 @@ target_link_libraries(bench_runtime PRIVATE skingraph_runtime benchmark::benchma
 
 add_executable(bench_capture bench_capture.cpp)
 target_link_libraries(bench_capture PRIVATE skingraph_nodes benchmark::benchmark skingraph_warnings)
+
+add_executable(bench_synthesis bench_synthesis.cpp)
+target_link_libraries(bench_synthesis PRIVATE skingraph_nodes benchmark::benchmark skingraph_warnings)

@@ -112,3 +112,20 @@ TEST_F(CookCli, ListNodesDescribesEveryType) {
   EXPECT_TRUE(names.count("LoadImage"));
   EXPECT_TRUE(names.count("SaveImage"));
 }
+
+TEST_F(CookCli, TextureStatsFiguresGoIntoTheReport) {
+  writeGraph("grow.json", R"({"format":"skingraph","version":2,"nodes":[
+    {"id":"mold","type":"VirtualMold","params":{"region":"nose","size":96}},
+    {"id":"ps","type":"PhotometricStereo"},
+    {"id":"grow","type":"Synthesize","params":{"width":256,"height":256,"patch":24}},
+    {"id":"stats","type":"TextureStats","params":{"path":"stats.json"}}],
+   "links":[{"from":"mold.photos","to":"ps.photos"},{"from":"ps.normals","to":"grow.exemplar"},
+            {"from":"ps.normals","to":"stats.exemplar"},{"from":"grow.normals","to":"stats.texture"}]})");
+  const auto r = cook(d("grow.json") + " --output-dir " + d("out") + " --report " + d("report.json"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const json stats = report()["nodes"]["stats"]["report"];
+  ASSERT_TRUE(stats.is_object()) << report().dump(2);
+  for (const char* key : {"hist_l1", "psd", "pore_density_ratio", "coverage", "repetition"}) EXPECT_TRUE(stats.contains(key)) << key;
+  EXPECT_LT(stats["hist_l1"].get<double>(), 0.1);
+  EXPECT_EQ(json::parse(test::readText(dir / "out" / "stats.json")), stats);
+}

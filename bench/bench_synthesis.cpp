@@ -1,0 +1,72 @@
+// Synthesis speed from a 256^2 VirtualMold exemplar, on all cores:
+//   fast (patch) 1024^2 <= 8 s; Wei-Levoy TSVQ 1024^2 <= 60 s;
+//   fast 4096x2048 <= 60 s (stretch 15 s) with peak memory <= 2 GB.
+// Peak memory is the process's maximum resident set (getrusage), reported as
+// a counter in MiB; run one benchmark per process to read it per size:
+//   bench_synthesis --benchmark_filter=Patch4096
+#include <sys/resource.h>
+
+#include <benchmark/benchmark.h>
+
+#include "capture/VirtualMold.h"
+#include "graph_runtime/Memory.h"
+#include "synthesis/PatchSynthesis.h"
+#include "synthesis/WeiLevoy.h"
+
+using namespace skg;
+
+namespace {
+
+const cv::Mat& exemplar() {
+  static const cv::Mat ex = [] {
+    MoldOptions o;
+    o.region = SkinRegion::Nose;
+    o.size = 256;
+    return normalsFromHeight(moldHeight(o));
+  }();
+  return ex;
+}
+
+double peakRssMiB() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
+}
+
+void runPatch(benchmark::State& state, int w, int h) {
+  PatchSynthesisOptions o;
+  o.width = w;
+  o.height = h;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(synthesizePatches(exemplar(), {}, o));
+    ++o.seed;
+  }
+  state.counters["peak_rss_MiB"] = peakRssMiB();
+  state.counters["per_px"] = benchmark::Counter(double(w) * h * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_Patch1024(benchmark::State& state) { runPatch(state, 1024, 1024); }
+BENCHMARK(BM_Patch1024)->Unit(benchmark::kSecond)->UseRealTime();
+
+void BM_Patch4096x2048(benchmark::State& state) { runPatch(state, 4096, 2048); }
+BENCHMARK(BM_Patch4096x2048)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
+void BM_WeiLevoyTsvq1024(benchmark::State& state) {
+  WeiLevoyOptions o;
+  o.width = o.height = 1024;
+  o.search = NeighborhoodSearch::Tsvq;
+  for (auto _ : state) benchmark::DoNotOptimize(synthesizeWeiLevoy(exemplar(), {}, o));
+  state.counters["peak_rss_MiB"] = peakRssMiB();
+}
+BENCHMARK(BM_WeiLevoyTsvq1024)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  skg::tuneAllocatorForLargeImages();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
