@@ -1,8 +1,6 @@
 // Capture kernels at production size: 8 lights x 2048^2 float32.
 //   least squares <= 25 ms, robust <= 0.5 s, Flatten (block 50) <= 40 ms, on 2 cores.
-#include <benchmark/benchmark.h>
-
-#include "graph_runtime/Memory.h"
+#include "BenchMain.h"
 
 #include "capture/Flatten.h"
 #include "capture/LightRig.h"
@@ -61,11 +59,4 @@ BENCHMARK(BM_Flatten2048Block50)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  skg::tuneAllocatorForLargeImages();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+SKINGRAPH_BENCHMARK_MAIN()

@@ -3,9 +3,7 @@
 //
 //   bench_runtime --benchmark_filter=Recook   re-cook of an unchanged 1,000-node graph (target <= 5 ms)
 //   bench_runtime --benchmark_filter=PerNode  overhead per computed node (target <= 20 us)
-#include <benchmark/benchmark.h>
-
-#include "graph_runtime/Memory.h"
+#include "BenchMain.h"
 
 #include "graph_runtime/Runtime.h"
 
@@ -97,11 +95,4 @@ BENCHMARK(BM_PerNodeOverhead)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  skg::tuneAllocatorForLargeImages();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+SKINGRAPH_BENCHMARK_MAIN()

@@ -6,10 +6,9 @@
 //   bench_synthesis --benchmark_filter=Patch4096
 #include <sys/resource.h>
 
-#include <benchmark/benchmark.h>
+#include "BenchMain.h"
 
 #include "capture/VirtualMold.h"
-#include "graph_runtime/Memory.h"
 #include "synthesis/PatchSynthesis.h"
 #include "synthesis/WeiLevoy.h"
 
@@ -62,11 +61,4 @@ BENCHMARK(BM_WeiLevoyTsvq1024)->Unit(benchmark::kSecond)->UseRealTime()->Iterati
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  skg::tuneAllocatorForLargeImages();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+SKINGRAPH_BENCHMARK_MAIN()

@@ -7,21 +7,15 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "common/SplitMix.h"
+
 namespace skg {
 namespace {
 
 // Deterministic integer hash -> [0, 1): the same seed gives the same mold on
-// every machine (no dependence on std:: distributions' implementations).
-std::uint64_t mix(std::uint64_t x) {
-  x ^= x >> 30;
-  x *= 0xBF58476D1CE4E5B9ull;
-  x ^= x >> 27;
-  x *= 0x94D049BB133111EBull;
-  x ^= x >> 31;
-  return x;
-}
+// every machine.
 double unit(std::uint64_t seed, std::int64_t a, std::int64_t b, std::uint64_t salt) {
-  const std::uint64_t h = mix(seed ^ mix(static_cast<std::uint64_t>(a) * 0x9E3779B97F4A7C15ull ^ mix(static_cast<std::uint64_t>(b) + salt)));
+  const std::uint64_t h = splitMix64(seed ^ splitMix64(static_cast<std::uint64_t>(a) * 0x9E3779B97F4A7C15ull ^ splitMix64(static_cast<std::uint64_t>(b) + salt)));
   return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0);
 }
 

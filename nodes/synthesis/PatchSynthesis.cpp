@@ -8,22 +8,10 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "common/SplitMix.h"
+
 namespace skg {
 namespace {
-
-// Deterministic per-patch random numbers: independent of thread scheduling.
-struct Rng {
-  std::uint64_t s;
-  explicit Rng(std::uint64_t seed) : s(seed * 0x9E3779B97F4A7C15ull + 0xD1B54A32D192ED03ull) {}
-  std::uint64_t next() {
-    s += 0x9E3779B97F4A7C15ull;
-    std::uint64_t z = s;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  int below(int n) { return static_cast<int>(next() % static_cast<std::uint64_t>(n)); }
-};
 
 struct Grid {
   std::vector<int> xs, ys;  // top-left corner of each column / row of patches, canvas coordinates
@@ -138,7 +126,8 @@ private:
         const cv::Vec3f v = canvas_.at<cv::Vec3f>(y, x);
         target.insert(target.end(), {v[0], v[1], v[2]});
       }
-    Rng rng(o_.seed * 1000003ull + static_cast<std::uint64_t>(cell));
+    // Per-patch random stream: independent of thread scheduling.
+    SplitMix rng(o_.seed * 1000003ull + static_cast<std::uint64_t>(cell));
     std::vector<cv::Point> cand;
     const int nRandom = constrained.empty() ? 1 : o_.candidates;
     for (int k = 0; k < nRandom; ++k) cand.push_back(sources_[rng.below(static_cast<int>(sources_.size()))]);
@@ -179,7 +168,7 @@ private:
     }
   }
 
-  cv::Point choose(const std::vector<cv::Point>& cand, const std::vector<int>& offs, const std::vector<float>& target, Rng& rng) const {
+  cv::Point choose(const std::vector<cv::Point>& cand, const std::vector<int>& offs, const std::vector<float>& target, SplitMix& rng) const {
     std::vector<float> err(cand.size());
     const int n = static_cast<int>(offs.size());
     cv::parallel_for_(cv::Range(0, static_cast<int>(cand.size())), [&](const cv::Range& r) {

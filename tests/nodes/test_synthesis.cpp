@@ -46,6 +46,18 @@ void expectFaithful(const cv::Mat& exemplar, const cv::Mat& out, const std::stri
               r.poreDensityExemplar, r.poreDensityOutput, r.coverage, r.repetition);
 }
 
+// mold (VirtualMold) -> ps (PhotometricStereo) -> grow (Synthesize).
+Graph moldToSynthesize(NodeRegistry& registry) {
+  registerBuiltinNodes(registry);
+  Graph g(registry);
+  g.addNode("VirtualMold", "mold");
+  g.addNode("PhotometricStereo", "ps");
+  g.addNode("Synthesize", "grow");
+  g.connect("mold.photos", "ps.photos");
+  g.connect("ps.normals", "grow.exemplar");
+  return g;
+}
+
 PatchSynthesisOptions fourTimes(const cv::Mat& ex) {
   PatchSynthesisOptions o;
   o.width = 4 * ex.cols;
@@ -246,13 +258,7 @@ TEST(WeiLevoy, DeterministicAndRespectsTheMask) {
 
 TEST(SynthesizeNode, CancelsPromptlyAndReportsProgress) {
   NodeRegistry registry;
-  registerBuiltinNodes(registry);
-  Graph g(registry);
-  g.addNode("VirtualMold", "mold");
-  g.addNode("PhotometricStereo", "ps");
-  g.addNode("Synthesize", "grow");
-  g.connect("mold.photos", "ps.photos");
-  g.connect("ps.normals", "grow.exemplar");
+  Graph g = moldToSynthesize(registry);
   g.setParamJson("grow", "width", 8192);
   g.setParamJson("grow", "height", 8192);
   MemoryCache cache(1ull << 30);
@@ -278,13 +284,7 @@ TEST(SynthesizeNode, CancelsPromptlyAndReportsProgress) {
 
 TEST(SynthesizeNode, RefusesBadParametersClearly) {
   NodeRegistry registry;
-  registerBuiltinNodes(registry);
-  Graph g(registry);
-  g.addNode("VirtualMold", "mold");
-  g.addNode("PhotometricStereo", "ps");
-  g.addNode("Synthesize", "grow");
-  g.connect("mold.photos", "ps.photos");
-  g.connect("ps.normals", "grow.exemplar");
+  Graph g = moldToSynthesize(registry);
   g.setParamJson("mold", "size", 64);
   g.setParamJson("grow", "patch", 128);
   MemoryCache cache(1ull << 30);
