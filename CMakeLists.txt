@@ -37,6 +37,7 @@ find_package(OpenImageIO REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(glm REQUIRED)
+find_package(assimp REQUIRED)
 
 set(SKINGRAPH_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Real test data (DiLiGenT, head meshes); tests skip when it is absent")

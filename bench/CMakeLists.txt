@@ -8,3 +8,6 @@ target_link_libraries(bench_capture PRIVATE skingraph_nodes benchmark::benchmark
 
 add_executable(bench_synthesis bench_synthesis.cpp)
 target_link_libraries(bench_synthesis PRIVATE skingraph_nodes benchmark::benchmark skingraph_warnings)
+
+add_executable(bench_mesh bench_mesh.cpp)
+target_link_libraries(bench_mesh PRIVATE skingraph_nodes benchmark::benchmark skingraph_warnings)

@@ -6,6 +6,9 @@
 #include "capture/PhotometricStereoNode.h"
 #include "capture/PickPhotoNode.h"
 #include "capture/VirtualMoldNode.h"
+#include "mesh/LoadMeshNode.h"
+#include "mesh/SaveMeshNode.h"
+#include "mesh/TangentBakeNode.h"
 #include "synthesis/SynthesizeNode.h"
 #include "synthesis/TextureStatsNode.h"
 #include "LoadNormalMapNode.h"
@@ -24,6 +27,9 @@ void registerBuiltinNodes(NodeRegistry& registry) {
   registry.add(makePickPhotoNode());
   registry.add(makeSynthesizeNode());
   registry.add(makeTextureStatsNode());
+  registry.add(makeLoadMeshNode());
+  registry.add(makeTangentBakeNode());
+  registry.add(makeSaveMeshNode());
 }
 
 }  // namespace skg

@@ -38,3 +38,11 @@ target_sources(skingraph_nodes PRIVATE
   synthesis/WeiLevoy.cpp
 )
 target_link_libraries(skingraph_nodes PUBLIC opencv_flann)
+target_sources(skingraph_nodes PRIVATE
+  mesh/LoadMeshNode.cpp
+  mesh/MeshFile.cpp
+  mesh/SaveMeshNode.cpp
+  mesh/TangentBake.cpp
+  mesh/TangentBakeNode.cpp
+)
+target_link_libraries(skingraph_nodes PRIVATE assimp::assimp)

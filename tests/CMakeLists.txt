@@ -33,7 +33,8 @@ skingraph_test(test_nodes
     nodes/test_diligent.cpp
     nodes/test_capture.cpp
     nodes/test_synthesis.cpp
-  LIBS skingraph_nodes)
+    nodes/test_mesh.cpp
+  LIBS skingraph_nodes assimp::assimp)
 
 skingraph_test(test_app
   SOURCES

@@ -12,9 +12,12 @@ TangentFramesValue::TangentFramesValue(TangentFramesData frames) : frames_(std::
     throw std::invalid_argument("TangentFrames arrays must have one entry per vertex");
 }
 
-std::size_t TangentFramesValue::bytes() const { return frames_.dU.size() * (3 * sizeof(glm::vec3) + sizeof(float)); }
+std::size_t TangentFramesValue::bytes() const {
+  return frames_.basis.size() + frames_.dU.size() * (3 * sizeof(glm::vec3) + sizeof(float));
+}
 
 void TangentFramesValue::write(BinaryWriter& out) const {
+  out.str(frames_.basis);
   out.pod(frames_.dU);
   out.pod(frames_.dV);
   out.pod(frames_.normal);
@@ -23,6 +26,7 @@ void TangentFramesValue::write(BinaryWriter& out) const {
 
 ValuePtr TangentFramesValue::read(BinaryReader& in) {
   TangentFramesData f;
+  f.basis = in.str();
   f.dU = in.pod<glm::vec3>();
   f.dV = in.pod<glm::vec3>();
   f.normal = in.pod<glm::vec3>();

@@ -1,4 +1,5 @@
 #pragma once
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -10,6 +11,7 @@ namespace skg {
 // Per-vertex texture-space frames: dU = dP/du, dV = dP/dv and N_uv, unit
 // length, plus the UV handedness (+1, or -1 where the UVs are mirrored).
 struct TangentFramesData {
+  std::string basis;  // how they were made: "paper" or "standard" (orthonormal, glTF convention)
   std::vector<glm::vec3> dU;
   std::vector<glm::vec3> dV;
   std::vector<glm::vec3> normal;

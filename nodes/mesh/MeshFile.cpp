@@ -1,0 +1,170 @@
+#include "MeshFile.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <nlohmann/json.hpp>
+
+namespace skg {
+namespace {
+
+void appendNode(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent, unsigned uvSet, MeshData& out, bool& anyUv,
+                std::size_t& skippedFaces) {
+  const aiMatrix4x4 xf = parent * node->mTransformation;
+  aiMatrix3x3 nxf(xf);
+  nxf.Inverse().Transpose();
+  for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+    const aiMesh* mesh = scene->mMeshes[node->mMeshes[k]];
+    if (!(mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+    const bool hasUv = mesh->HasTextureCoords(uvSet);
+    anyUv = anyUv || hasUv;
+    if (!hasUv) continue;
+    const auto base = static_cast<unsigned>(out.positions.size());
+    for (unsigned i = 0; i < mesh->mNumVertices; ++i) {
+      const aiVector3D p = xf * mesh->mVertices[i];
+      aiVector3D n = mesh->HasNormals() ? nxf * mesh->mNormals[i] : aiVector3D(0, 0, 1);
+      n.Normalize();
+      out.positions.emplace_back(p.x, p.y, p.z);
+      out.normals.emplace_back(n.x, n.y, n.z);
+      out.uvs.emplace_back(mesh->mTextureCoords[uvSet][i].x, mesh->mTextureCoords[uvSet][i].y);
+    }
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices != 3) {
+        ++skippedFaces;
+        continue;
+      }
+      out.triangles.emplace_back(base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]);
+    }
+  }
+  for (unsigned c = 0; c < node->mNumChildren; ++c) appendNode(scene, node->mChildren[c], xf, uvSet, out, anyUv, skippedFaces);
+}
+
+}  // namespace
+
+MeshData loadMeshFile(const std::filesystem::path& path, const MeshLoadOptions& o) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw std::runtime_error(name + ": no such file");
+  Assimp::Importer importer;
+  // Meshes of points or lines are skipped below (not removed here: a file of
+  // lines only would then read as an empty scene instead of "no triangles").
+  const aiScene* scene = importer.ReadFile(name, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
+                                                     aiProcess_SortByPType | aiProcess_ValidateDataStructure);
+  if (!scene || !scene->mRootNode) throw std::runtime_error(name + ": cannot read the mesh (" + importer.GetErrorString() + ")");
+  MeshData out;
+  bool anyUv = false;
+  std::size_t skipped = 0;
+  appendNode(scene, scene->mRootNode, aiMatrix4x4(), o.uvSet, out, anyUv, skipped);
+  if (out.triangles.empty() && !anyUv) {
+    bool anyTriangles = false;
+    for (unsigned i = 0; i < scene->mNumMeshes; ++i) anyTriangles = anyTriangles || (scene->mMeshes[i]->mPrimitiveTypes & aiPrimitiveType_TRIANGLE);
+    if (!anyTriangles) throw std::runtime_error(name + ": the file has no triangles (points or lines only)");
+    throw std::runtime_error(name + ": no UV coordinates" + (o.uvSet ? " in UV set " + std::to_string(o.uvSet) : std::string()) +
+                             ": a skin map needs a UV layout");
+  }
+  if (out.triangles.empty()) throw std::runtime_error(name + ": the file has no triangles");
+  for (std::size_t i = 0; i < out.positions.size(); ++i) {
+    const glm::vec3& p = out.positions[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      throw std::runtime_error(name + ": vertex " + std::to_string(i) + " has a non-finite position");
+    if (!std::isfinite(out.uvs[i].x) || !std::isfinite(out.uvs[i].y))
+      throw std::runtime_error(name + ": vertex " + std::to_string(i) + " has a non-finite UV");
+  }
+  if (o.centre) {
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    for (const auto& p : out.positions) {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+    const glm::vec3 c = 0.5f * (lo + hi);
+    for (auto& p : out.positions) p -= c;
+  }
+  if (o.scale != 1.0f)
+    for (auto& p : out.positions) p *= o.scale;
+  return out;
+}
+
+void writeGlb(const std::filesystem::path& path, const MeshData& m, const TangentFramesData* frames) {
+  using nlohmann::json;
+  std::vector<unsigned char> bin;
+  auto append = [&bin](const void* data, std::size_t size) {
+    const std::size_t offset = bin.size();
+    bin.insert(bin.end(), static_cast<const unsigned char*>(data), static_cast<const unsigned char*>(data) + size);
+    while (bin.size() % 4) bin.push_back(0);
+    return offset;
+  };
+  const auto n = static_cast<unsigned>(m.positions.size());
+  json bufferViews = json::array(), accessors = json::array(), attributes = json::object();
+  auto addAccessor = [&](const void* data, std::size_t bytes, const char* type, int componentType, unsigned count, int target,
+                         const json& extra = json::object()) {
+    const std::size_t offset = append(data, bytes);
+    bufferViews.push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}, {"target", target}});
+    json acc = {{"bufferView", bufferViews.size() - 1}, {"componentType", componentType}, {"count", count}, {"type", type}};
+    acc.update(extra);
+    accessors.push_back(acc);
+    return accessors.size() - 1;
+  };
+  constexpr int kFloat = 5126, kUint = 5125, kArray = 34962, kElements = 34963;
+  glm::vec3 lo(INFINITY), hi(-INFINITY);
+  for (const auto& p : m.positions) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  attributes["POSITION"] = addAccessor(m.positions.data(), n * sizeof(glm::vec3), "VEC3", kFloat, n, kArray,
+                                       {{"min", {lo.x, lo.y, lo.z}}, {"max", {hi.x, hi.y, hi.z}}});
+  attributes["NORMAL"] = addAccessor(m.normals.data(), n * sizeof(glm::vec3), "VEC3", kFloat, n, kArray);
+  std::vector<glm::vec2> uv(m.uvs);
+  for (auto& t : uv) t.y = 1.0f - t.y;  // glTF's UV origin is top-left
+  attributes["TEXCOORD_0"] = addAccessor(uv.data(), n * sizeof(glm::vec2), "VEC2", kFloat, n, kArray);
+  if (frames) {
+    std::vector<glm::vec4> tangent(n);
+    // glTF's bitangent is cross(N, T) * w with V flipped: the handedness
+    // flips with the UV origin.
+    for (unsigned i = 0; i < n; ++i) tangent[i] = glm::vec4(frames->dU[i], -frames->handedness[i]);
+    attributes["TANGENT"] = addAccessor(tangent.data(), n * sizeof(glm::vec4), "VEC4", kFloat, n, kArray);
+    attributes["_DV"] = addAccessor(frames->dV.data(), n * sizeof(glm::vec3), "VEC3", kFloat, n, kArray);
+  }
+  const std::size_t indices = addAccessor(m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3), "SCALAR", kUint,
+                                          static_cast<unsigned>(m.triangles.size() * 3), kElements);
+  json doc = {{"asset", {{"version", "2.0"}, {"generator", "SkinGraph"}}},
+              {"scene", 0},
+              {"scenes", {{{"nodes", {0}}}}},
+              {"nodes", {{{"mesh", 0}}}},
+              {"meshes", {{{"primitives", {{{"attributes", attributes}, {"indices", indices}, {"mode", 4}}}}}}},
+              {"buffers", {{{"byteLength", bin.size()}}}},
+              {"bufferViews", bufferViews},
+              {"accessors", accessors}};
+  if (frames) doc["extras"] = {{"skingraph_tangent_basis", frames->basis}};
+  std::string text = doc.dump();
+  while (text.size() % 4) text.push_back(' ');
+  const std::uint32_t total = 12 + 8 + static_cast<std::uint32_t>(text.size()) + 8 + static_cast<std::uint32_t>(bin.size());
+  const std::filesystem::path tmp = path.string() + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(path.string() + ": cannot be written");
+    auto u32 = [&out](std::uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
+    u32(0x46546C67);  // "glTF"
+    u32(2);
+    u32(total);
+    u32(static_cast<std::uint32_t>(text.size()));
+    u32(0x4E4F534A);  // "JSON"
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    u32(static_cast<std::uint32_t>(bin.size()));
+    u32(0x004E4942);  // "BIN\0"
+    out.write(reinterpret_cast<const char*>(bin.data()), static_cast<std::streamsize>(bin.size()));
+    if (!out.flush()) throw std::runtime_error(path.string() + ": writing failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error(path.string() + ": cannot move the written file into place (" + ec.message() + ")");
+}
+
+}  // namespace skg
