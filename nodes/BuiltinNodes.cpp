@@ -6,6 +6,7 @@
 #include "capture/PhotometricStereoNode.h"
 #include "capture/PickPhotoNode.h"
 #include "capture/VirtualMoldNode.h"
+#include "mesh/DefaultHeadNode.h"
 #include "mesh/LoadMeshNode.h"
 #include "mesh/SaveMeshNode.h"
 #include "mesh/TangentBakeNode.h"
@@ -27,6 +28,7 @@ void registerBuiltinNodes(NodeRegistry& registry) {
   registry.add(makePickPhotoNode());
   registry.add(makeSynthesizeNode());
   registry.add(makeTextureStatsNode());
+  registry.add(makeDefaultHeadNode());
   registry.add(makeLoadMeshNode());
   registry.add(makeTangentBakeNode());
   registry.add(makeSaveMeshNode());

@@ -39,6 +39,8 @@ target_sources(skingraph_nodes PRIVATE
 )
 target_link_libraries(skingraph_nodes PUBLIC opencv_flann)
 target_sources(skingraph_nodes PRIVATE
+  mesh/DefaultHead.cpp
+  mesh/DefaultHeadNode.cpp
   mesh/LoadMeshNode.cpp
   mesh/MeshFile.cpp
   mesh/SaveMeshNode.cpp

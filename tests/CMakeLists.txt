@@ -34,6 +34,7 @@ skingraph_test(test_nodes
     nodes/test_capture.cpp
     nodes/test_synthesis.cpp
     nodes/test_mesh.cpp
+    nodes/test_default_head.cpp
   LIBS skingraph_nodes assimp::assimp)
 
 skingraph_test(test_app
