@@ -44,6 +44,7 @@ set(SKINGRAPH_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
 set(SKINGRAPH_PRESET_DIR "${CMAKE_SOURCE_DIR}/presets")
 
 add_subdirectory(graph_runtime)
+add_subdirectory(preview)
 add_subdirectory(nodes)
 add_subdirectory(app)
 

@@ -10,6 +10,7 @@
 #include "mesh/LoadMeshNode.h"
 #include "mesh/SaveMeshNode.h"
 #include "mesh/TangentBakeNode.h"
+#include "render/LafortuneViewNode.h"
 #include "synthesis/SynthesizeNode.h"
 #include "synthesis/TextureStatsNode.h"
 #include "LoadNormalMapNode.h"
@@ -32,6 +33,7 @@ void registerBuiltinNodes(NodeRegistry& registry) {
   registry.add(makeLoadMeshNode());
   registry.add(makeTangentBakeNode());
   registry.add(makeSaveMeshNode());
+  registry.add(makeLafortuneViewNode());
 }
 
 }  // namespace skg

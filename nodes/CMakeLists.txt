@@ -48,3 +48,8 @@ target_sources(skingraph_nodes PRIVATE
   mesh/TangentBakeNode.cpp
 )
 target_link_libraries(skingraph_nodes PRIVATE assimp::assimp)
+target_sources(skingraph_nodes PRIVATE
+  render/LafortuneViewNode.cpp
+  render/RenderSession.cpp
+)
+target_link_libraries(skingraph_nodes PUBLIC skingraph_preview_headless)

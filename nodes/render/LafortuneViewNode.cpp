@@ -1,0 +1,89 @@
+#include "LafortuneViewNode.h"
+
+#include "RenderSession.h"
+#include "graph_runtime/ComputeContext.h"
+
+namespace skg {
+
+NodeTypeInfo makeLafortuneViewNode() {
+  const LafortuneBrdf skin = LafortuneBrdf::measuredSkin();
+  NodeTypeInfo t;
+  t.name = "LafortuneView";
+  t.category = "Render";
+  t.doc = "Renders the mesh with texture-space bump mapping and the 3-lobe Lafortune skin BRDF (OpenGL, headless).";
+  t.inputs = {
+      {"mesh", {ValueType::Mesh}, true, false, "the head"},
+      {"frames", {ValueType::TangentFrames}, true, false, "its texture-space frames (TangentBake)"},
+      {"normals", {ValueType::NormalMap}, false, false, "the face normal map, in the mesh's UV space (flat when absent)"},
+      {"albedo", {ValueType::Image}, false, false, "the albedo map, linear RGB(A) (white when absent)"},
+  };
+  t.outputs = {{"image", ValueType::Image, "the render: linear, tone mapped (SaveImage writes sRGB PNGs)"}};
+  t.params = {
+      ParamSpec::integer("width", 640, 16, 8192, "image width"),
+      ParamSpec::integer("height", 480, 16, 8192, "image height"),
+      ParamSpec::integer("samples", 4, 1, 16, "multisampling samples per pixel (1 = off)"),
+      ParamSpec::choice("specular", "pixel", {"pixel", "vertex"},
+                        "lobes on the per-pixel normal (pixel) or on vertex normals, as the paper's 2001 hardware had to"),
+      ParamSpec::boolean("fine_structure", true, "use the normal map (off: flat normals, the paper's Figure 7 comparison)"),
+      ParamSpec::real("diffuse_scale", 1.0, 0.0, 10.0, "multiplies the albedo's diffuse term"),
+  };
+  for (int i = 0; i < 3; ++i) {
+    const std::string k = "lobe" + std::to_string(i);
+    const LafortuneLobe& l = skin.lobes[i];
+    t.params.push_back(ParamSpec::vec3(k + "_cxy", glm::dvec3(l.cxy), "lobe " + std::to_string(i) + " C_xy per RGB channel (measured skin)"));
+    t.params.push_back(ParamSpec::vec3(k + "_cz", glm::dvec3(l.cz), "lobe " + std::to_string(i) + " C_z per RGB channel"));
+    t.params.push_back(ParamSpec::vec3(k + "_n", glm::dvec3(l.n), "lobe " + std::to_string(i) + " exponent n per RGB channel"));
+  }
+  for (int i = 1; i <= 2; ++i) {
+    const std::string k = "light" + std::to_string(i);
+    t.params.push_back(ParamSpec::choice(k + "_type", "point", {"point", "directional"}, "light " + std::to_string(i) + ": a point or a directional light"));
+    t.params.push_back(ParamSpec::vec3(k + "_position", i == 1 ? glm::dvec3(0.35, 0.3, 0.6) : glm::dvec3(-0.5, 0.1, 0.3),
+                                       "world position (point) or direction toward the light (directional); the head is ~0.2 units wide"));
+    t.params.push_back(ParamSpec::color(k + "_color", {1, 1, 1, 1}, "light colour (linear)"));
+    t.params.push_back(ParamSpec::real(k + "_intensity", i == 1 ? 1.0 : 0.0, 0.0, 1000.0, "irradiance scale (0 = off)"));
+  }
+  t.params.push_back(ParamSpec::real("azimuth_deg", 25.0, -360.0, 360.0, "orbit camera: azimuth around the head (0 = front)"));
+  t.params.push_back(ParamSpec::real("elevation_deg", 5.0, -89.0, 89.0, "orbit camera: elevation"));
+  t.params.push_back(ParamSpec::real("distance", 0.55, 0.01, 100.0, "orbit camera: distance from the mesh's centre"));
+  t.params.push_back(ParamSpec::real("fov_deg", 35.0, 5.0, 120.0, "orbit camera: vertical field of view"));
+  t.params.push_back(ParamSpec::real("exposure", 2.5, 0.0, 100.0, "multiplies the radiance before tone mapping"));
+  t.params.push_back(ParamSpec::boolean("tone_map", true, "filmic tone mapping (off: raw linear radiance)"));
+  t.params.push_back(ParamSpec::choice("backend", "auto", {"auto", "egl", "osmesa"}, "headless OpenGL: EGL surfaceless or OSMesa"));
+  t.kernel = std::make_shared<FunctionKernel>([](ComputeContext& ctx) {
+    const ParamSet& p = ctx.params();
+    PreviewSettings s;
+    s.width = static_cast<int>(p.getInt("width"));
+    s.height = static_cast<int>(p.getInt("height"));
+    s.samples = static_cast<int>(p.getInt("samples"));
+    s.specular = p.getString("specular") == "vertex" ? SpecularMode::Vertex : SpecularMode::Pixel;
+    s.fineStructure = p.getBool("fine_structure");
+    s.diffuseScale = static_cast<float>(p.getFloat("diffuse_scale"));
+    for (int i = 0; i < 3; ++i) {
+      const std::string k = "lobe" + std::to_string(i);
+      s.brdf.lobes[i] = {glm::vec3(p.getVec3(k + "_cxy")), glm::vec3(p.getVec3(k + "_cz")), glm::vec3(p.getVec3(k + "_n"))};
+    }
+    s.lights.clear();
+    for (int i = 1; i <= 2; ++i) {
+      const std::string k = "light" + std::to_string(i);
+      if (p.getFloat(k + "_intensity") <= 0) continue;
+      PreviewLight l;
+      l.directional = p.getString(k + "_type") == "directional";
+      l.position = glm::vec3(p.getVec3(k + "_position"));
+      l.color = glm::vec3(glm::dvec3(p.getColor(k + "_color")));
+      l.intensity = static_cast<float>(p.getFloat(k + "_intensity"));
+      s.lights.push_back(l);
+    }
+    s.camera = {static_cast<float>(p.getFloat("azimuth_deg")), static_cast<float>(p.getFloat("elevation_deg")),
+                static_cast<float>(p.getFloat("distance")), static_cast<float>(p.getFloat("fov_deg"))};
+    s.exposure = static_cast<float>(p.getFloat("exposure"));
+    s.toneMap = p.getBool("tone_map");
+    RenderSession::Inputs in{ctx.input<MeshValue>("mesh"), ctx.input<TangentFramesValue>("frames"),
+                             ctx.optionalInput<NormalMapValue>("normals"), ctx.optionalInput<ImageValue>("albedo")};
+    if (in.albedo && in.albedo->image().channels() < 3) throw std::runtime_error("input 'albedo' must be RGB or RGBA");
+    cv::Mat image = RenderSession::instance().render(in, s, glBackendFromName(p.getString("backend")));
+    ctx.setOutput("image", std::make_shared<ImageValue>(std::move(image)));
+  });
+  return t;
+}
+
+}  // namespace skg

@@ -1,0 +1,312 @@
+#include "PreviewRenderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <opencv2/imgproc.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "PreviewShaders.h"
+
+namespace skg {
+namespace {
+
+constexpr GLenum kMaxAnisotropy = 0x84FE;  // GL_TEXTURE_MAX_ANISOTROPY(_EXT)
+
+// Interleaved vertex: position, normal, uv, dU, dV, N_uv.
+struct Vertex {
+  glm::vec3 position, normal;
+  glm::vec2 uv;
+  glm::vec3 du, dv, nuv;
+};
+
+// Images are stored row 0 at the top; GL's t = 0 is the first row uploaded and
+// our v = 0 is the bottom of the image: upload bottom row first.
+cv::Mat flipForUpload(const cv::Mat& m) {
+  cv::Mat f;
+  cv::flip(m, f, 0);
+  return f;
+}
+
+}  // namespace
+
+struct PreviewRenderer::Program {
+  GLuint id = 0;
+  GLint viewProj, model, cameraObj, lightObj, lightE, lightCount, cxy, cz, n, normalMap, albedo, diffuseScale, exposure, toneMap;
+};
+
+PreviewRenderer::PreviewRenderer(const gl::ProcLoader& getProc) {
+  gl_.load(getProc);
+  GLint extensions = 0;
+  gl_.GetIntegerv(GL_NUM_EXTENSIONS, &extensions);
+  auto getStringi = reinterpret_cast<PFNGLGETSTRINGIPROC>(getProc("glGetStringi"));
+  for (GLint i = 0; getStringi && i < extensions; ++i) {
+    const std::string e = reinterpret_cast<const char*>(getStringi(GL_EXTENSIONS, static_cast<GLuint>(i)));
+    if (e == "GL_EXT_texture_filter_anisotropic" || e == "GL_ARB_texture_filter_anisotropic") anisotropy_ = true;
+  }
+  gl_.GenVertexArrays(1, &vao_);
+  gl_.GenBuffers(2, buffers_);
+  // A flat (0, 0, 1) normal map and a white albedo until real ones are set.
+  const unsigned char flat[4] = {128, 128, 255, 255}, white[4] = {255, 255, 255, 255};
+  for (auto [tex, px] : {std::pair{&normalTex_, flat}, std::pair{&albedoTex_, white}}) {
+    gl_.GenTextures(1, tex);
+    gl_.BindTexture(GL_TEXTURE_2D, *tex);
+    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, px);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  }
+}
+
+PreviewRenderer::~PreviewRenderer() {
+  for (auto& p : programs_)
+    if (p) gl_.DeleteProgram(p->id);
+  gl_.DeleteBuffers(2, buffers_);
+  gl_.DeleteVertexArrays(1, &vao_);
+  gl_.DeleteTextures(1, &normalTex_);
+  gl_.DeleteTextures(1, &albedoTex_);
+  if (fboMsaa_) gl_.DeleteFramebuffers(1, &fboMsaa_);
+  if (fboResolve_) gl_.DeleteFramebuffers(1, &fboResolve_);
+  const GLuint rbs[3] = {rbColorMsaa_, rbDepth_, rbColor_};
+  gl_.DeleteRenderbuffers(3, rbs);
+}
+
+void PreviewRenderer::setMesh(const MeshData& m, const TangentFramesData& f) {
+  if (f.dU.size() != m.positions.size())
+    throw std::runtime_error("the frames have " + std::to_string(f.dU.size()) + " vertices, the mesh " +
+                             std::to_string(m.positions.size()) + ": bake them from this mesh");
+  std::vector<Vertex> v(m.positions.size());
+  boundsMin_ = glm::vec3(1e30f);
+  boundsMax_ = glm::vec3(-1e30f);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    v[i] = {m.positions[i], m.normals[i], m.uvs[i], f.dU[i], f.dV[i], f.normal[i]};
+    boundsMin_ = glm::min(boundsMin_, m.positions[i]);
+    boundsMax_ = glm::max(boundsMax_, m.positions[i]);
+  }
+  gl_.BindVertexArray(vao_);
+  gl_.BindBuffer(GL_ARRAY_BUFFER, buffers_[0]);
+  gl_.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(Vertex)), v.data(), GL_STATIC_DRAW);
+  const std::size_t offsets[6] = {offsetof(Vertex, position), offsetof(Vertex, normal), offsetof(Vertex, uv),
+                                  offsetof(Vertex, du), offsetof(Vertex, dv), offsetof(Vertex, nuv)};
+  for (GLuint a = 0; a < 6; ++a) {
+    gl_.EnableVertexAttribArray(a);
+    gl_.VertexAttribPointer(a, a == 2 ? 2 : 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offsets[a]));
+  }
+  gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers_[1]);
+  gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.triangles.size() * sizeof(glm::uvec3)), m.triangles.data(),
+                 GL_STATIC_DRAW);
+  indexCount_ = static_cast<int>(m.triangles.size() * 3);
+  gl_.BindVertexArray(0);
+  ++uploads_;
+}
+
+void PreviewRenderer::setNormalMap(const cv::Mat& normals) {
+  if (normals.type() != CV_32FC3) throw std::runtime_error("the normal map must be float32 xyz");
+  // (n + 1) / 2 in a 10-bit format: the same fetch cost as RGBA8 with four
+  // times the precision (8-bit normals stair-step under strong highlights).
+  cv::Mat enc;
+  normals.convertTo(enc, CV_32FC3, 0.5, 0.5);
+  const cv::Mat up = flipForUpload(enc);
+  gl_.BindTexture(GL_TEXTURE_2D, normalTex_);
+  gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB10_A2, up.cols, up.rows, 0, GL_RGB, GL_FLOAT, up.data);
+  gl_.GenerateMipmap(GL_TEXTURE_2D);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  if (anisotropy_) gl_.TexParameterf(GL_TEXTURE_2D, kMaxAnisotropy, 8.0f);
+  ++uploads_;
+}
+
+void PreviewRenderer::setAlbedo(const cv::Mat& albedo) {
+  if (albedo.depth() != CV_32F || albedo.channels() < 3) throw std::runtime_error("the albedo must be float32 RGB or RGBA");
+  cv::Mat rgb;
+  std::vector<cv::Mat> ch;
+  cv::split(albedo, ch);
+  cv::merge(std::vector<cv::Mat>{ch[0], ch[1], ch[2]}, rgb);
+  const cv::Mat up = flipForUpload(rgb);
+  gl_.BindTexture(GL_TEXTURE_2D, albedoTex_);
+  gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB16F, up.cols, up.rows, 0, GL_RGB, GL_FLOAT, up.data);
+  gl_.GenerateMipmap(GL_TEXTURE_2D);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  ++uploads_;
+}
+
+PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
+  const int index = (s.specular == SpecularMode::Pixel ? 4 : 0) + (s.fineStructure ? 2 : 0) + (s.output == PreviewOutput::Display ? 1 : 0);
+  if (programs_[index]) return *programs_[index];
+  std::string defines = "#version 330 core\n";
+  defines += s.specular == SpecularMode::Pixel ? "#define SPECULAR_PIXEL\n" : "#define SPECULAR_VERTEX\n";
+  if (s.fineStructure) defines += "#define FINE_STRUCTURE\n";
+  if (s.output == PreviewOutput::Display) defines += "#define DISPLAY_OUTPUT\n";
+  auto compile = [&](GLenum type, const std::string& src) {
+    const GLuint sh = gl_.CreateShader(type);
+    const char* text = src.c_str();
+    gl_.ShaderSource(sh, 1, &text, nullptr);
+    gl_.CompileShader(sh);
+    GLint ok = 0;
+    gl_.GetShaderiv(sh, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+      char log[4096];
+      gl_.GetShaderInfoLog(sh, sizeof log, nullptr, log);
+      throw std::runtime_error(std::string("preview shader does not compile: ") + log);
+    }
+    return sh;
+  };
+  const GLuint vs = compile(GL_VERTEX_SHADER, defines + shaders::kLafortune + shaders::kVertex);
+  const GLuint fs = compile(GL_FRAGMENT_SHADER, defines + shaders::kLafortune + shaders::kFragment);
+  auto p = std::make_unique<Program>();
+  p->id = gl_.CreateProgram();
+  gl_.AttachShader(p->id, vs);
+  gl_.AttachShader(p->id, fs);
+  gl_.LinkProgram(p->id);
+  gl_.DeleteShader(vs);
+  gl_.DeleteShader(fs);
+  GLint ok = 0;
+  gl_.GetProgramiv(p->id, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    gl_.GetProgramInfoLog(p->id, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("preview program does not link: ") + log);
+  }
+  auto loc = [&](const char* name) { return gl_.GetUniformLocation(p->id, name); };
+  p->viewProj = loc("uViewProj");
+  p->model = loc("uModel");
+  p->cameraObj = loc("uCameraObj");
+  p->lightObj = loc("uLightObj");
+  p->lightE = loc("uLightE");
+  p->lightCount = loc("uLightCount");
+  p->cxy = loc("uCxy");
+  p->cz = loc("uCz");
+  p->n = loc("uN");
+  p->normalMap = loc("uNormalMap");
+  p->albedo = loc("uAlbedo");
+  p->diffuseScale = loc("uDiffuseScale");
+  p->exposure = loc("uExposure");
+  p->toneMap = loc("uToneMap");
+  programs_[index] = std::move(p);
+  return *programs_[index];
+}
+
+glm::vec3 PreviewRenderer::cameraPosition(const PreviewSettings& s) const {
+  const glm::vec3 target = 0.5f * (boundsMin_ + boundsMax_);
+  const float az = glm::radians(s.camera.azimuthDeg), el = glm::radians(s.camera.elevationDeg);
+  return target + s.camera.distance * glm::vec3(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
+}
+
+glm::mat4 PreviewRenderer::viewProjection(const PreviewSettings& s) const {
+  const glm::vec3 target = 0.5f * (boundsMin_ + boundsMax_);
+  const glm::mat4 view = glm::lookAt(cameraPosition(s), target, glm::vec3(0, 1, 0));
+  const float radius = 0.5f * glm::length(boundsMax_ - boundsMin_);
+  const float nearPlane = std::max(1e-3f * s.camera.distance, s.camera.distance - 2.0f * radius);
+  const glm::mat4 proj = glm::perspective(glm::radians(s.camera.fovDeg), float(s.width) / float(s.height), nearPlane,
+                                          s.camera.distance + 2.0f * radius);
+  return proj * view;
+}
+
+void PreviewRenderer::draw(const PreviewSettings& s) {
+  if (s.lights.size() > 4) throw std::runtime_error("the preview takes at most 4 lights");
+  Program& p = program(s);
+  gl_.Enable(GL_DEPTH_TEST);
+  gl_.Enable(GL_CULL_FACE);
+  gl_.ClearColor(s.background.x, s.background.y, s.background.z, 1.0f);
+  gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  if (indexCount_ == 0) return;
+  gl_.UseProgram(p.id);
+  const glm::mat4 model(1.0f), modelInv = glm::inverse(model);
+  gl_.UniformMatrix4fv(p.viewProj, 1, GL_FALSE, glm::value_ptr(viewProjection(s)));
+  gl_.UniformMatrix4fv(p.model, 1, GL_FALSE, glm::value_ptr(model));
+  const glm::vec3 camObj = glm::vec3(modelInv * glm::vec4(cameraPosition(s), 1.0f));
+  gl_.Uniform3fv(p.cameraObj, 1, glm::value_ptr(camObj));
+  std::array<glm::vec4, 4> lightObj{};
+  std::array<glm::vec3, 4> lightE{};
+  for (std::size_t i = 0; i < s.lights.size(); ++i) {
+    const PreviewLight& l = s.lights[i];
+    // The paper: the light is brought into object space with the inverse object-to-world matrix.
+    lightObj[i] = modelInv * glm::vec4(l.position, l.directional ? 0.0f : 1.0f);
+    lightE[i] = l.color * l.intensity;
+  }
+  gl_.Uniform4fv(p.lightObj, 4, glm::value_ptr(lightObj[0]));
+  gl_.Uniform3fv(p.lightE, 4, glm::value_ptr(lightE[0]));
+  gl_.Uniform1i(p.lightCount, static_cast<GLint>(s.lights.size()));
+  std::array<glm::vec3, 3> cxy, cz, n;
+  for (int i = 0; i < 3; ++i) {
+    cxy[i] = s.brdf.lobes[i].cxy;
+    cz[i] = s.brdf.lobes[i].cz;
+    n[i] = s.brdf.lobes[i].n;
+  }
+  gl_.Uniform3fv(p.cxy, 3, glm::value_ptr(cxy[0]));
+  gl_.Uniform3fv(p.cz, 3, glm::value_ptr(cz[0]));
+  gl_.Uniform3fv(p.n, 3, glm::value_ptr(n[0]));
+  gl_.Uniform1f(p.diffuseScale, s.diffuseScale);
+  gl_.Uniform1f(p.exposure, s.exposure);
+  gl_.Uniform1i(p.toneMap, s.toneMap ? 1 : 0);
+  gl_.ActiveTexture(GL_TEXTURE0);
+  gl_.BindTexture(GL_TEXTURE_2D, normalTex_);
+  gl_.Uniform1i(p.normalMap, 0);
+  gl_.ActiveTexture(GL_TEXTURE1);
+  gl_.BindTexture(GL_TEXTURE_2D, albedoTex_);
+  gl_.Uniform1i(p.albedo, 1);
+  gl_.BindVertexArray(vao_);
+  gl_.DrawElements(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr);
+  gl_.BindVertexArray(0);
+}
+
+void PreviewRenderer::ensureTarget(const PreviewSettings& s) {
+  const int samples = std::max(1, s.samples);
+  if (fboResolve_ && targetW_ == s.width && targetH_ == s.height && targetSamples_ == samples && targetOutput_ == s.output) return;
+  if (!fboResolve_) {
+    gl_.GenFramebuffers(1, &fboMsaa_);
+    gl_.GenFramebuffers(1, &fboResolve_);
+    gl_.GenRenderbuffers(1, &rbColorMsaa_);
+    gl_.GenRenderbuffers(1, &rbDepth_);
+    gl_.GenRenderbuffers(1, &rbColor_);
+  }
+  const GLenum format = s.output == PreviewOutput::Display ? GL_RGBA8 : GL_RGBA16F;
+  gl_.BindRenderbuffer(GL_RENDERBUFFER, rbColorMsaa_);
+  gl_.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0, format, s.width, s.height);
+  gl_.BindRenderbuffer(GL_RENDERBUFFER, rbDepth_);
+  gl_.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0, GL_DEPTH_COMPONENT24, s.width, s.height);
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, fboMsaa_);
+  gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rbColorMsaa_);
+  gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rbDepth_);
+  if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw std::runtime_error("the preview framebuffer is incomplete (" + std::to_string(s.width) + "x" + std::to_string(s.height) +
+                             ", " + std::to_string(samples) + " samples)");
+  gl_.BindRenderbuffer(GL_RENDERBUFFER, rbColor_);
+  gl_.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, format, s.width, s.height);
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, fboResolve_);
+  gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rbColor_);
+  targetW_ = s.width;
+  targetH_ = s.height;
+  targetSamples_ = samples;
+  targetOutput_ = s.output;
+}
+
+cv::Mat PreviewRenderer::render(const PreviewSettings& s) {
+  if (s.width < 1 || s.height < 1 || s.width > 16384 || s.height > 16384)
+    throw std::runtime_error("render size " + std::to_string(s.width) + "x" + std::to_string(s.height) + " is out of range");
+  ensureTarget(s);
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, fboMsaa_);
+  gl_.Viewport(0, 0, s.width, s.height);
+  draw(s);
+  gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, fboMsaa_);
+  gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fboResolve_);
+  gl_.BlitFramebuffer(0, 0, s.width, s.height, 0, 0, s.width, s.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, fboResolve_);
+  cv::Mat rgba(s.height, s.width, CV_32FC4);
+  gl_.PixelStorei(GL_PACK_ALIGNMENT, 4);
+  gl_.ReadPixels(0, 0, s.width, s.height, GL_RGBA, GL_FLOAT, rgba.data);
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (const GLenum err = gl_.GetError(); err != GL_NO_ERROR) throw std::runtime_error("OpenGL error " + std::to_string(err) + " while rendering");
+  cv::Mat rgb;
+  cv::cvtColor(rgba, rgb, cv::COLOR_RGBA2RGB);
+  cv::flip(rgb, rgb, 0);  // GL's first row is the bottom
+  return rgb;
+}
+
+}  // namespace skg

@@ -1,0 +1,110 @@
+#pragma once
+// The paper's real-time rendering, made modern: per-pixel bump mapping in
+// texture space with the measured Lafortune skin BRDF. Shared by the
+// editor's QOpenGLWidget and headless renders; it draws with whatever GL 3.3
+// core context is current and links no GL library (GLFunctions.h).
+//
+// Per vertex (object space): the light position is brought into object
+// space with the inverse object-to-world matrix (on the CPU, once a frame),
+// light and view vectors are formed and moved into texture space with
+// M_T = [dU dV N_uv] (L' = M_T^T L); they are interpolated and renormalised per
+// pixel, where the normal map's N gives N.L'. Diffuse: albedo / pi x N.L'.
+// Specular: the 3-lobe Lafortune BRDF on the vertex normal (`Vertex`, the
+// paper's 2001 limit) or on the per-pixel normal (`Pixel`). One program per
+// shading mode (branches on uniforms are not free on llvmpipe).
+//
+// Textures and vertex buffers are uploaded by setMesh / setNormalMap /
+// setAlbedo only: a BRDF, light or camera change re-renders without
+// re-uploading anything.
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <opencv2/core.hpp>
+
+#include "GLFunctions.h"
+#include "Lafortune.h"
+#include "graph_runtime/values/MeshValue.h"
+#include "graph_runtime/values/TangentFramesValue.h"
+
+namespace skg {
+
+struct PreviewLight {
+  glm::vec3 position{0.6f, 0.5f, 1.0f};  // world; a direction toward the light when directional
+  bool directional = false;
+  glm::vec3 color{1.0f};
+  float intensity = 1.0f;
+};
+
+struct OrbitCamera {
+  float azimuthDeg = 25.0f, elevationDeg = 5.0f;
+  float distance = 0.55f;  // from the mesh's bounding-box centre, in mesh units
+  float fovDeg = 35.0f;
+};
+
+enum class SpecularMode { Vertex, Pixel };
+enum class PreviewOutput {
+  Linear,   // RGBA16F: radiance x exposure, tone mapped unless toneMap is off (the node's Image)
+  Display,  // RGBA8: tone mapped and sRGB-encoded in the shader (a screen)
+};
+
+struct PreviewSettings {
+  LafortuneBrdf brdf = LafortuneBrdf::measuredSkin();
+  float diffuseScale = 1.0f;
+  std::vector<PreviewLight> lights{PreviewLight{}};  // up to 4
+  OrbitCamera camera;
+  SpecularMode specular = SpecularMode::Pixel;
+  bool fineStructure = true;
+  bool toneMap = true;
+  float exposure = 2.5f;
+  int width = 640, height = 480;
+  int samples = 4;  // multisampling (1 = off)
+  glm::vec3 background{0.02f};
+  PreviewOutput output = PreviewOutput::Linear;
+};
+
+class PreviewRenderer {
+public:
+  // A GL 3.3 core context must be current; getProc resolves its entry points.
+  explicit PreviewRenderer(const gl::ProcLoader& getProc);
+  ~PreviewRenderer();
+  PreviewRenderer(const PreviewRenderer&) = delete;
+  PreviewRenderer& operator=(const PreviewRenderer&) = delete;
+
+  void setMesh(const MeshData& mesh, const TangentFramesData& frames);
+  // Unit normals (CV_32FC3), row 0 at the top; mipmapped, trilinear + anisotropic.
+  void setNormalMap(const cv::Mat& normals);
+  // Linear RGB(A) float, row 0 at the top.
+  void setAlbedo(const cv::Mat& albedo);
+
+  // Renders into the renderer's own (multisampled) framebuffer and reads it
+  // back: CV_32FC3 linear, row 0 at the top.
+  cv::Mat render(const PreviewSettings& settings);
+  // Draws into the framebuffer bound by the caller (Qt's), at its viewport.
+  void draw(const PreviewSettings& settings);
+
+  int uploads() const { return uploads_; }  // textures and buffers uploaded so far
+  glm::mat4 viewProjection(const PreviewSettings& s) const;
+  glm::vec3 cameraPosition(const PreviewSettings& s) const;
+
+private:
+  struct Program;
+  Program& program(const PreviewSettings& s);
+  void ensureTarget(const PreviewSettings& s);
+
+  gl::Functions gl_;
+  std::array<std::unique_ptr<Program>, 8> programs_;
+  unsigned vao_ = 0, buffers_[3] = {0, 0, 0};
+  unsigned normalTex_ = 0, albedoTex_ = 0, flatTex_ = 0;
+  int indexCount_ = 0;
+  glm::vec3 boundsMin_{0}, boundsMax_{0};
+  unsigned fboMsaa_ = 0, fboResolve_ = 0, rbColorMsaa_ = 0, rbDepth_ = 0, rbColor_ = 0;
+  int targetW_ = 0, targetH_ = 0, targetSamples_ = 0;
+  PreviewOutput targetOutput_ = PreviewOutput::Linear;
+  int uploads_ = 0;
+  bool anisotropy_ = false;
+};
+
+}  // namespace skg

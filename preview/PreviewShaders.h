@@ -1,0 +1,111 @@
+#pragma once
+// GLSL 3.30 core sources of the preview, specialised by #defines:
+// SPECULAR_VERTEX or SPECULAR_PIXEL, FINE_STRUCTURE, DISPLAY_OUTPUT.
+namespace skg::shaders {
+
+inline constexpr const char* kLafortune = R"(
+uniform vec3 uCxy[3];
+uniform vec3 uCz[3];
+uniform vec3 uN[3];
+// Lafortune lobes in a frame with z = n; u, v unit vectors toward light and viewer.
+vec3 lafortune(vec3 u, vec3 v, vec3 n) {
+  float uz = dot(u, n), vz = dot(v, n);
+  float xy = dot(u, v) - uz * vz;
+  vec3 f = vec3(0.0);
+  for (int i = 0; i < 3; ++i) {
+    vec3 base = uCxy[i] * xy + uCz[i] * (uz * vz);
+    f += mix(vec3(0.0), pow(max(base, vec3(1e-30)), uN[i]), step(vec3(0.0), base) * step(vec3(1e-30), base));
+  }
+  return f;
+}
+)";
+
+inline constexpr const char* kVertex = R"(
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aNormal;
+layout(location = 2) in vec2 aUv;
+layout(location = 3) in vec3 aDU;
+layout(location = 4) in vec3 aDV;
+layout(location = 5) in vec3 aNuv;
+uniform mat4 uViewProj;
+uniform mat4 uModel;
+uniform vec3 uCameraObj;      // camera position in object space
+uniform vec4 uLightObj[4];    // object space: xyz position (w = 1) or direction (w = 0)
+uniform vec3 uLightE[4];      // colour x intensity
+uniform int uLightCount;
+out vec2 vUv;
+out vec3 vV;
+out vec3 vL[4];
+#ifdef SPECULAR_VERTEX
+out vec3 vSpecular;
+#endif
+vec3 toTexture(vec3 w) { return vec3(dot(aDU, w), dot(aDV, w), dot(aNuv, w)); }
+void main() {
+  vec3 V = normalize(uCameraObj - aPosition);
+  vV = toTexture(V);
+  vec3 n = normalize(aNormal);
+#ifdef SPECULAR_VERTEX
+  vSpecular = vec3(0.0);
+#endif
+  for (int i = 0; i < 4; ++i) {
+    if (i >= uLightCount) break;
+    vec3 L = uLightObj[i].w > 0.5 ? normalize(uLightObj[i].xyz - aPosition) : normalize(uLightObj[i].xyz);
+    vL[i] = toTexture(L);
+#ifdef SPECULAR_VERTEX
+    vSpecular += lafortune(L, V, n) * uLightE[i] * max(dot(n, L), 0.0);
+#endif
+  }
+  vUv = aUv;
+  gl_Position = uViewProj * uModel * vec4(aPosition, 1.0);
+}
+)";
+
+inline constexpr const char* kFragment = R"(
+in vec2 vUv;
+in vec3 vV;
+in vec3 vL[4];
+#ifdef SPECULAR_VERTEX
+in vec3 vSpecular;
+#endif
+uniform sampler2D uNormalMap;
+uniform sampler2D uAlbedo;
+uniform vec3 uLightE[4];
+uniform int uLightCount;
+uniform float uDiffuseScale;
+uniform float uExposure;
+uniform int uToneMap;
+out vec4 fragColor;
+vec3 aces(vec3 x) { return clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0); }
+vec3 srgb(vec3 c) { return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c)); }
+void main() {
+#ifdef FINE_STRUCTURE
+  vec3 N = normalize(texture(uNormalMap, vUv).xyz * 2.0 - 1.0);
+#else
+  vec3 N = vec3(0.0, 0.0, 1.0);
+#endif
+  vec3 V = normalize(vV);
+  vec3 albedo = texture(uAlbedo, vUv).rgb;
+  vec3 c = vec3(0.0);
+  for (int i = 0; i < 4; ++i) {
+    if (i >= uLightCount) break;
+    vec3 L = normalize(vL[i]);
+    float ndl = max(dot(N, L), 0.0);
+    c += albedo * (uDiffuseScale / 3.14159265) * uLightE[i] * ndl;
+#ifdef SPECULAR_PIXEL
+    c += lafortune(L, V, N) * uLightE[i] * ndl;
+#endif
+  }
+#ifdef SPECULAR_VERTEX
+  c += vSpecular;
+#endif
+  c *= uExposure;
+  if (uToneMap != 0) c = aces(c);
+#ifdef DISPLAY_OUTPUT
+  fragColor = vec4(srgb(clamp(c, 0.0, 1.0)), 1.0);
+#else
+  fragColor = vec4(c, 1.0);
+#endif
+}
+)";
+
+}  // namespace skg::shaders
