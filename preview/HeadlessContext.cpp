@@ -47,7 +47,6 @@ public:
     auto createContext = lib_.sym<PFNEGLCREATECONTEXTPROC>("eglCreateContext");
     makeCurrent_ = lib_.sym<PFNEGLMAKECURRENTPROC>("eglMakeCurrent");
     destroyContext_ = lib_.sym<PFNEGLDESTROYCONTEXTPROC>("eglDestroyContext");
-    terminate_ = lib_.sym<PFNEGLTERMINATEPROC>("eglTerminate");
     if (!getPlatformDisplay || !initialize_ || !bindApi || !chooseConfig || !createContext || !makeCurrent_)
       throw std::runtime_error("EGL lacks eglGetPlatformDisplayEXT or core entry points");
     display_ = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
@@ -55,10 +54,12 @@ public:
     if (display_ == EGL_NO_DISPLAY || !initialize_(display_, &major, &minor))
       throw std::runtime_error("EGL surfaceless platform unavailable");
     if (!bindApi(EGL_OPENGL_API)) throw std::runtime_error("EGL cannot bind desktop OpenGL");
-    const EGLint configAttribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
-    EGLConfig config;
+    // Surfaceless drawing needs no config (EGL_KHR_no_config_context); take
+    // one when the driver offers it, else go without.
+    const EGLint configAttribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+    EGLConfig config = EGL_NO_CONFIG_KHR;
     EGLint count = 0;
-    if (!chooseConfig(display_, configAttribs, &config, 1, &count) || count < 1) throw std::runtime_error("EGL: no OpenGL config");
+    if (!chooseConfig(display_, configAttribs, &config, 1, &count) || count < 1) config = EGL_NO_CONFIG_KHR;
     const EGLint ctxAttribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
                                  EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
     context_ = createContext(display_, config, EGL_NO_CONTEXT, ctxAttribs);
@@ -68,7 +69,8 @@ public:
   ~EglContext() override {
     if (makeCurrent_) makeCurrent_(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (destroyContext_ && context_ != EGL_NO_CONTEXT) destroyContext_(display_, context_);
-    if (terminate_ && display_ != EGL_NO_DISPLAY) terminate_(display_);
+    // No eglTerminate: the platform display is one per process, shared by
+    // every context on it; terminating it would pull the others' down.
   }
   void makeCurrent() override {
     if (!makeCurrent_(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) throw std::runtime_error("EGL: cannot make the context current");
@@ -86,7 +88,6 @@ private:
   PFNEGLINITIALIZEPROC initialize_ = nullptr;
   PFNEGLMAKECURRENTPROC makeCurrent_ = nullptr;
   PFNEGLDESTROYCONTEXTPROC destroyContext_ = nullptr;
-  PFNEGLTERMINATEPROC terminate_ = nullptr;
   EGLDisplay display_ = EGL_NO_DISPLAY;
   EGLContext context_ = EGL_NO_CONTEXT;
 };

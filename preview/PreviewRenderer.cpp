@@ -49,12 +49,13 @@ PreviewRenderer::PreviewRenderer(const gl::ProcLoader& getProc) {
   }
   gl_.GenVertexArrays(1, &vao_);
   gl_.GenBuffers(2, buffers_);
-  // A flat (0, 0, 1) normal map and a white albedo until real ones are set.
-  const unsigned char flat[4] = {128, 128, 255, 255}, white[4] = {255, 255, 255, 255};
+  // A flat (0, 0, 1) normal map and a white albedo until real ones are set,
+  // in half floats so that the flat normal is exact (8 bits would tilt it).
+  const float flat[3] = {0.5f, 0.5f, 1.0f}, white[3] = {1.0f, 1.0f, 1.0f};
   for (auto [tex, px] : {std::pair{&normalTex_, flat}, std::pair{&albedoTex_, white}}) {
     gl_.GenTextures(1, tex);
     gl_.BindTexture(GL_TEXTURE_2D, *tex);
-    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, px);
+    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB16F, 1, 1, 0, GL_RGB, GL_FLOAT, px);
     gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   }
 }
@@ -287,7 +288,7 @@ void PreviewRenderer::ensureTarget(const PreviewSettings& s) {
   targetOutput_ = s.output;
 }
 
-cv::Mat PreviewRenderer::render(const PreviewSettings& s) {
+void PreviewRenderer::renderFrame(const PreviewSettings& s) {
   if (s.width < 1 || s.height < 1 || s.width > 16384 || s.height > 16384)
     throw std::runtime_error("render size " + std::to_string(s.width) + "x" + std::to_string(s.height) + " is out of range");
   ensureTarget(s);
@@ -297,6 +298,11 @@ cv::Mat PreviewRenderer::render(const PreviewSettings& s) {
   gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, fboMsaa_);
   gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fboResolve_);
   gl_.BlitFramebuffer(0, 0, s.width, s.height, 0, 0, s.width, s.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  gl_.Finish();
+}
+
+cv::Mat PreviewRenderer::render(const PreviewSettings& s) {
+  renderFrame(s);
   gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, fboResolve_);
   cv::Mat rgba(s.height, s.width, CV_32FC4);
   gl_.PixelStorei(GL_PACK_ALIGNMENT, 4);

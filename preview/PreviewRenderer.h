@@ -82,6 +82,9 @@ public:
   // Renders into the renderer's own (multisampled) framebuffer and reads it
   // back: CV_32FC3 linear, row 0 at the top.
   cv::Mat render(const PreviewSettings& settings);
+  // The same frame without the read-back, finished (glFinish): what an
+  // interactive frame costs, for benchmarks.
+  void renderFrame(const PreviewSettings& settings);
   // Draws into the framebuffer bound by the caller (Qt's), at its viewport.
   void draw(const PreviewSettings& settings);
 

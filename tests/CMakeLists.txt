@@ -37,6 +37,11 @@ skingraph_test(test_nodes
     nodes/test_default_head.cpp
   LIBS skingraph_nodes assimp::assimp)
 
+skingraph_test(test_preview
+  SOURCES
+    preview/test_preview.cpp
+  LIBS skingraph_nodes skingraph_preview_headless)
+
 skingraph_test(test_app
   SOURCES
     app/test_cook_cli.cpp
