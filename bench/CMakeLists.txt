@@ -11,3 +11,6 @@ target_link_libraries(bench_synthesis PRIVATE skingraph_nodes benchmark::benchma
 
 add_executable(bench_mesh bench_mesh.cpp)
 target_link_libraries(bench_mesh PRIVATE skingraph_nodes benchmark::benchmark skingraph_warnings)
+
+add_executable(bench_preview bench_preview.cpp)
+target_link_libraries(bench_preview PRIVATE skingraph_nodes skingraph_preview_headless benchmark::benchmark skingraph_warnings)

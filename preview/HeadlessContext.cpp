@@ -13,12 +13,12 @@
 namespace skg {
 namespace {
 
+// GL libraries are opened once and never closed: Mesa registers thread-local
+// destructors on every thread that made a context current, and those run at
+// thread exit, after a dlclose would have unmapped their code.
 struct Library {
   void* handle = nullptr;
-  explicit Library(const char* name) : handle(::dlopen(name, RTLD_NOW | RTLD_LOCAL)) {}
-  ~Library() {
-    if (handle) ::dlclose(handle);
-  }
+  explicit Library(const char* name) : handle(::dlopen(name, RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE)) {}
   template <class F>
   F sym(const char* name) const {
     return reinterpret_cast<F>(::dlsym(handle, name));

@@ -35,7 +35,7 @@ cv::Mat flipForUpload(const cv::Mat& m) {
 
 struct PreviewRenderer::Program {
   GLuint id = 0;
-  GLint viewProj, model, cameraObj, lightObj, lightE, lightCount, cxy, cz, n, normalMap, albedo, diffuseScale, exposure, toneMap;
+  GLint viewProj, model, cameraObj, lightObj, lightE, cxy, cz, n, normalMap, albedo, diffuseScale, exposure, toneMap;
 };
 
 PreviewRenderer::PreviewRenderer(const gl::ProcLoader& getProc) {
@@ -104,20 +104,23 @@ void PreviewRenderer::setMesh(const MeshData& m, const TangentFramesData& f) {
 
 void PreviewRenderer::setNormalMap(const cv::Mat& normals) {
   if (normals.type() != CV_32FC3) throw std::runtime_error("the normal map must be float32 xyz");
-  // (n + 1) / 2 in a 10-bit format: the same fetch cost as RGBA8 with four
-  // times the precision (8-bit normals stair-step under strong highlights).
+  // (n + 1) / 2 as 8-bit RGBA: llvmpipe's fast texture path (the trilinear
+  // fetch of this map dominates the frame), converted here rather than by the
+  // driver, which is what keeps the upload short.
   cv::Mat enc;
-  normals.convertTo(enc, CV_32FC3, 0.5, 0.5);
-  const cv::Mat up = flipForUpload(enc);
+  normals.convertTo(enc, CV_8UC3, 127.5, 127.5);
+  cv::Mat rgba;
+  cv::cvtColor(enc, rgba, cv::COLOR_RGB2RGBA);
+  const cv::Mat up = flipForUpload(rgba);
   gl_.BindTexture(GL_TEXTURE_2D, normalTex_);
   gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB10_A2, up.cols, up.rows, 0, GL_RGB, GL_FLOAT, up.data);
+  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, up.cols, up.rows, 0, GL_RGBA, GL_UNSIGNED_BYTE, up.data);
   gl_.GenerateMipmap(GL_TEXTURE_2D);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  if (anisotropy_) gl_.TexParameterf(GL_TEXTURE_2D, kMaxAnisotropy, 8.0f);
+  if (anisotropy_ && anisotropyLevel_ > 1) gl_.TexParameterf(GL_TEXTURE_2D, kMaxAnisotropy, float(anisotropyLevel_));
   ++uploads_;
 }
 
@@ -126,11 +129,21 @@ void PreviewRenderer::setAlbedo(const cv::Mat& albedo) {
   cv::Mat rgb;
   std::vector<cv::Mat> ch;
   cv::split(albedo, ch);
-  cv::merge(std::vector<cv::Mat>{ch[0], ch[1], ch[2]}, rgb);
-  const cv::Mat up = flipForUpload(rgb);
+  // sRGB-encoded 8-bit: the sampler decodes to linear exactly, at RGBA8 cost.
+  cv::merge(std::vector<cv::Mat>{ch[0], ch[1], ch[2], cv::Mat(ch[0].size(), CV_32F, cv::Scalar(1))}, rgb);
+  rgb = rgb.clone();
+  rgb.forEach<cv::Vec4f>([](cv::Vec4f& p, const int*) {
+    for (int c = 0; c < 3; ++c) {
+      const float l = std::clamp(p[c], 0.0f, 1.0f);
+      p[c] = l <= 0.0031308f ? l * 12.92f : 1.055f * std::pow(l, 1.0f / 2.4f) - 0.055f;
+    }
+  });
+  cv::Mat rgba8;
+  rgb.convertTo(rgba8, CV_8UC4, 255.0);
+  const cv::Mat up = flipForUpload(rgba8);
   gl_.BindTexture(GL_TEXTURE_2D, albedoTex_);
   gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB16F, up.cols, up.rows, 0, GL_RGB, GL_FLOAT, up.data);
+  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, up.cols, up.rows, 0, GL_RGBA, GL_UNSIGNED_BYTE, up.data);
   gl_.GenerateMipmap(GL_TEXTURE_2D);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -138,9 +151,11 @@ void PreviewRenderer::setAlbedo(const cv::Mat& albedo) {
 }
 
 PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
-  const int index = (s.specular == SpecularMode::Pixel ? 4 : 0) + (s.fineStructure ? 2 : 0) + (s.output == PreviewOutput::Display ? 1 : 0);
+  const int lights = std::clamp(static_cast<int>(s.lights.size()), 1, 4);
+  const int index = 8 * (lights - 1) + (s.specular == SpecularMode::Pixel ? 4 : 0) + (s.fineStructure ? 2 : 0) +
+                    (s.output == PreviewOutput::Display ? 1 : 0);
   if (programs_[index]) return *programs_[index];
-  std::string defines = "#version 330 core\n";
+  std::string defines = "#version 330 core\n#define LIGHT_COUNT " + std::to_string(lights) + "\n";
   defines += s.specular == SpecularMode::Pixel ? "#define SPECULAR_PIXEL\n" : "#define SPECULAR_VERTEX\n";
   if (s.fineStructure) defines += "#define FINE_STRUCTURE\n";
   if (s.output == PreviewOutput::Display) defines += "#define DISPLAY_OUTPUT\n";
@@ -180,7 +195,6 @@ PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
   p->cameraObj = loc("uCameraObj");
   p->lightObj = loc("uLightObj");
   p->lightE = loc("uLightE");
-  p->lightCount = loc("uLightCount");
   p->cxy = loc("uCxy");
   p->cz = loc("uCz");
   p->n = loc("uN");
@@ -223,6 +237,8 @@ void PreviewRenderer::draw(const PreviewSettings& s) {
   gl_.UniformMatrix4fv(p.model, 1, GL_FALSE, glm::value_ptr(model));
   const glm::vec3 camObj = glm::vec3(modelInv * glm::vec4(cameraPosition(s), 1.0f));
   gl_.Uniform3fv(p.cameraObj, 1, glm::value_ptr(camObj));
+  // With no light, one black light: the programs always have at least one.
+  const int count = std::max(1, static_cast<int>(s.lights.size()));
   std::array<glm::vec4, 4> lightObj{};
   std::array<glm::vec3, 4> lightE{};
   for (std::size_t i = 0; i < s.lights.size(); ++i) {
@@ -231,9 +247,9 @@ void PreviewRenderer::draw(const PreviewSettings& s) {
     lightObj[i] = modelInv * glm::vec4(l.position, l.directional ? 0.0f : 1.0f);
     lightE[i] = l.color * l.intensity;
   }
-  gl_.Uniform4fv(p.lightObj, 4, glm::value_ptr(lightObj[0]));
-  gl_.Uniform3fv(p.lightE, 4, glm::value_ptr(lightE[0]));
-  gl_.Uniform1i(p.lightCount, static_cast<GLint>(s.lights.size()));
+  if (s.lights.empty()) lightObj[0] = glm::vec4(0, 0, 1, 0);
+  gl_.Uniform4fv(p.lightObj, count, glm::value_ptr(lightObj[0]));
+  gl_.Uniform3fv(p.lightE, count, glm::value_ptr(lightE[0]));
   std::array<glm::vec3, 3> cxy, cz, n;
   for (int i = 0; i < 3; ++i) {
     cxy[i] = s.brdf.lobes[i].cxy;

@@ -89,6 +89,9 @@ public:
   void draw(const PreviewSettings& settings);
 
   int uploads() const { return uploads_; }  // textures and buffers uploaded so far
+  // Anisotropic filtering of the normal map (1 = trilinear only, the default:
+  // on llvmpipe each extra tap costs a trilinear fetch). Applies to the next setNormalMap.
+  void setAnisotropy(int level) { anisotropyLevel_ = level; }
   glm::mat4 viewProjection(const PreviewSettings& s) const;
   glm::vec3 cameraPosition(const PreviewSettings& s) const;
 
@@ -98,7 +101,7 @@ private:
   void ensureTarget(const PreviewSettings& s);
 
   gl::Functions gl_;
-  std::array<std::unique_ptr<Program>, 8> programs_;
+  std::array<std::unique_ptr<Program>, 32> programs_;  // lights x specular x fine x output
   unsigned vao_ = 0, buffers_[3] = {0, 0, 0};
   unsigned normalTex_ = 0, albedoTex_ = 0, flatTex_ = 0;
   int indexCount_ = 0;
@@ -108,6 +111,7 @@ private:
   PreviewOutput targetOutput_ = PreviewOutput::Linear;
   int uploads_ = 0;
   bool anisotropy_ = false;
+  int anisotropyLevel_ = 1;
 };
 
 }  // namespace skg

@@ -1,6 +1,8 @@
 #pragma once
 // GLSL 3.30 core sources of the preview, specialised by #defines:
-// SPECULAR_VERTEX or SPECULAR_PIXEL, FINE_STRUCTURE, DISPLAY_OUTPUT.
+// SPECULAR_VERTEX or SPECULAR_PIXEL, FINE_STRUCTURE, DISPLAY_OUTPUT, and
+// LIGHT_COUNT (1-4): loops of a fixed count unroll, and only the varyings
+// the lights need are interpolated (interpolation is costly on llvmpipe).
 namespace skg::shaders {
 
 inline constexpr const char* kLafortune = R"(
@@ -14,7 +16,7 @@ vec3 lafortune(vec3 u, vec3 v, vec3 n) {
   vec3 f = vec3(0.0);
   for (int i = 0; i < 3; ++i) {
     vec3 base = uCxy[i] * xy + uCz[i] * (uz * vz);
-    f += mix(vec3(0.0), pow(max(base, vec3(1e-30)), uN[i]), step(vec3(0.0), base) * step(vec3(1e-30), base));
+    f += mix(vec3(0.0), pow(max(base, vec3(1e-30)), uN[i]), step(vec3(1e-30), base));
   }
   return f;
 }
@@ -30,12 +32,11 @@ layout(location = 5) in vec3 aNuv;
 uniform mat4 uViewProj;
 uniform mat4 uModel;
 uniform vec3 uCameraObj;      // camera position in object space
-uniform vec4 uLightObj[4];    // object space: xyz position (w = 1) or direction (w = 0)
-uniform vec3 uLightE[4];      // colour x intensity
-uniform int uLightCount;
+uniform vec4 uLightObj[LIGHT_COUNT];  // object space: xyz position (w = 1) or direction (w = 0)
+uniform vec3 uLightE[LIGHT_COUNT];    // colour x intensity
 out vec2 vUv;
 out vec3 vV;
-out vec3 vL[4];
+out vec3 vL[LIGHT_COUNT];
 #ifdef SPECULAR_VERTEX
 out vec3 vSpecular;
 #endif
@@ -47,8 +48,7 @@ void main() {
 #ifdef SPECULAR_VERTEX
   vSpecular = vec3(0.0);
 #endif
-  for (int i = 0; i < 4; ++i) {
-    if (i >= uLightCount) break;
+  for (int i = 0; i < LIGHT_COUNT; ++i) {
     vec3 L = uLightObj[i].w > 0.5 ? normalize(uLightObj[i].xyz - aPosition) : normalize(uLightObj[i].xyz);
     vL[i] = toTexture(L);
 #ifdef SPECULAR_VERTEX
@@ -63,14 +63,13 @@ void main() {
 inline constexpr const char* kFragment = R"(
 in vec2 vUv;
 in vec3 vV;
-in vec3 vL[4];
+in vec3 vL[LIGHT_COUNT];
 #ifdef SPECULAR_VERTEX
 in vec3 vSpecular;
 #endif
 uniform sampler2D uNormalMap;
 uniform sampler2D uAlbedo;
-uniform vec3 uLightE[4];
-uniform int uLightCount;
+uniform vec3 uLightE[LIGHT_COUNT];
 uniform float uDiffuseScale;
 uniform float uExposure;
 uniform int uToneMap;
@@ -86,8 +85,7 @@ void main() {
   vec3 V = normalize(vV);
   vec3 albedo = texture(uAlbedo, vUv).rgb;
   vec3 c = vec3(0.0);
-  for (int i = 0; i < 4; ++i) {
-    if (i >= uLightCount) break;
+  for (int i = 0; i < LIGHT_COUNT; ++i) {
     vec3 L = normalize(vL[i]);
     float ndl = max(dot(N, L), 0.0);
     c += albedo * (uDiffuseScale / 3.14159265) * uLightE[i] * ndl;

@@ -45,13 +45,28 @@ TEST(Presets, FullFaceCooksAtReducedSize) {
   test::TempDir out;
   std::string sets;
   for (const char* r : {"forehead", "nose", "cheek", "chin"}) sets += std::string(" --set mold_") + r + ".size=128";
+  sets += " --set grow_face.width=512 --set grow_face.height=256 --set head.albedo_width=256";
+  for (const char* v : {"render", "render_flat"}) sets += std::string(" --set ") + v + ".width=160 --set " + v + ".height=120";
   const auto res = cook((test::presets() / "full_face.json").string() + sets + " --output-dir " + out.path().string() +
                         " --report " + (out / "report.json").string());
   ASSERT_EQ(res.exitCode, 0) << res.output;
   const auto report = nlohmann::json::parse(test::readText(out / "report.json"));
-  EXPECT_EQ(report["files"].size(), 8u);
+  EXPECT_EQ(report["files"].size(), 13u) << "4 regions x 2 maps, the face map x 2, the albedo, 2 renders";
   ImageReadInfo info;
   const cv::Mat n = readImageFile(out / "nose_normals.png", ColorSpace::Linear, &info);
   EXPECT_EQ(info.fileBits, 16) << "normal maps are 16-bit PNG by default";
   EXPECT_EQ(n.cols, 128);
+}
+
+TEST(Presets, FullFaceRendersTheHeadWithVisibleFineStructure) {
+  test::TempDir out;
+  const std::string sets =
+      " --set grow_face.width=1024 --set grow_face.height=512 --set head.albedo_width=512"
+      " --set render.width=200 --set render.height=150 --set render_flat.width=200 --set render_flat.height=150";
+  const auto res = cook((test::presets() / "full_face.json").string() + sets + " --output-dir " + out.path().string());
+  ASSERT_EQ(res.exitCode, 0) << res.output;
+  const cv::Mat with = readImageFile(out / "head.png", ColorSpace::Auto), without = readImageFile(out / "head_no_fine_structure.png", ColorSpace::Auto);
+  ASSERT_EQ(with.size(), cv::Size(200, 150));
+  EXPECT_GT(cv::mean(with)[0], 0.02) << "the head is lit, not black";
+  EXPECT_GT(cv::norm(with, without, cv::NORM_L1) / cv::norm(without, cv::NORM_L1), 0.002) << "fine structure changes the render";
 }

@@ -1,0 +1,93 @@
+// The preview on this machine's llvmpipe, headless (EGL or OSMesa, whichever
+// createHeadlessContext picks; SKINGRAPH_GL_BACKEND forces one):
+//   1280x720, 4096x2048 normal map, 15k-vertex head, pixel specular >= 60 fps;
+//   640x480 >= 120 fps; uploading the normal map <= 0.5 s; BRDF edit to next frame <= 20 ms.
+// Frames are drawn to the display format (RGBA8, sRGB in the shader), 1 sample,
+// and finished (glFinish), as an interactive frame; fps = 1 / time.
+#include "BenchMain.h"
+#include "mesh/DefaultHead.h"
+#include "mesh/TangentBake.h"
+#include "preview/HeadlessContext.h"
+#include "preview/PreviewRenderer.h"
+#include "synthesis/PatchSynthesis.h"
+#include "capture/VirtualMold.h"
+
+using namespace skg;
+
+namespace {
+
+struct Scene {
+  std::unique_ptr<HeadlessContext> ctx = createHeadlessContext();
+  std::unique_ptr<PreviewRenderer> renderer;
+  cv::Mat normals;
+  Scene() {
+    renderer = std::make_unique<PreviewRenderer>(ctx->procLoader());
+    HeadOptions o;
+    o.faceColumns = 100;
+    o.backColumns = 40;
+    o.rows = 108;  // 15,478 vertices
+    const MeshData head = makeDefaultHead(o);
+    renderer->setMesh(head, bakePaperFrames(head));
+    MoldOptions mo;
+    mo.size = 256;
+    PatchSynthesisOptions po;
+    po.width = 4096;
+    po.height = 2048;
+    normals = synthesizePatches(normalsFromHeight(moldHeight(mo)), {}, po);
+    renderer->setNormalMap(normals);
+    renderer->setAlbedo(makeHeadAlbedo(2048, 1024, 1));
+  }
+};
+
+Scene& scene() {
+  static Scene s;
+  return s;
+}
+
+PreviewSettings frame(int w, int h) {
+  PreviewSettings s;
+  s.width = w;
+  s.height = h;
+  s.samples = 1;
+  s.output = PreviewOutput::Display;
+  s.specular = SpecularMode::Pixel;
+  return s;
+}
+
+void BM_Frame1280x720(benchmark::State& state) {
+  const PreviewSettings s = frame(1280, 720);
+  scene().renderer->renderFrame(s);
+  for (auto _ : state) scene().renderer->renderFrame(s);
+  state.counters["fps"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Frame1280x720)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Frame640x480(benchmark::State& state) {
+  const PreviewSettings s = frame(640, 480);
+  scene().renderer->renderFrame(s);
+  for (auto _ : state) scene().renderer->renderFrame(s);
+  state.counters["fps"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Frame640x480)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_UploadNormalMap4096x2048(benchmark::State& state) {
+  for (auto _ : state) {
+    scene().renderer->setNormalMap(scene().normals);
+    scene().renderer->renderFrame(frame(64, 64));  // the upload is done when a frame using it is
+  }
+}
+BENCHMARK(BM_UploadNormalMap4096x2048)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_BrdfEditToNextFrame(benchmark::State& state) {
+  PreviewSettings s = frame(1280, 720);
+  float n = 40.0f;
+  for (auto _ : state) {
+    s.brdf.lobes[2].n = glm::vec3(n += 0.5f);  // an edit: new uniforms, nothing re-uploaded
+    scene().renderer->renderFrame(s);
+  }
+}
+BENCHMARK(BM_BrdfEditToNextFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+SKINGRAPH_BENCHMARK_MAIN()
