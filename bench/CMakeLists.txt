@@ -14,3 +14,7 @@ target_link_libraries(bench_mesh PRIVATE skingraph_nodes benchmark::benchmark sk
 
 add_executable(bench_preview bench_preview.cpp)
 target_link_libraries(bench_preview PRIVATE skingraph_nodes skingraph_preview_headless benchmark::benchmark skingraph_warnings)
+
+add_executable(bench_face bench_face.cpp)
+target_link_libraries(bench_face PRIVATE skingraph_nodes benchmark::benchmark skingraph_warnings)
+target_compile_definitions(bench_face PRIVATE SKINGRAPH_PRESETS="${SKINGRAPH_PRESET_DIR}")

@@ -1,6 +1,8 @@
 #include "BuiltinNodes.h"
 
 #include "LoadImageNode.h"
+#include "assembly/CurveSplineNode.h"
+#include "assembly/RegionMaskNode.h"
 #include "capture/FlattenNode.h"
 #include "capture/PhotoSetNode.h"
 #include "capture/PhotometricStereoNode.h"
@@ -34,6 +36,9 @@ void registerBuiltinNodes(NodeRegistry& registry) {
   registry.add(makeTangentBakeNode());
   registry.add(makeSaveMeshNode());
   registry.add(makeLafortuneViewNode());
+  registry.add(makeRegionMaskNode());
+  registry.add(makeRegionSelectNode());
+  registry.add(makeCurveSplineNode());
 }
 
 }  // namespace skg

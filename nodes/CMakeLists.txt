@@ -53,3 +53,8 @@ target_sources(skingraph_nodes PRIVATE
   render/RenderSession.cpp
 )
 target_link_libraries(skingraph_nodes PUBLIC skingraph_preview_headless)
+target_sources(skingraph_nodes PRIVATE
+  assembly/CurveSplineNode.cpp
+  assembly/RegionMaskNode.cpp
+  assembly/Regions.cpp
+)

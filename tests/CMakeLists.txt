@@ -35,6 +35,7 @@ skingraph_test(test_nodes
     nodes/test_synthesis.cpp
     nodes/test_mesh.cpp
     nodes/test_default_head.cpp
+    nodes/test_assembly.cpp
   LIBS skingraph_nodes assimp::assimp)
 
 skingraph_test(test_preview

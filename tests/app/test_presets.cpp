@@ -12,6 +12,17 @@ namespace {
 
 test::CommandResult cook(const std::string& args) { return test::runCommand(test::cookExecutable().string() + " " + args); }
 
+// --set arguments that cook full_face.json with a w x h face map and 128^2 molds.
+std::string reducedFaceMap(int w, int h) {
+  std::string sets;
+  auto wh = [&](const std::string& node) {
+    return " --set " + node + ".width=" + std::to_string(w) + " --set " + node + ".height=" + std::to_string(h);
+  };
+  for (const std::string r : {"forehead", "nose", "cheek", "chin"})
+    sets += " --set mold_" + r + ".size=128" + wh("grow_" + r) + wh("select_" + r) + " --set select_" + r + ".margin=" + std::to_string(w / 25);
+  return sets + wh("spline") + " --set spline.amplitude=" + std::to_string(w / 85);
+}
+
 }  // namespace
 
 TEST(Presets, CaptureCooksItsBundledExample) {
@@ -44,14 +55,13 @@ TEST(Presets, CaptureProcessesADiligentFolderWithTheRobustSolver) {
 TEST(Presets, FullFaceCooksAtReducedSize) {
   test::TempDir out;
   std::string sets;
-  for (const char* r : {"forehead", "nose", "cheek", "chin"}) sets += std::string(" --set mold_") + r + ".size=128";
-  sets += " --set grow_face.width=512 --set grow_face.height=256 --set head.albedo_width=256";
+  sets += reducedFaceMap(512, 256) + " --set head.albedo_width=256";
   for (const char* v : {"render", "render_flat"}) sets += std::string(" --set ") + v + ".width=160 --set " + v + ".height=120";
   const auto res = cook((test::presets() / "full_face.json").string() + sets + " --output-dir " + out.path().string() +
                         " --report " + (out / "report.json").string());
   ASSERT_EQ(res.exitCode, 0) << res.output;
   const auto report = nlohmann::json::parse(test::readText(out / "report.json"));
-  EXPECT_EQ(report["files"].size(), 13u) << "4 regions x 2 maps, the face map x 2, the albedo, 2 renders";
+  EXPECT_EQ(report["files"].size(), 14u) << "4 regions x 2 maps, the face map x 2, the albedo, the regions, 2 renders";
   ImageReadInfo info;
   const cv::Mat n = readImageFile(out / "nose_normals.png", ColorSpace::Linear, &info);
   EXPECT_EQ(info.fileBits, 16) << "normal maps are 16-bit PNG by default";
@@ -60,8 +70,7 @@ TEST(Presets, FullFaceCooksAtReducedSize) {
 
 TEST(Presets, FullFaceRendersTheHeadWithVisibleFineStructure) {
   test::TempDir out;
-  const std::string sets =
-      " --set grow_face.width=1024 --set grow_face.height=512 --set head.albedo_width=512"
+  const std::string sets = reducedFaceMap(1024, 512) + " --set head.albedo_width=512"
       " --set render.width=200 --set render.height=150 --set render_flat.width=200 --set render_flat.height=150";
   const auto res = cook((test::presets() / "full_face.json").string() + sets + " --output-dir " + out.path().string());
   ASSERT_EQ(res.exitCode, 0) << res.output;

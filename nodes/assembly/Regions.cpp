@@ -1,0 +1,201 @@
+#include "Regions.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/SplitMix.h"
+
+namespace skg {
+namespace {
+
+// Smooth value noise in [-1, 1] with quintic fade.
+double valueNoise(std::uint64_t seed, double x, double y) {
+  const double fx = std::floor(x), fy = std::floor(y);
+  const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
+  auto at = [&](std::int64_t a, std::int64_t b) {
+    return double(splitMix64(seed ^ splitMix64(static_cast<std::uint64_t>(a) * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(b))) >> 11) /
+               4503599627370496.0 -
+           1.0;
+  };
+  auto fade = [](double t) { return t * t * t * (t * (t * 6 - 15) + 10); };
+  const double u = fade(x - fx), v = fade(y - fy);
+  return (at(ix, iy) * (1 - u) + at(ix + 1, iy) * u) * (1 - v) + (at(ix, iy + 1) * (1 - u) + at(ix + 1, iy + 1) * u) * v;
+}
+
+// Fractal noise (4 octaves, persistence 0.6): a curve that wanders at the
+// wavelength and keeps wiggling at finer scales, like a hand-drawn seam.
+double fractal(std::uint64_t seed, double x, double y) {
+  double sum = 0, amp = 1, norm = 0, f = 1;
+  for (int o = 0; o < 4; ++o) {
+    sum += amp * valueNoise(seed + 31 * o, f * x, f * y);
+    norm += amp;
+    amp *= 0.6;
+    f *= 2.03;
+  }
+  return sum / norm * 1.6;  // about unit amplitude
+}
+
+}  // namespace
+
+std::vector<NamedPoint> defaultRegionPoints() {
+  // (u, v) from the default head's layout: u = 0.5 + 0.35 (phi / 75) w(eps),
+  // v = 0.03 + 0.94 (eps + 55) / 115, w = (1 + cos eps) / 2.
+  auto at = [](const char* name, double phi, double eps) {
+    const double w = 0.5 + 0.5 * std::cos(eps * 3.14159265358979 / 180.0);
+    return NamedPoint{name, {0.5 + 0.35 * (phi / 75.0) * w, 0.03 + 0.94 * (eps + 55.0) / 115.0}, 1.0};
+  };
+  return {at("forehead", -16, 32), at("forehead", 16, 32), at("nose", 0, 2),   at("cheek", -36, -6),
+          at("cheek", 36, -6),     at("chin", -16, -36),   at("chin", 16, -36)};
+}
+
+std::vector<std::string> regionNamesOf(const std::vector<NamedPoint>& points) {
+  std::vector<std::string> names;
+  for (const auto& p : points)
+    if (std::find(names.begin(), names.end(), p.name) == names.end()) names.push_back(p.name);
+  return names;
+}
+
+cv::Mat voronoiLabels(const std::vector<NamedPoint>& points, const std::vector<std::string>& names, cv::Size size, const cv::Mat& used) {
+  if (points.empty()) throw std::invalid_argument("at least one region point is needed");
+  std::vector<int> label(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    label[i] = static_cast<int>(std::find(names.begin(), names.end(), points[i].name) - names.begin());
+  cv::Mat out(size, CV_32SC1);
+  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      int* row = out.ptr<int>(y);
+      const unsigned char* u = used.empty() ? nullptr : used.ptr<unsigned char>(y);
+      // Row 0 is the top of the image, v = 1.
+      const double ty = (1.0 - (y + 0.5) / size.height) * size.height;
+      for (int x = 0; x < size.width; ++x) {
+        if (u && !u[x]) {
+          row[x] = -1;
+          continue;
+        }
+        double best = 1e300;
+        int bestLabel = -1;
+        for (std::size_t i = 0; i < points.size(); ++i) {
+          const double dx = x + 0.5 - points[i].position.x * size.width, dy = ty - points[i].position.y * size.height;
+          const double d = std::sqrt(dx * dx + dy * dy) / points[i].weight;
+          if (d < best) {
+            best = d;
+            bestLabel = label[i];
+          }
+        }
+        row[x] = bestLabel;
+      }
+    }
+  });
+  return out;
+}
+
+cv::Mat curveLabels(const cv::Mat& labels, std::uint64_t seed, double amplitude, double wavelength) {
+  cv::Mat out(labels.size(), CV_32SC1);
+  const double f = 1.0 / std::max(1.0, wavelength);
+  cv::parallel_for_(cv::Range(0, labels.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y)
+      for (int x = 0; x < labels.cols; ++x) {
+        const int own = labels.at<int>(y, x);
+        if (own < 0) {
+          out.at<int>(y, x) = -1;
+          continue;
+        }
+        const int sx = std::clamp(static_cast<int>(std::lround(x + amplitude * fractal(seed, x * f, y * f))), 0, labels.cols - 1);
+        const int sy = std::clamp(static_cast<int>(std::lround(y + amplitude * fractal(seed + 17, x * f, y * f))), 0, labels.rows - 1);
+        const int l = labels.at<int>(sy, sx);
+        out.at<int>(y, x) = l >= 0 ? l : own;
+      }
+  });
+  return out;
+}
+
+cv::Mat regionMask(const cv::Mat& labels, int label, int margin) {
+  cv::Mat m = labels == label;
+  if (margin <= 0) return m;
+  // Grown by a Euclidean distance transform: O(1) per texel whatever the
+  // margin (a dilation with a disc of that size is O(margin) per texel).
+  cv::Mat outside = m == 0, dist;
+  cv::distanceTransform(outside, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  return dist <= static_cast<float>(margin);
+}
+
+cv::Mat multiresolutionSpline(const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& masks, int levels) {
+  if (images.empty() || images.size() != masks.size()) throw std::invalid_argument("one mask per image is needed");
+  const cv::Size size = images.front().size();
+  if (levels <= 0) {
+    levels = 1;
+    while (levels < 7 && (std::min(size.width, size.height) >> levels) >= 16) ++levels;
+  }
+  // Accumulate the blended Laplacian pyramid image by image, so only one
+  // image's pyramid is alive at a time (memory follows K, not K x levels).
+  std::vector<cv::Mat> blended(levels), weight(levels);
+  for (std::size_t k = 0; k < images.size(); ++k) {
+    if (images[k].size() != size || masks[k].size() != size) throw std::invalid_argument("images and masks must share one size");
+    std::vector<cv::Mat> g(levels), m(levels);
+    g[0] = images[k];
+    masks[k].convertTo(m[0], CV_32F, 1.0 / 255.0);
+    for (int l = 1; l < levels; ++l) {
+      cv::pyrDown(g[l - 1], g[l]);
+      cv::pyrDown(m[l - 1], m[l]);
+    }
+    for (int l = 0; l < levels; ++l) {
+      cv::Mat lap;
+      if (l + 1 < levels) {
+        cv::Mat up;
+        cv::pyrUp(g[l + 1], up, g[l].size());
+        lap = g[l] - up;
+      } else {
+        lap = g[l];
+      }
+      cv::Mat m3;
+      cv::merge(std::vector<cv::Mat>{m[l], m[l], m[l]}, m3);
+      cv::Mat contrib = lap.mul(m3);
+      if (blended[l].empty()) {
+        blended[l] = contrib;
+        weight[l] = m3;
+      } else {
+        blended[l] += contrib;
+        weight[l] += m3;
+      }
+    }
+  }
+  // Normalise by the mask weights (they sum to 1 inside the used texels).
+  for (int l = 0; l < levels; ++l) {
+    cv::Mat w = cv::max(weight[l], 1e-6);
+    cv::divide(blended[l], w, blended[l]);
+  }
+  cv::Mat out = blended[levels - 1];
+  for (int l = levels - 2; l >= 0; --l) {
+    cv::Mat up;
+    cv::pyrUp(out, up, blended[l].size());
+    out = up + blended[l];
+  }
+  out.forEach<cv::Vec3f>([](cv::Vec3f& n, const int*) {
+    const float len = std::sqrt(n.dot(n));
+    n = len > 1e-6f ? n / len : cv::Vec3f(0, 0, 1);
+  });
+  return out;
+}
+
+double boundaryLength(const cv::Mat& labels) {
+  double len = 0;
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x) {
+      const int a = labels.at<int>(y, x);
+      if (a < 0) continue;
+      if (x + 1 < labels.cols) {
+        const int b = labels.at<int>(y, x + 1);
+        if (b >= 0 && b != a) ++len;
+      }
+      if (y + 1 < labels.rows) {
+        const int b = labels.at<int>(y + 1, x);
+        if (b >= 0 && b != a) ++len;
+      }
+    }
+  return len;
+}
+
+}  // namespace skg

@@ -1,0 +1,49 @@
+#pragma once
+// Face regions in UV space (RegionMask) and the multiresolution spline that
+// joins per-region normal maps along random curves (CurveSpline), as plain
+// functions on cv::Mat.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "graph_runtime/Parameter.h"
+
+namespace skg {
+
+// The paper's seven points placed for the default head's UV layout:
+// forehead x2, nose, cheek x2, chin x2 (points sharing a name form one region).
+std::vector<NamedPoint> defaultRegionPoints();
+
+// Labels (CV_32SC1, -1 = none) of a width x height UV map. Each texel takes the
+// region of its nearest point by weighted distance |p - x_i| / w_i, measured
+// in texels (so distance follows the map's texel density, which the default
+// head keeps nearly uniform over the face). Texels where `used` is 0 (the UV
+// islands' complement, from the albedo's alpha) are labelled -1.
+cv::Mat voronoiLabels(const std::vector<NamedPoint>& points, const std::vector<std::string>& regionNames, cv::Size size,
+                      const cv::Mat& used);
+// Distinct region names in first-appearance order.
+std::vector<std::string> regionNamesOf(const std::vector<NamedPoint>& points);
+
+// Replaces every boundary between regions by a random curve: each texel takes
+// the label found at its position displaced by a smooth random field of the
+// given amplitude and wavelength (texels). Texels labelled -1 stay -1.
+cv::Mat curveLabels(const cv::Mat& labels, std::uint64_t seed, double amplitude, double wavelength);
+
+// A region's mask (CV_8UC1), optionally grown by `margin` texels.
+cv::Mat regionMask(const cv::Mat& labels, int label, int margin);
+
+// Burt & Adelson's multiresolution spline of K images (CV_32FC3 unit
+// normals) under K masks that partition the used texels: Laplacian pyramids
+// of the images, Gaussian pyramids of the masks, blended level by level and
+// collapsed, renormalised. The transition widens with the level, so fine
+// pores do not ghost and coarse slopes do not step. levels = 0: automatic.
+cv::Mat multiresolutionSpline(const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& masks, int levels);
+
+// Length in texels of the boundaries between different regions (4-neighbour
+// label changes, both labels >= 0).
+double boundaryLength(const cv::Mat& labels);
+
+}  // namespace skg

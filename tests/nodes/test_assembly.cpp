@@ -1,0 +1,171 @@
+// RegionMask and CurveSpline: Voronoi regions, random-curve boundaries, and
+// seams that the multiresolution spline hides.
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "assembly/Regions.h"
+#include "capture/VirtualMold.h"
+#include "mesh/DefaultHead.h"
+#include "synthesis/PatchSynthesis.h"
+#include "synthesis/TextureMetrics.h"
+
+using namespace skg;
+
+namespace {
+
+cv::Mat grown(SkinRegion r, cv::Size size, std::uint64_t seed) {
+  MoldOptions o;
+  o.region = r;
+  o.size = 256;
+  o.seed = seed;
+  PatchSynthesisOptions p;
+  p.width = size.width;
+  p.height = size.height;
+  p.seed = seed;
+  return synthesizePatches(normalsFromHeight(moldHeight(o)), {}, p);
+}
+
+// Euclidean length of the boundary between regions a and b, by the coarea
+// formula: the integral of |grad (G * chi_a)| near the a/b boundary (a
+// staircase count of label changes would not tell a curve from a diagonal).
+double pairLength(const cv::Mat& l, int a, int b) {
+  cv::Mat chi, s, gx, gy;
+  cv::Mat(l == a).convertTo(chi, CV_32F, 1.0 / 255.0);
+  cv::GaussianBlur(chi, s, cv::Size(0, 0), 1.5);
+  cv::Sobel(s, gx, CV_32F, 1, 0, 3, 0.125);
+  cv::Sobel(s, gy, CV_32F, 0, 1, 3, 0.125);
+  cv::Mat g;
+  cv::magnitude(gx, gy, g);
+  const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(9, 9));
+  cv::Mat nearA, nearB;
+  cv::dilate(l == a, nearA, k);
+  cv::dilate(l == b, nearB, k);
+  cv::Mat near;
+  cv::Mat(nearA & nearB).convertTo(near, CV_32F, 1.0 / 255.0);
+  return cv::sum(g.mul(near))[0];
+}
+
+// Band statistics along the boundaries relative to the interiors (at least
+// 4 x band from any boundary): gradient energy of the normals after a
+// Gaussian of `sigma` (1: the fine structure; 8: the coarse shading a seam
+// steps in), and pore density counted by blob centroid.
+struct SeamStats {
+  double fineEnergy, coarseEnergy, pores;
+};
+SeamStats seamStats(const cv::Mat& normals, const cv::Mat& labels, int band) {
+  cv::Mat boundary(labels.size(), CV_8UC1, cv::Scalar(255));
+  for (int y = 0; y + 1 < labels.rows; ++y)
+    for (int x = 0; x + 1 < labels.cols; ++x)
+      if (labels.at<int>(y, x) != labels.at<int>(y, x + 1) || labels.at<int>(y, x) != labels.at<int>(y + 1, x)) boundary.at<unsigned char>(y, x) = 0;
+  cv::Mat dist;
+  cv::distanceTransform(boundary, dist, cv::DIST_L2, 3);
+  const cv::Mat inBand = dist <= band, inside = dist >= 4 * band;
+  auto energyRatio = [&](double sigma) {
+    cv::Mat blurred, gx, gy, e = cv::Mat::zeros(normals.size(), CV_32F);
+    cv::GaussianBlur(normals, blurred, cv::Size(0, 0), sigma);
+    cv::Sobel(blurred, gx, CV_32F, 1, 0);
+    cv::Sobel(blurred, gy, CV_32F, 0, 1);
+    std::vector<cv::Mat> cx, cy;
+    cv::split(gx, cx);
+    cv::split(gy, cy);
+    for (int c = 0; c < 3; ++c) e += cx[c].mul(cx[c]) + cy[c].mul(cy[c]);
+    return cv::mean(e, inBand)[0] / cv::mean(e, inside)[0];
+  };
+  cv::Mat z, lab, stats, cent;
+  cv::extractChannel(normals, z, 2);
+  const int n = cv::connectedComponentsWithStats(z < 0.93, lab, stats, cent, 8);
+  double inBandPores = 0, insidePores = 0;
+  for (int i = 1; i < n; ++i) {
+    if (stats.at<int>(i, cv::CC_STAT_AREA) < 3) continue;
+    const cv::Point c(static_cast<int>(cent.at<double>(i, 0)), static_cast<int>(cent.at<double>(i, 1)));
+    inBandPores += inBand.at<unsigned char>(c) != 0;
+    insidePores += inside.at<unsigned char>(c) != 0;
+  }
+  const double pores = (inBandPores / cv::countNonZero(inBand)) / (insidePores / cv::countNonZero(inside));
+  return {energyRatio(1.0), energyRatio(8.0), pores};
+}
+
+}  // namespace
+
+TEST(RegionMask, WeightedVoronoiPutsBoundariesWhereTheyBelong) {
+  // Two points on a 200 x 100 map: the boundary is the bisector x = 100;
+  // doubling one weight moves it to the weighted-distance balance point.
+  const std::vector<NamedPoint> pts{{"left", {0.25, 0.5}, 1.0}, {"right", {0.75, 0.5}, 1.0}};
+  const cv::Mat l = voronoiLabels(pts, {"left", "right"}, {200, 100}, {});
+  EXPECT_EQ(l.at<int>(50, 98), 0);
+  EXPECT_EQ(l.at<int>(50, 101), 1);
+  std::vector<NamedPoint> weighted = pts;
+  weighted[1].weight = 2.0;  // |x - 50| = |x - 150| / 2 -> x = 83.3 between them
+  const cv::Mat w = voronoiLabels(weighted, {"left", "right"}, {200, 100}, {});
+  EXPECT_EQ(w.at<int>(50, 81), 0);
+  EXPECT_EQ(w.at<int>(50, 86), 1);
+  cv::Mat used(100, 200, CV_8UC1, cv::Scalar(255));
+  used(cv::Rect(0, 0, 20, 100)).setTo(0);
+  EXPECT_EQ(voronoiLabels(pts, {"left", "right"}, {200, 100}, used).at<int>(50, 5), -1) << "texels the islands do not use: none";
+}
+
+TEST(RegionMask, DefaultPointsLayOutTheFaceOnTheDefaultHead) {
+  const auto points = defaultRegionPoints();
+  EXPECT_EQ(points.size(), 7u);
+  const auto names = regionNamesOf(points);
+  ASSERT_EQ(names, (std::vector<std::string>{"forehead", "nose", "cheek", "chin"}));
+  const cv::Mat albedo = makeHeadAlbedo(512, 256, 1);
+  cv::Mat alpha;
+  cv::extractChannel(albedo, alpha, 3);
+  const cv::Mat l = voronoiLabels(points, names, albedo.size(), alpha > 0.5f);
+  auto labelAt = [&](double u, double v) { return l.at<int>(static_cast<int>((1 - v) * 256), static_cast<int>(u * 512)); };
+  EXPECT_EQ(labelAt(0.5, 0.85), 0) << "forehead at the top";
+  EXPECT_EQ(labelAt(0.5, 0.52), 1) << "nose in the middle";
+  EXPECT_EQ(labelAt(0.3, 0.45), 2) << "a cheek";
+  EXPECT_EQ(labelAt(0.7, 0.45), 2) << "the other cheek";
+  EXPECT_EQ(labelAt(0.5, 0.15), 3) << "chin at the bottom";
+  EXPECT_EQ(labelAt(0.02, 0.02), -1) << "outside the islands";
+}
+
+TEST(CurveSpline, EveryBoundaryBecomesALongerRandomCurveAndTheSeedDecides) {
+  const auto points = defaultRegionPoints();
+  const auto names = regionNamesOf(points);
+  const cv::Mat straight = voronoiLabels(points, names, {1024, 512}, {});
+  const cv::Mat curved = curveLabels(straight, 5, 32, 96);
+  int pairs = 0;
+  for (int a = 0; a < 4; ++a)
+    for (int b = a + 1; b < 4; ++b) {
+      const double before = pairLength(straight, a, b);
+      if (before < 50) continue;  // these two regions do not touch
+      ++pairs;
+      const double after = pairLength(curved, a, b);
+      std::printf("boundary %s/%s: Voronoi %.0f, curve %.0f texels\n", names[a].c_str(), names[b].c_str(), before, after);
+      EXPECT_GT(after, 1.1 * before) << names[a] << "/" << names[b];
+    }
+  EXPECT_GE(pairs, 4);
+  EXPECT_EQ(cv::countNonZero(curveLabels(straight, 5, 32, 96) != curved), 0) << "same seed, same curves";
+  EXPECT_GT(cv::countNonZero(curveLabels(straight, 6, 32, 96) != curved), 100) << "another seed, other curves";
+}
+
+TEST(CurveSpline, TheSplineHidesTheSeamThatAHardCutShows) {
+  // Two different skins along a curved boundary, the second with a 4 degree
+  // residual tilt (as captures have). Stated metric (band of +-6 texels vs
+  // interiors): fine-scale gradient energy within 15 % of 1 and pore density
+  // within 35 % (the finest levels still mix both skins over a few texels);
+  // coarse-scale (sigma 8) gradient energy, the step in shading a seam shows,
+  // at most 0.8 of a hard cut's.
+  const cv::Size size(768, 384);
+  const cv::Mat a = grown(SkinRegion::Nose, size, 1);
+  cv::Mat b = grown(SkinRegion::Nose, size, 2);
+  const float t = 4.0f * 3.14159265f / 180.0f;
+  b.forEach<cv::Vec3f>([t](cv::Vec3f& n, const int*) { n = cv::Vec3f(n[0] * std::cos(t) + n[2] * std::sin(t), n[1], -n[0] * std::sin(t) + n[2] * std::cos(t)); });
+  const cv::Mat straight = voronoiLabels({{"a", {0.3, 0.5}, 1.0}, {"b", {0.7, 0.5}, 1.0}}, {"a", "b"}, size, {});
+  const cv::Mat labels = curveLabels(straight, 9, 30, 128);
+  const std::vector<cv::Mat> masks{regionMask(labels, 0, 0), regionMask(labels, 1, 0)};
+  const cv::Mat spline = multiresolutionSpline({a, b}, masks, 0);
+  cv::Mat cut = b.clone();
+  a.copyTo(cut, masks[0]);
+  const SeamStats s = seamStats(spline, labels, 6), c = seamStats(cut, labels, 6);
+  std::printf("band / interior: spline fine %.3f coarse %.3f pores %.3f; hard cut fine %.3f coarse %.3f pores %.3f\n", s.fineEnergy,
+              s.coarseEnergy, s.pores, c.fineEnergy, c.coarseEnergy, c.pores);
+  EXPECT_NEAR(s.fineEnergy, 1.0, 0.15);
+  EXPECT_NEAR(s.pores, 1.0, 0.35);
+  EXPECT_LT(s.coarseEnergy, 0.8 * c.coarseEnergy) << "the hard cut steps";
+  for (int y = 0; y < spline.rows; y += 17)
+    for (int x = 0; x < spline.cols; x += 19) ASSERT_NEAR(cv::norm(spline.at<cv::Vec3f>(y, x)), 1.0, 1e-5);
+}
