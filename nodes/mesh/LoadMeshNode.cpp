@@ -17,6 +17,9 @@ NodeTypeInfo makeLoadMeshNode() {
       ParamSpec::integer("uv_set", 0, 0, 7, "which UV channel to keep"),
       ParamSpec::real("scale", 1.0, 1e-6, 1e6, "uniform scale, applied after centring"),
       ParamSpec::boolean("centre", false, "move the bounding box's centre to the origin"),
+      ParamSpec::boolean("flip_v", false,
+                         "v -> 1 - v after import, for assets whose textures use the other UV origin than their format "
+                         "(symptom: the lips' colour on the chin)"),
   };
   t.kernel = std::make_shared<FunctionKernel>([](ComputeContext& ctx) {
     const ParamSet& p = ctx.params();
@@ -24,6 +27,7 @@ NodeTypeInfo makeLoadMeshNode() {
     o.uvSet = static_cast<unsigned>(p.getInt("uv_set"));
     o.scale = static_cast<float>(p.getFloat("scale"));
     o.centre = p.getBool("centre");
+    o.flipV = p.getBool("flip_v");
     ctx.setOutput("mesh", std::make_shared<MeshValue>(loadMeshFile(ctx.resolveInputPath(p.getString("path")), o)));
   });
   return t;

@@ -89,6 +89,8 @@ MeshData loadMeshFile(const std::filesystem::path& path, const MeshLoadOptions& 
   }
   if (o.scale != 1.0f)
     for (auto& p : out.positions) p *= o.scale;
+  if (o.flipV)
+    for (auto& t : out.uvs) t.y = 1.0f - t.y;
   return out;
 }
 

@@ -16,6 +16,9 @@ struct MeshLoadOptions {
   unsigned uvSet = 0;     // which UV channel to keep
   float scale = 1.0f;     // applied after centring
   bool centre = false;    // move the bounding box's centre to the origin
+  // v -> 1 - v after import: for assets whose textures were authored with the
+  // other UV origin than their file format implies (LeePerrySmith's: design notes).
+  bool flipV = false;
 };
 
 // All meshes of the scene, with their node transforms applied, triangulated,

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "mesh/DefaultHead.h"
+#include "mesh/MeshFile.h"
+#include "support/TestPaths.h"
 #include "mesh/TangentBake.h"
 #include "preview/HeadlessContext.h"
 #include "preview/Lafortune.h"
@@ -217,4 +219,23 @@ TEST(Preview, EglAndOSMesaRenderAlike) {
   }
   if (context()) context()->makeCurrent();
   EXPECT_LT(cv::norm(images[0], images[1], cv::NORM_L1) / cv::norm(images[0], cv::NORM_L1), 0.01);
+}
+
+TEST(Preview, RealHeadWithAFlatMapMatchesNoMap) {
+  SKG_REQUIRE_GL();
+  SKG_REQUIRE_SHARED_DATA("heads/LeePerrySmith/LeePerrySmith.glb");
+  MeshLoadOptions o;
+  o.centre = true;
+  o.scale = 0.025f;
+  const MeshData lee = loadMeshFile(test::sharedData() / "heads/LeePerrySmith/LeePerrySmith.glb", o);
+  PreviewRenderer r(context()->procLoader());
+  r.setMesh(lee, bakeStandardFrames(lee));
+  r.setNormalMap(cv::Mat(1024, 1024, CV_32FC3, cv::Scalar(0, 0, 1)));
+  PreviewSettings s = rawSettings(160, 160);
+  s.camera.distance = 0.5f;
+  const cv::Mat flat = r.render(s);
+  s.fineStructure = false;
+  const cv::Mat none = r.render(s);
+  EXPECT_GT(cv::norm(none, cv::NORM_INF), 0.05) << "the head is in view and lit";
+  EXPECT_LT(cv::norm(flat, none, cv::NORM_INF), 0.01 * cv::norm(none, cv::NORM_INF));
 }
