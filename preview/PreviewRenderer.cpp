@@ -111,13 +111,7 @@ void PreviewRenderer::setNormalMap(const cv::Mat& normals) {
   normals.convertTo(enc, CV_8UC3, 127.5, 127.5);
   cv::Mat rgba;
   cv::cvtColor(enc, rgba, cv::COLOR_RGB2RGBA);
-  const cv::Mat up = flipForUpload(rgba);
-  gl_.BindTexture(GL_TEXTURE_2D, normalTex_);
-  gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, up.cols, up.rows, 0, GL_RGBA, GL_UNSIGNED_BYTE, up.data);
-  gl_.GenerateMipmap(GL_TEXTURE_2D);
-  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  uploadMipmapped(normalTex_, GL_RGBA8, rgba);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   if (anisotropy_ && anisotropyLevel_ > 1) gl_.TexParameterf(GL_TEXTURE_2D, kMaxAnisotropy, float(anisotropyLevel_));
@@ -140,14 +134,20 @@ void PreviewRenderer::setAlbedo(const cv::Mat& albedo) {
   });
   cv::Mat rgba8;
   rgb.convertTo(rgba8, CV_8UC4, 255.0);
+  uploadMipmapped(albedoTex_, GL_SRGB8_ALPHA8, rgba8);
+  ++uploads_;
+}
+
+// An 8-bit RGBA image (row 0 at the top) into `texture`, with mipmaps and
+// trilinear filtering; the texture stays bound for further parameters.
+void PreviewRenderer::uploadMipmapped(unsigned texture, unsigned internalFormat, const cv::Mat& rgba8) {
   const cv::Mat up = flipForUpload(rgba8);
-  gl_.BindTexture(GL_TEXTURE_2D, albedoTex_);
+  gl_.BindTexture(GL_TEXTURE_2D, texture);
   gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, up.cols, up.rows, 0, GL_RGBA, GL_UNSIGNED_BYTE, up.data);
+  gl_.TexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internalFormat), up.cols, up.rows, 0, GL_RGBA, GL_UNSIGNED_BYTE, up.data);
   gl_.GenerateMipmap(GL_TEXTURE_2D);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  ++uploads_;
 }
 
 PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {

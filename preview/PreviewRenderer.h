@@ -99,6 +99,7 @@ private:
   struct Program;
   Program& program(const PreviewSettings& s);
   void ensureTarget(const PreviewSettings& s);
+  void uploadMipmapped(unsigned texture, unsigned internalFormat, const cv::Mat& rgba8);
 
   gl::Functions gl_;
   std::array<std::unique_ptr<Program>, 32> programs_;  // lights x specular x fine x output
