@@ -15,6 +15,7 @@ add_library(skingraph_runtime STATIC
   NodeStatus.cpp
   NodeType.cpp
   Parameter.cpp
+  Preset.cpp
   Value.cpp
   values/ImageValue.cpp
   values/LabelMapValue.cpp

@@ -79,6 +79,7 @@
 #include "NodeStatus.h"
 #include "NodeType.h"
 #include "Parameter.h"
+#include "Preset.h"
 #include "Value.h"
 #include "values/ImageValue.h"
 #include "values/LabelMapValue.h"

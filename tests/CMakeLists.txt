@@ -25,7 +25,8 @@ skingraph_test(test_graph_runtime
     graph_runtime/test_graph.cpp
     graph_runtime/test_evaluator.cpp
     graph_runtime/test_caches.cpp
-    graph_runtime/test_graph_file.cpp)
+    graph_runtime/test_graph_file.cpp
+    graph_runtime/test_preset.cpp)
 
 skingraph_test(test_nodes
   SOURCES

@@ -19,13 +19,14 @@ long parseCount(const std::string& flag, const std::string& text, long min, long
   return v;
 }
 
+// NODE.PARAM=VALUE, or NAME=VALUE for a preset's exposed parameter.
 ParamOverride parseSet(const std::string& text) {
   const auto eq = text.find('=');
-  if (eq == std::string::npos) throw std::invalid_argument("--set: expected NODE.PARAM=VALUE, got '" + text + "'");
+  if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--set: expected NODE.PARAM=VALUE or NAME=VALUE, got '" + text + "'");
   const std::string lhs = text.substr(0, eq);
   const auto dot = lhs.find('.');
-  if (dot == std::string::npos || dot == 0 || dot + 1 == lhs.size())
-    throw std::invalid_argument("--set: expected NODE.PARAM=VALUE, got '" + text + "'");
+  if (dot == std::string::npos) return {"", lhs, text.substr(eq + 1)};
+  if (dot == 0 || dot + 1 == lhs.size()) throw std::invalid_argument("--set: expected NODE.PARAM=VALUE, got '" + text + "'");
   return {lhs.substr(0, dot), lhs.substr(dot + 1), text.substr(eq + 1)};
 }
 
@@ -39,12 +40,14 @@ std::string cookUsage() {
          "\n"
          "  --set NODE.PARAM=VALUE  override a parameter (repeatable); the value is parsed by the\n"
          "                          parameter's type: 1.5, true, name, 0.2,0.3, #ff8800 or JSON\n"
+         "  --set NAME=VALUE        set a preset's exposed parameter\n"
          "  --output-dir DIR        folder for relative output paths (created if needed)\n"
          "  --report FILE.json      write a JSON report: per node status, seconds, cache use, files\n"
          "  --threads N             worker threads (default: all cores)\n"
          "  --cache-mb N            in-memory result cache budget in MiB (default 4096)\n"
          "  --cache-dir DIR         on-disk result cache, reused across runs\n"
          "  --list-nodes            print every node type as JSON and exit\n"
+         "  --list-presets          list the presets on the search path (presets/, then SKINGRAPH_PRESET_PATH)\n"
          "  --quiet                 no progress lines\n"
          "\n"
          "exit codes: 0 every sink cooked, 1 a node failed, 2 invalid graph or command line\n";
@@ -72,6 +75,7 @@ CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
     std::string v;
     if (a == "--help" || a == "-h") cl.help = true;
     else if (a == "--list-nodes") cl.listNodes = true;
+    else if (a == "--list-presets") cl.listPresets = true;
     else if (a == "--quiet" || a == "-q") cl.quiet = true;
     else if (inlineOr("--set", v)) cl.overrides.push_back(parseSet(v));
     else if (inlineOr("--output-dir", v)) cl.outputDir = v;
@@ -83,7 +87,7 @@ CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
     else if (cl.graph.empty()) cl.graph = a;
     else throw std::invalid_argument("only one graph file can be cooked at a time (got '" + cl.graph.string() + "' and '" + a + "')");
   }
-  if (!cl.help && !cl.listNodes && cl.graph.empty()) throw std::invalid_argument("no graph file given");
+  if (!cl.help && !cl.listNodes && !cl.listPresets && cl.graph.empty()) throw std::invalid_argument("no graph file given");
   return cl;
 }
 

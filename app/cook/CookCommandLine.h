@@ -9,7 +9,7 @@
 namespace skg {
 
 struct ParamOverride {
-  std::string node, param, text;  // from --set NODE.PARAM=TEXT
+  std::string node, param, text;  // from --set NODE.PARAM=TEXT; node empty: an exposed parameter
 };
 
 struct CookCommandLine {
@@ -21,6 +21,7 @@ struct CookCommandLine {
   int threads = 0;
   std::size_t cacheMB = 4096;
   bool listNodes = false;
+  bool listPresets = false;
   bool help = false;
   bool quiet = false;
 };

@@ -37,6 +37,34 @@ void writeReport(const CookCommandLine& cl, const nlohmann::json& report, std::o
   }
 }
 
+// Every preset on the search path with its exposed parameters; same-named
+// presets are listed and warned about, never shadowed silently.
+int listPresets(const NodeRegistry& registry, std::ostream& out, std::ostream& err) {
+  for (const PresetEntry& p : findPresets(presetSearchPath(SKINGRAPH_PRESET_DIR))) {
+    out << p.name << "  " << p.path.string() << "\n";
+    for (const auto& other : p.shadowing) {
+      out << "  also named '" << p.name << "': " << other.string() << " (not used: the first on the search path wins)\n";
+      err << "skingraph-cook: warning: two presets named '" << p.name << "': " << p.path.string() << " and " << other.string() << "\n";
+    }
+    try {
+      const Graph g = loadGraph(p.path, registry);
+      const PresetInfo info = presetInfo(g, p.path.string());
+      for (const ExposedParam& e : info.exposed) {
+        const auto& [node, param] = e.targets.front();
+        const ParamSpec& spec = *g.node(node).type->findParam(param);
+        out << "    " << e.name << " (" << paramTypeName(spec.type) << ", default " << paramToJson(*g.node(node).params.find(param)).dump();
+        if (e.min || spec.min) out << ", min " << (e.min ? *e.min : *spec.min);
+        if (e.max || spec.max) out << ", max " << (e.max ? *e.max : *spec.max);
+        out << "): " << e.doc << "\n";
+      }
+      for (const PresetOutput& o : info.outputs) out << "    output " << o.name << " <- " << o.node << "." << o.port << "\n";
+    } catch (const GraphError& e) {
+      out << "    (cannot be read: " << e.what() << ")\n";
+    }
+  }
+  return kCookOk;
+}
+
 }  // namespace
 
 int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostream& out, std::ostream& err) {
@@ -48,12 +76,22 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
     out << registry.describe().dump(2) << "\n";
     return kCookOk;
   }
+  if (cl.listPresets) return listPresets(registry, out, err);
 
   std::optional<Graph> loaded;
   std::vector<std::string> sinks;
   try {
     loaded.emplace(loadGraph(cl.graph, registry));
+    const PresetInfo preset = presetInfo(*loaded, cl.graph.string());
     for (const ParamOverride& o : cl.overrides) {
+      if (o.node.empty()) {
+        try {
+          setExposed(*loaded, preset, o.param, o.text);
+        } catch (const ParamError& e) {
+          throw GraphError("--set " + o.param + ": " + e.what());
+        }
+        continue;
+      }
       if (!loaded->hasNode(o.node)) throw GraphError("--set " + o.node + "." + o.param + ": no node '" + o.node + "' in the graph");
       loaded->setParamText(o.node, o.param, o.text);
     }

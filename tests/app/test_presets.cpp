@@ -79,3 +79,37 @@ TEST(Presets, FullFaceRendersTheHeadWithVisibleFineStructure) {
   EXPECT_GT(cv::mean(with)[0], 0.02) << "the head is lit, not black";
   EXPECT_GT(cv::norm(with, without, cv::NORM_L1) / cv::norm(without, cv::NORM_L1), 0.002) << "fine structure changes the render";
 }
+
+TEST(Presets, EveryRegionPresetCooksAndItsExposedParametersWork) {
+  for (const char* region : {"forehead", "nose", "cheek", "chin"}) {
+    test::TempDir out;
+    const std::string preset = (test::presets() / "regions" / (std::string(region) + ".json")).string();
+    const std::string small = " --set width=192 --set height=192 --output-dir " + out.path().string();
+    const auto a = cook(preset + small + " --report " + (out / "a.json").string());
+    ASSERT_EQ(a.exitCode, 0) << region << ": " << a.output;
+    const cv::Mat base = readImageFile(out / (std::string(region) + "_grown.png"), ColorSpace::Linear);
+    EXPECT_EQ(base.cols, 192);
+    EXPECT_TRUE(nlohmann::json::parse(test::readText(out / "a.json"))["nodes"]["stats"]["report"].contains("hist_l1"));
+    ASSERT_EQ(cook(preset + small + " --set pore_scale=1.5").exitCode, 0);
+    const cv::Mat bigger = readImageFile(out / (std::string(region) + "_grown.png"), ColorSpace::Linear);
+    EXPECT_GT(cv::norm(base, bigger, cv::NORM_L1) / base.total(), 0.01) << region << ": pore_scale changed nothing";
+  }
+  const std::string nose = (test::presets() / "regions" / "nose.json").string();
+  auto r = cook(nose + " --set pore_size=2");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("no exposed parameter 'pore_size' (it exposes: pore_scale"), std::string::npos) << r.output;
+  r = cook(nose + " --set pore_scale=3");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("above the maximum 2"), std::string::npos) << "the preset's own range is narrower: " << r.output;
+}
+
+TEST(Presets, SameNamedPresetsOnTheSearchPathAreReportedNotShadowedSilently) {
+  test::TempDir studio;
+  std::filesystem::copy_file(test::presets() / "regions" / "nose.json", studio / "nose.json");
+  std::filesystem::copy_file(test::presets() / "regions" / "cheek.json", studio / "studio_cheek.json");
+  const auto r = test::runCommand("SKINGRAPH_PRESET_PATH=" + studio.path().string() + " " + test::cookExecutable().string() + " --list-presets");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("studio_cheek"), std::string::npos) << "presets from SKINGRAPH_PRESET_PATH are found";
+  EXPECT_NE(r.output.find("also named 'nose': " + (studio / "nose.json").string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("warning: two presets named 'nose'"), std::string::npos) << r.output;
+}
