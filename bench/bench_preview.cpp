@@ -70,6 +70,15 @@ void BM_Frame640x480(benchmark::State& state) {
 }
 BENCHMARK(BM_Frame640x480)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// What a frame costs whatever its size (vertex work, triangle setup, blit,
+// finish): the floor under the per-pixel cost.
+void BM_Frame64x64(benchmark::State& state) {
+  const PreviewSettings s = frame(64, 64);
+  scene().renderer->renderFrame(s);
+  for (auto _ : state) scene().renderer->renderFrame(s);
+}
+BENCHMARK(BM_Frame64x64)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void BM_UploadNormalMap4096x2048(benchmark::State& state) {
   for (auto _ : state) {
     scene().renderer->setNormalMap(scene().normals);

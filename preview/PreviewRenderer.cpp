@@ -135,6 +135,9 @@ void PreviewRenderer::setAlbedo(const cv::Mat& albedo) {
   cv::Mat rgba8;
   rgb.convertTo(rgba8, CV_8UC4, 255.0);
   uploadMipmapped(albedoTex_, GL_SRGB8_ALPHA8, rgba8);
+  // The albedo varies slowly: bilinear from the nearest mip level is
+  // indistinguishable and saves a second trilinear fetch per pixel.
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
   ++uploads_;
 }
 
