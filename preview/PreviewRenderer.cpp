@@ -314,15 +314,18 @@ void PreviewRenderer::renderFrame(const PreviewSettings& s) {
   gl_.BindFramebuffer(GL_FRAMEBUFFER, fboMsaa_);
   gl_.Viewport(0, 0, s.width, s.height);
   draw(s);
-  gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, fboMsaa_);
-  gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fboResolve_);
-  gl_.BlitFramebuffer(0, 0, s.width, s.height, 0, 0, s.width, s.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  // Without multisampling the first framebuffer is already the image: no resolve copy.
+  if (targetSamples_ > 1) {
+    gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, fboMsaa_);
+    gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fboResolve_);
+    gl_.BlitFramebuffer(0, 0, s.width, s.height, 0, 0, s.width, s.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
   gl_.Finish();
 }
 
 cv::Mat PreviewRenderer::render(const PreviewSettings& s) {
   renderFrame(s);
-  gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, fboResolve_);
+  gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, targetSamples_ > 1 ? fboResolve_ : fboMsaa_);
   cv::Mat rgba(s.height, s.width, CV_32FC4);
   gl_.PixelStorei(GL_PACK_ALIGNMENT, 4);
   gl_.ReadPixels(0, 0, s.width, s.height, GL_RGBA, GL_FLOAT, rgba.data);
