@@ -291,8 +291,15 @@ std::vector<std::string> Graph::sinks() const {
 }
 
 std::vector<std::string> Graph::validate() const {
+  std::set<std::string> all;
+  for (const auto& [id, _] : nodes_) all.insert(id);
+  return validate(all);
+}
+
+std::vector<std::string> Graph::validate(const std::set<std::string>& only) const {
   std::vector<std::string> problems;
   for (const auto& [id, n] : nodes_) {
+    if (!only.count(id)) continue;
     for (const InputPortSpec& in : n.type->inputs) {
       if (!in.required) continue;
       const bool linked = std::any_of(n.inputs.begin(), n.inputs.end(), [&](const Link& l) { return l.toPort == in.name; });

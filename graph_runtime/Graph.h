@@ -91,6 +91,8 @@ public:
   // Problems that stop a cook but are allowed while editing: required inputs
   // not connected. One message per problem, each naming node and port.
   std::vector<std::string> validate() const;
+  // The same, for the given nodes only (those a cook will actually visit).
+  std::vector<std::string> validate(const std::set<std::string>& only) const;
 
   nlohmann::json metadata = nlohmann::json::object();  // name, description, preset data: preserved
   // Relative file parameters resolve against this folder: the graph file's

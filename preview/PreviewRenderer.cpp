@@ -78,13 +78,10 @@ void PreviewRenderer::setMesh(const MeshData& m, const TangentFramesData& f) {
     throw std::runtime_error("the frames have " + std::to_string(f.dU.size()) + " vertices, the mesh " +
                              std::to_string(m.positions.size()) + ": bake them from this mesh");
   std::vector<Vertex> v(m.positions.size());
-  boundsMin_ = glm::vec3(1e30f);
-  boundsMax_ = glm::vec3(-1e30f);
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    v[i] = {m.positions[i], m.normals[i], m.uvs[i], f.dU[i], f.dV[i], f.normal[i]};
-    boundsMin_ = glm::min(boundsMin_, m.positions[i]);
-    boundsMax_ = glm::max(boundsMax_, m.positions[i]);
-  }
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = {m.positions[i], m.normals[i], m.uvs[i], f.dU[i], f.dV[i], f.normal[i]};
+  const MeshBounds b = meshBounds(m.positions);
+  boundsMin_ = b.min;
+  boundsMax_ = b.max;
   gl_.BindVertexArray(vao_);
   gl_.BindBuffer(GL_ARRAY_BUFFER, buffers_[0]);
   gl_.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(Vertex)), v.data(), GL_STATIC_DRAW);

@@ -80,6 +80,7 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
 
   std::optional<Graph> loaded;
   std::vector<std::string> sinks;
+  std::set<std::string> used;  // the sinks and everything upstream of them
   try {
     loaded.emplace(loadGraph(cl.graph, registry));
     const PresetInfo preset = presetInfo(*loaded, cl.graph.string());
@@ -97,13 +98,9 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
     }
     sinks = loaded->sinks();
     if (sinks.empty()) throw GraphError(cl.graph.string() + ": the graph has no sink node (SaveImage...) to cook");
-    const std::set<std::string> used = upstreamOf(*loaded, sinks);
+    used = upstreamOf(*loaded, sinks);
     std::string problems;
-    for (const std::string& p : loaded->validate()) {
-      const auto q = p.find('\'');
-      const std::string id = p.substr(q + 1, p.find('\'', q + 1) - q - 1);
-      if (used.count(id)) problems += "\n  " + p;
-    }
+    for (const std::string& p : loaded->validate(used)) problems += "\n  " + p;
     if (!problems.empty()) throw GraphError(cl.graph.string() + ": the graph cannot be cooked:" + problems);
   } catch (const GraphError& e) {
     err << "skingraph-cook: " << e.what() << "\n";
@@ -138,7 +135,7 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   CookOptions options;
   options.threads = threads;
   options.outputDir = cl.outputDir;
-  const std::size_t total = upstreamOf(graph, sinks).size();
+  const std::size_t total = used.size();
   std::mutex printMutex;
   std::size_t done = 0;
   options.onNodeDone = [&](const std::string& id, const NodeStatus& s) {

@@ -6,6 +6,15 @@
 
 namespace skg {
 
+MeshBounds meshBounds(const std::vector<glm::vec3>& positions) {
+  MeshBounds b;
+  for (const glm::vec3& p : positions) {
+    b.min = glm::min(b.min, p);
+    b.max = glm::max(b.max, p);
+  }
+  return b;
+}
+
 MeshValue::MeshValue(MeshData mesh) : mesh_(std::move(mesh)) {
   const std::size_t n = mesh_.positions.size();
   if (mesh_.normals.size() != n || mesh_.uvs.size() != n)

@@ -1,4 +1,5 @@
 #pragma once
+#include <cmath>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -15,6 +16,13 @@ struct MeshData {
   std::vector<glm::vec2> uvs;
   std::vector<glm::uvec3> triangles;
 };
+
+// Axis-aligned bounding box of positions (min > max when there are none).
+struct MeshBounds {
+  glm::vec3 min{INFINITY}, max{-INFINITY};
+  glm::vec3 centre() const { return 0.5f * (min + max); }
+};
+MeshBounds meshBounds(const std::vector<glm::vec3>& positions);
 
 class MeshValue final : public Value {
 public:

@@ -79,12 +79,7 @@ MeshData loadMeshFile(const std::filesystem::path& path, const MeshLoadOptions& 
       throw std::runtime_error(name + ": vertex " + std::to_string(i) + " has a non-finite UV");
   }
   if (o.centre) {
-    glm::vec3 lo(INFINITY), hi(-INFINITY);
-    for (const auto& p : out.positions) {
-      lo = glm::min(lo, p);
-      hi = glm::max(hi, p);
-    }
-    const glm::vec3 c = 0.5f * (lo + hi);
+    const glm::vec3 c = meshBounds(out.positions).centre();
     for (auto& p : out.positions) p -= c;
   }
   if (o.scale != 1.0f)
@@ -115,11 +110,8 @@ void writeGlb(const std::filesystem::path& path, const MeshData& m, const Tangen
     return accessors.size() - 1;
   };
   constexpr int kFloat = 5126, kUint = 5125, kArray = 34962, kElements = 34963;
-  glm::vec3 lo(INFINITY), hi(-INFINITY);
-  for (const auto& p : m.positions) {
-    lo = glm::min(lo, p);
-    hi = glm::max(hi, p);
-  }
+  const MeshBounds b = meshBounds(m.positions);
+  const glm::vec3 lo = b.min, hi = b.max;
   attributes["POSITION"] = addAccessor(m.positions.data(), n * sizeof(glm::vec3), "VEC3", kFloat, n, kArray,
                                        {{"min", {lo.x, lo.y, lo.z}}, {"max", {hi.x, hi.y, hi.z}}});
   attributes["NORMAL"] = addAccessor(m.normals.data(), n * sizeof(glm::vec3), "VEC3", kFloat, n, kArray);
