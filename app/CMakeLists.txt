@@ -11,3 +11,37 @@ target_compile_definitions(skingraph_cook_lib PRIVATE SKINGRAPH_PRESET_DIR="${SK
 
 add_executable(skingraph-cook cook/main.cpp)
 target_link_libraries(skingraph-cook PRIVATE skingraph_cook_lib skingraph_warnings)
+
+# skingraph: the Qt node editor. Its GL comes from Qt (QOpenGLWidget); the
+# preview library resolves entry points through Qt's context.
+find_package(Qt6 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets)
+add_library(skingraph_editor_lib STATIC
+  editor/CookScheduler.cpp
+  editor/Document.cpp
+  editor/EditCommands.cpp
+  editor/EditorApp.cpp
+  editor/EditorModel.cpp
+  editor/EditorStyle.cpp
+  editor/FrameItem.cpp
+  editor/GraphScene.cpp
+  editor/GraphView.cpp
+  editor/ImageViewer.cpp
+  editor/Inspector.cpp
+  editor/LinkItem.cpp
+  editor/MainWindow.cpp
+  editor/NodeItem.cpp
+  editor/NodePalette.cpp
+  editor/ParamEditors.cpp
+  editor/PreviewWidget.cpp
+  editor/ValueDisplay.cpp
+)
+set_target_properties(skingraph_editor_lib PROPERTIES AUTOMOC ON)
+target_include_directories(skingraph_editor_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/editor)
+target_link_libraries(skingraph_editor_lib
+  PUBLIC skingraph_nodes skingraph_preview skingraph_runtime Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets
+  PRIVATE skingraph_warnings)
+target_compile_definitions(skingraph_editor_lib PUBLIC QT_NO_KEYWORDS)
+
+add_executable(skingraph editor/main.cpp)
+target_link_libraries(skingraph PRIVATE skingraph_editor_lib skingraph_warnings)
+target_compile_definitions(skingraph PRIVATE SKINGRAPH_PRESET_DIR="${SKINGRAPH_PRESET_DIR}")

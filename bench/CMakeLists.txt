@@ -18,3 +18,7 @@ target_link_libraries(bench_preview PRIVATE skingraph_nodes skingraph_preview_he
 add_executable(bench_face bench_face.cpp)
 target_link_libraries(bench_face PRIVATE skingraph_nodes benchmark::benchmark skingraph_warnings)
 target_compile_definitions(bench_face PRIVATE SKINGRAPH_PRESETS="${SKINGRAPH_PRESET_DIR}")
+
+add_executable(bench_editor bench_editor.cpp)
+target_link_libraries(bench_editor PRIVATE skingraph_editor_lib benchmark::benchmark skingraph_warnings)
+target_compile_definitions(bench_editor PRIVATE SKINGRAPH_PRESETS="${SKINGRAPH_PRESET_DIR}")

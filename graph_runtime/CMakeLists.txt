@@ -7,6 +7,7 @@ add_library(skingraph_runtime STATIC
   Evaluator.cpp
   Graph.cpp
   GraphFile.cpp
+  GraphFragment.cpp
   Hash.cpp
   Memory.cpp
   MemoryCache.cpp

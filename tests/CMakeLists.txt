@@ -50,3 +50,20 @@ skingraph_test(test_app
     app/test_presets.cpp
   LIBS skingraph_nodes)
 add_dependencies(test_app skingraph-cook)
+
+# The editor's GUI tests drive the real window under xvfb-run (xcb platform).
+find_package(Qt6 REQUIRED COMPONENTS Test)
+add_executable(test_editor
+  app/editor/editor_test_main.cpp
+  app/editor/EditorTestSupport.cpp
+  app/editor/test_editor_files.cpp
+  app/editor/test_editor_window.cpp)
+target_include_directories(test_editor PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app/editor)
+target_link_libraries(test_editor PRIVATE skingraph_test_support skingraph_editor_lib Qt6::Test GTest::gtest skingraph_warnings)
+target_compile_definitions(test_editor PRIVATE SKINGRAPH_EDITOR_EXE="$<TARGET_FILE:skingraph>")
+add_dependencies(test_editor skingraph)
+find_program(XVFB_RUN xvfb-run REQUIRED)
+set_target_properties(test_editor PROPERTIES CROSSCOMPILING_EMULATOR
+  "${CMAKE_CURRENT_SOURCE_DIR}/app/editor/run-under-xvfb.sh")
+gtest_discover_tests(test_editor DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 ENVIRONMENT "QT_QPA_PLATFORM=xcb" RESOURCE_LOCK xvfb)

@@ -5,6 +5,36 @@
 
 namespace skg {
 
+PreviewSettings previewSettingsFromParams(const ParamSet& p) {
+  PreviewSettings s;
+  s.width = static_cast<int>(p.getInt("width"));
+  s.height = static_cast<int>(p.getInt("height"));
+  s.samples = static_cast<int>(p.getInt("samples"));
+  s.specular = p.getString("specular") == "vertex" ? SpecularMode::Vertex : SpecularMode::Pixel;
+  s.fineStructure = p.getBool("fine_structure");
+  s.diffuseScale = static_cast<float>(p.getFloat("diffuse_scale"));
+  for (int i = 0; i < 3; ++i) {
+    const std::string k = "lobe" + std::to_string(i);
+    s.brdf.lobes[i] = {glm::vec3(p.getVec3(k + "_cxy")), glm::vec3(p.getVec3(k + "_cz")), glm::vec3(p.getVec3(k + "_n"))};
+  }
+  s.lights.clear();
+  for (int i = 1; i <= 2; ++i) {
+    const std::string k = "light" + std::to_string(i);
+    if (p.getFloat(k + "_intensity") <= 0) continue;
+    PreviewLight l;
+    l.directional = p.getString(k + "_type") == "directional";
+    l.position = glm::vec3(p.getVec3(k + "_position"));
+    l.color = glm::vec3(glm::dvec3(p.getColor(k + "_color")));
+    l.intensity = static_cast<float>(p.getFloat(k + "_intensity"));
+    s.lights.push_back(l);
+  }
+  s.camera = {static_cast<float>(p.getFloat("azimuth_deg")), static_cast<float>(p.getFloat("elevation_deg")),
+              static_cast<float>(p.getFloat("distance")), static_cast<float>(p.getFloat("fov_deg"))};
+  s.exposure = static_cast<float>(p.getFloat("exposure"));
+  s.toneMap = p.getBool("tone_map");
+  return s;
+}
+
 NodeTypeInfo makeLafortuneViewNode() {
   const LafortuneBrdf skin = LafortuneBrdf::measuredSkin();
   NodeTypeInfo t;
@@ -51,32 +81,7 @@ NodeTypeInfo makeLafortuneViewNode() {
   t.params.push_back(ParamSpec::choice("backend", "auto", {"auto", "egl", "osmesa"}, "headless OpenGL: EGL surfaceless or OSMesa"));
   t.kernel = std::make_shared<FunctionKernel>([](ComputeContext& ctx) {
     const ParamSet& p = ctx.params();
-    PreviewSettings s;
-    s.width = static_cast<int>(p.getInt("width"));
-    s.height = static_cast<int>(p.getInt("height"));
-    s.samples = static_cast<int>(p.getInt("samples"));
-    s.specular = p.getString("specular") == "vertex" ? SpecularMode::Vertex : SpecularMode::Pixel;
-    s.fineStructure = p.getBool("fine_structure");
-    s.diffuseScale = static_cast<float>(p.getFloat("diffuse_scale"));
-    for (int i = 0; i < 3; ++i) {
-      const std::string k = "lobe" + std::to_string(i);
-      s.brdf.lobes[i] = {glm::vec3(p.getVec3(k + "_cxy")), glm::vec3(p.getVec3(k + "_cz")), glm::vec3(p.getVec3(k + "_n"))};
-    }
-    s.lights.clear();
-    for (int i = 1; i <= 2; ++i) {
-      const std::string k = "light" + std::to_string(i);
-      if (p.getFloat(k + "_intensity") <= 0) continue;
-      PreviewLight l;
-      l.directional = p.getString(k + "_type") == "directional";
-      l.position = glm::vec3(p.getVec3(k + "_position"));
-      l.color = glm::vec3(glm::dvec3(p.getColor(k + "_color")));
-      l.intensity = static_cast<float>(p.getFloat(k + "_intensity"));
-      s.lights.push_back(l);
-    }
-    s.camera = {static_cast<float>(p.getFloat("azimuth_deg")), static_cast<float>(p.getFloat("elevation_deg")),
-                static_cast<float>(p.getFloat("distance")), static_cast<float>(p.getFloat("fov_deg"))};
-    s.exposure = static_cast<float>(p.getFloat("exposure"));
-    s.toneMap = p.getBool("tone_map");
+    const PreviewSettings s = previewSettingsFromParams(p);
     RenderSession::Inputs in{ctx.input<MeshValue>("mesh"), ctx.input<TangentFramesValue>("frames"),
                              ctx.optionalInput<NormalMapValue>("normals"), ctx.optionalInput<ImageValue>("albedo")};
     if (in.albedo && in.albedo->image().channels() < 3) throw std::runtime_error("input 'albedo' must be RGB or RGBA");

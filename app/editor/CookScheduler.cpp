@@ -1,0 +1,204 @@
+#include "CookScheduler.h"
+
+#include <QMetaObject>
+
+#include "EditorModel.h"
+
+namespace skg {
+
+namespace {
+// Everything a cook of `targets` reads: the targets and all upstream of them.
+std::set<std::string> upstreamOf(const Graph& g, const std::vector<std::string>& targets) {
+  std::set<std::string> seen;
+  std::vector<std::string> stack(targets.begin(), targets.end());
+  while (!stack.empty()) {
+    std::string id = std::move(stack.back());
+    stack.pop_back();
+    if (!g.hasNode(id) || !seen.insert(id).second) continue;
+    for (const Link& l : g.node(id).inputs) stack.push_back(l.fromNode);
+  }
+  return seen;
+}
+}  // namespace
+
+CookScheduler::CookScheduler(EditorModel& model, std::size_t cacheBytes, QObject* parent)
+    : QObject(parent), model_(model), cache_(cacheBytes), evaluator_(cache_, nullptr, &board_) {
+  // Statuses are written by TBB workers; the node badges are updated on the UI thread.
+  board_.setListener([this](const std::string& node, const NodeStatus&) {
+    QMetaObject::invokeMethod(this, [this, node] { Q_EMIT statusChanged(node); }, Qt::QueuedConnection);
+  });
+  connect(&model_, &EditorModel::dirtied, this, &CookScheduler::onDirtied);
+  connect(&model_, &EditorModel::graphReset, this, [this] {
+    {
+      std::lock_guard lock(mutex_);
+      if (runningCancel_) runningCancel_->cancel();
+    }
+    results_.clear();
+    settled_.clear();
+    dirtiedAt_.clear();
+    board_.markDirty([this] {
+      std::set<std::string> all;
+      for (const auto& [id, n] : model_.graph().nodes()) all.insert(id);
+      return all;
+    }());
+    needCook_ = true;
+    debounce_.start();
+  });
+  // Coalesces a burst of edits (a slider drag) into one cook.
+  debounce_.setSingleShot(true);
+  debounce_.setInterval(15);
+  connect(&debounce_, &QTimer::timeout, this, &CookScheduler::startIfNeeded);
+  worker_ = std::thread([this] { workerLoop(); });
+}
+
+CookScheduler::~CookScheduler() {
+  {
+    std::lock_guard lock(mutex_);
+    quit_ = true;
+    if (runningCancel_) runningCancel_->cancel();
+    pending_.reset();
+  }
+  wake_.notify_all();
+  worker_.join();
+  board_.setListener({});
+}
+
+void CookScheduler::setWanted(const std::string& consumer, int stage, std::vector<std::string> nodes) {
+  auto& slot = wanted_[consumer][stage];
+  if (slot == nodes) return;
+  slot = std::move(nodes);
+  needCook_ = true;
+  debounce_.start();
+}
+
+CachedResultPtr CookScheduler::result(const std::string& node) const {
+  auto it = results_.find(node);
+  return it == results_.end() ? nullptr : it->second;
+}
+
+bool CookScheduler::busy() const {
+  std::lock_guard lock(mutex_);
+  return running_ || pending_ || needCook_ || undelivered_ > 0;
+}
+
+void CookScheduler::onDirtied(const std::set<std::string>& ids) {
+  board_.markDirty(ids);
+  for (const auto& id : ids) {
+    dirtiedAt_[id] = model_.generation();
+    results_.erase(id);
+    settled_.erase(id);
+  }
+  {
+    std::lock_guard lock(mutex_);
+    for (const auto& id : ids)
+      if (runningVisits_.count(id)) {
+        if (runningCancel_) runningCancel_->cancel();
+        break;
+      }
+  }
+  needCook_ = true;
+  debounce_.start();
+}
+
+void CookScheduler::startIfNeeded() {
+  if (!needCook_) return;
+  needCook_ = false;
+  const Graph& g = model_.graph();
+  auto job = std::make_unique<Job>();
+  std::map<int, std::vector<std::string>> stages;
+  for (const auto& [consumer, byStage] : wanted_)
+    for (const auto& [stage, nodes] : byStage)
+      for (const auto& n : nodes)
+        if (g.hasNode(n) && g.validate(upstreamOf(g, {n})).empty()) stages[stage].push_back(n);
+  for (auto& [stage, nodes] : stages) {
+    std::sort(nodes.begin(), nodes.end());
+    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+    std::erase_if(nodes, [&](const std::string& n) { return settled_.count(n) != 0; });  // already current (or failed)
+    if (nodes.empty()) continue;
+    const auto up = upstreamOf(g, nodes);
+    job->visits.insert(up.begin(), up.end());
+    job->stages.push_back(std::move(nodes));
+  }
+  if (job->stages.empty()) {
+    if (!busy()) Q_EMIT idle();
+    return;
+  }
+  job->snapshot = std::make_unique<Graph>(g);
+  job->generation = model_.generation();
+  job->cancel = std::make_shared<CancelToken>();
+  ++cooksStarted_;
+  {
+    std::lock_guard lock(mutex_);
+    pending_ = std::move(job);
+  }
+  wake_.notify_all();
+}
+
+void CookScheduler::workerLoop() {
+  for (;;) {
+    std::unique_ptr<Job> job;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [&] { return quit_ || pending_; });
+      if (quit_) return;
+      job = std::move(pending_);
+      running_ = true;
+      runningVisits_ = job->visits;
+      runningCancel_ = job->cancel;
+    }
+    for (const auto& stage : job->stages) {
+      if (job->cancel->cancelled()) break;
+      CookOptions options;
+      options.cancel = job->cancel;
+      CookResult r;
+      try {
+        r = evaluator_.cook(*job->snapshot, stage, options);
+      } catch (const std::exception&) {
+        break;  // a target vanished between snapshot and cook: the next job has the new graph
+      }
+      if (r.cancelled) break;
+      const std::uint64_t generation = job->generation;
+      {
+        std::lock_guard lock(mutex_);
+        ++undelivered_;
+      }
+      QMetaObject::invokeMethod(
+          this,
+          [this, generation, stage, results = r.results, computed = r.computed] {
+            deliver(generation, stage, results, computed);
+          },
+          Qt::QueuedConnection);
+    }
+    {
+      std::lock_guard lock(mutex_);
+      running_ = false;
+      runningVisits_.clear();
+      runningCancel_.reset();
+    }
+    QMetaObject::invokeMethod(this, [this] {
+      if (!busy()) Q_EMIT idle();
+    }, Qt::QueuedConnection);
+  }
+}
+
+void CookScheduler::deliver(std::uint64_t generation, const std::vector<std::string>& targets,
+                            std::map<std::string, CachedResultPtr> results, int computed) {
+  {
+    std::lock_guard lock(mutex_);
+    --undelivered_;
+  }
+  computedTotal_ += computed;
+  for (const auto& node : targets) {
+    auto it = dirtiedAt_.find(node);
+    if (it == dirtiedAt_.end() || it->second <= generation) settled_.insert(node);
+  }
+  for (auto& [node, result] : results) {
+    auto it = dirtiedAt_.find(node);
+    if (it != dirtiedAt_.end() && it->second > generation) continue;  // edited since this snapshot
+    if (!model_.graph().hasNode(node)) continue;
+    results_[node] = std::move(result);
+    Q_EMIT resultReady(node);
+  }
+}
+
+}  // namespace skg

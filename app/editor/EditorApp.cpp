@@ -1,0 +1,91 @@
+#include "EditorApp.h"
+
+#include <iostream>
+#include <stdexcept>
+
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QSurfaceFormat>
+#include <QThread>
+
+#include "CookScheduler.h"
+#include "MainWindow.h"
+#include "PreviewWidget.h"
+#include "graph_runtime/Memory.h"
+
+namespace skg {
+
+void prepareEditorProcess() {
+  tuneAllocatorForLargeImages();
+  QSurfaceFormat f;
+  f.setVersion(3, 3);
+  f.setProfile(QSurfaceFormat::CoreProfile);
+  f.setDepthBufferSize(24);
+  f.setSamples(4);
+  QSurfaceFormat::setDefaultFormat(f);
+}
+
+std::string editorUsage() {
+  return "usage: skingraph [GRAPH.json] [--screenshot FILE.png [--timeout SECONDS]]\n"
+         "  Opens the node editor on GRAPH.json (default: presets/full_face.json).\n"
+         "  --screenshot FILE.png  cook until the preview is complete, save the whole window, exit\n"
+         "  --timeout SECONDS      give up waiting after this long (exit 1; default 600)\n";
+}
+
+EditorCommandLine parseEditorCommandLine(const std::vector<std::string>& args) {
+  EditorCommandLine cl;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](const char* what) {
+      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs " + what);
+      return args[++i];
+    };
+    if (a == "-h" || a == "--help") cl.help = true;
+    else if (a == "--screenshot") cl.screenshot = value("a file name");
+    else if (a == "--timeout") {
+      const std::string v = value("a number of seconds");
+      try {
+        cl.timeoutSeconds = std::stod(v);
+      } catch (const std::exception&) {
+        throw std::invalid_argument("--timeout: '" + v + "' is not a number of seconds");
+      }
+      if (!(cl.timeoutSeconds > 0)) throw std::invalid_argument("--timeout must be positive");
+    } else if (!a.empty() && a[0] == '-') {
+      throw std::invalid_argument("unknown option '" + a + "'");
+    } else if (cl.graph.empty()) {
+      cl.graph = a;
+    } else {
+      throw std::invalid_argument("only one graph file can be opened (got '" + cl.graph.string() + "' and '" + a + "')");
+    }
+  }
+  return cl;
+}
+
+bool waitUntilCooked(MainWindow& window, double timeoutSeconds) {
+  QElapsedTimer t;
+  t.start();
+  int quietChecks = 0;
+  while (t.elapsed() < timeoutSeconds * 1000) {
+    QApplication::processEvents(QEventLoop::AllEvents, 50);
+    const bool done = !window.scheduler().busy() && (window.preview().viewNode().empty() || window.preview().hasHead());
+    quietChecks = done ? quietChecks + 1 : 0;
+    if (quietChecks >= 5) {
+      window.preview().update();
+      QApplication::processEvents(QEventLoop::AllEvents, 50);
+      return true;
+    }
+    QThread::msleep(10);
+  }
+  return false;
+}
+
+bool saveWindowScreenshot(MainWindow& window, const std::filesystem::path& file) {
+  const QPixmap shot = window.grab();
+  if (shot.isNull() || !shot.save(QString::fromStdString(file.string()))) {
+    std::cerr << "skingraph: cannot write the screenshot " << file << "\n";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace skg

@@ -1,0 +1,80 @@
+#pragma once
+// The graph as a QGraphicsScene: observes the EditorModel and mirrors it with
+// NodeItems and LinkItems; turns mouse gestures (drag a port to connect, drag
+// nodes to move them) into model edits. It never edits the Graph itself and
+// never computes: statuses and thumbnails come from the CookScheduler.
+
+#include <map>
+#include <set>
+#include <string>
+
+#include <QGraphicsScene>
+
+#include "graph_runtime/Graph.h"
+
+namespace skg {
+
+class CookScheduler;
+class EditorModel;
+class FrameItem;
+class LinkItem;
+class NodeItem;
+class PortItem;
+
+class GraphScene : public QGraphicsScene {
+  Q_OBJECT
+public:
+  GraphScene(EditorModel& model, CookScheduler& scheduler, QObject* parent = nullptr);
+
+  EditorModel& model() { return model_; }
+  NodeItem* nodeItem(const std::string& id) const;
+  std::vector<LinkItem*> linkItems() const;
+  std::set<std::string> selectedNodes() const;
+  void selectNodes(const std::set<std::string>& ids);
+
+  // A drag from a port: ports it cannot connect to dim until the drop.
+  void beginConnection(PortItem* port, QPointF scenePos);
+  bool connecting() const { return dragFrom_ != nullptr; }
+  // Frames: a titled backdrop around the selected nodes, kept in the graph's metadata.
+  void frameSelection(const QString& title);
+  void moveFrameGesture(int index, QPointF delta, bool finished);
+  void editFrameTitle(int index, const QString& title);
+  void removeFrame(int index);
+
+Q_SIGNALS:
+  void message(const QString& text);  // why an edit was refused, for the status bar
+  void nodeSelectionChanged();
+
+protected:
+  void mouseMoveEvent(QGraphicsSceneMouseEvent* e) override;
+  void mouseReleaseEvent(QGraphicsSceneMouseEvent* e) override;
+  void mousePressEvent(QGraphicsSceneMouseEvent* e) override;
+
+private:
+  void rebuild();
+  void addNodeItem(const std::string& id);
+  void removeNodeItem(const std::string& id);
+  void addLinkItem(const Link& link);
+  void removeLinkItem(const Link& link);
+  void syncPosition(const std::string& id);
+  void rebuildFrames();
+  void updateThumbnail(const std::string& id);
+  void endConnection(QPointF scenePos);
+  PortItem* portAt(QPointF scenePos) const;
+
+  EditorModel& model_;
+  CookScheduler& scheduler_;
+  std::map<std::string, NodeItem*> nodes_;
+  std::vector<LinkItem*> links_;
+  std::vector<FrameItem*> frames_;
+  // Connection drag
+  PortItem* dragFrom_ = nullptr;
+  std::optional<Link> detached_;  // a link picked up from an input by the drag
+  QGraphicsPathItem* dragPath_ = nullptr;
+  // Node move gesture
+  std::map<std::string, QPointF> pressPositions_;
+  std::map<std::string, QPointF> framePositions_;  // nodes carried by a frame drag
+  bool applyingModel_ = false;
+};
+
+}  // namespace skg

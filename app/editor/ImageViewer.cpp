@@ -1,0 +1,254 @@
+#include "ImageViewer.h"
+
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPushButton>
+#include <QVBoxLayout>
+
+#include "CookScheduler.h"
+#include "EditorModel.h"
+#include "ValueDisplay.h"
+#include "graph_runtime/values/LabelMapValue.h"
+
+namespace skg {
+
+// --- Canvas -------------------------------------------------------------------
+
+ImageCanvas::ImageCanvas(QWidget* parent) : QWidget(parent) {
+  setObjectName("imageCanvas");
+  setMouseTracking(true);
+  setMinimumSize(200, 150);
+}
+
+void ImageCanvas::setImage(const QImage& image, bool keepView) {
+  const bool sameSize = image.size() == image_.size();
+  image_ = image;
+  if (!keepView || !sameSize || !fitted_) fit();
+  update();
+}
+
+void ImageCanvas::setPoints(std::vector<std::pair<QString, QPointF>> uvPoints) {
+  points_ = std::move(uvPoints);
+  update();
+}
+
+void ImageCanvas::fit() {
+  if (image_.isNull()) return;
+  zoom_ = std::min(width() / double(image_.width()), height() / double(image_.height()));
+  offset_ = QPointF((width() - image_.width() * zoom_) / 2, (height() - image_.height() * zoom_) / 2);
+  fitted_ = true;
+  update();
+}
+
+QPointF ImageCanvas::imageToWidget(QPointF p) const { return offset_ + p * zoom_; }
+QPointF ImageCanvas::widgetToImage(QPointF p) const { return (p - offset_) / zoom_; }
+// UV: u right, v up; row 0 of the image is v = 1.
+QPointF ImageCanvas::uvToWidget(QPointF uv) const {
+  return imageToWidget(QPointF(uv.x() * image_.width(), (1.0 - uv.y()) * image_.height()));
+}
+
+void ImageCanvas::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.fillRect(rect(), QColor(28, 28, 30));
+  if (image_.isNull()) {
+    p.setPen(QColor(160, 160, 160));
+    p.drawText(rect(), Qt::AlignCenter, "no picture yet");
+    return;
+  }
+  // Magnified texels stay crisp; minified ones are filtered.
+  p.setRenderHint(QPainter::SmoothPixmapTransform, zoom_ < 1.0);
+  p.drawImage(QRectF(offset_, QSizeF(image_.width() * zoom_, image_.height() * zoom_)), image_);
+  p.setRenderHint(QPainter::Antialiasing);
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const QPointF w = uvToWidget(points_[i].second);
+    p.setPen(QPen(Qt::black, 3));
+    p.setBrush(int(i) == dragPoint_ ? QColor(255, 200, 60) : Qt::white);
+    p.drawEllipse(w, 6, 6);
+    p.setPen(Qt::white);
+    p.drawText(w + QPointF(9, -6), points_[i].first);
+  }
+}
+
+void ImageCanvas::wheelEvent(QWheelEvent* e) {
+  const double f = std::pow(1.0015, e->angleDelta().y());
+  const QPointF at = e->position();
+  const QPointF img = widgetToImage(at);
+  zoom_ = std::clamp(zoom_ * f, 0.01, 64.0);
+  offset_ = at - img * zoom_;
+  update();
+}
+
+void ImageCanvas::mousePressEvent(QMouseEvent* e) {
+  lastMouse_ = e->pos();
+  for (std::size_t i = 0; i < points_.size(); ++i)
+    if (QLineF(uvToWidget(points_[i].second), e->position()).length() < 9) {
+      dragPoint_ = int(i);
+      update();
+      return;
+    }
+  panning_ = true;
+}
+
+void ImageCanvas::mouseMoveEvent(QMouseEvent* e) {
+  if (dragPoint_ >= 0) {
+    const QPointF img = widgetToImage(e->position());
+    QPointF uv(img.x() / image_.width(), 1.0 - img.y() / image_.height());
+    uv = QPointF(std::clamp(uv.x(), 0.0, 1.0), std::clamp(uv.y(), 0.0, 1.0));
+    points_[std::size_t(dragPoint_)].second = uv;
+    update();
+    Q_EMIT pointDragged(dragPoint_, uv, false);
+  } else if (panning_) {
+    offset_ += e->pos() - lastMouse_;
+    update();
+  }
+  lastMouse_ = e->pos();
+  const QPointF img = widgetToImage(e->position());
+  Q_EMIT hovered(QPoint(int(std::floor(img.x())), int(std::floor(img.y()))));
+}
+
+void ImageCanvas::mouseReleaseEvent(QMouseEvent*) {
+  if (dragPoint_ >= 0) Q_EMIT pointDragged(dragPoint_, points_[std::size_t(dragPoint_)].second, true);
+  dragPoint_ = -1;
+  panning_ = false;
+  update();
+}
+
+void ImageCanvas::resizeEvent(QResizeEvent*) {
+  if (fitted_) fit();
+}
+
+// --- Viewer -------------------------------------------------------------------
+
+ImageViewer::ImageViewer(EditorModel& model, CookScheduler& scheduler, QWidget* parent)
+    : QWidget(parent), model_(model), scheduler_(scheduler), port_(new QComboBox(this)), channel_(new QComboBox(this)),
+      normals_(new QComboBox(this)), info_(new QLabel(this)), canvas_(new ImageCanvas(this)) {
+  setObjectName("imageViewer");
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  auto* bar = new QHBoxLayout;
+  channel_->addItems({"RGB", "R", "G", "B", "A"});
+  normals_->addItems({"encoded", "relief"});
+  normals_->setToolTip("Normal maps: encoded as colours (n * 0.5 + 0.5) or as shaded relief");
+  auto* fit = new QPushButton("Fit", this);
+  bar->addWidget(port_);
+  bar->addWidget(channel_);
+  bar->addWidget(normals_);
+  bar->addWidget(fit);
+  bar->addStretch();
+  layout->addLayout(bar);
+  layout->addWidget(canvas_, 1);
+  info_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  layout->addWidget(info_);
+  connect(fit, &QPushButton::clicked, canvas_, &ImageCanvas::fit);
+  connect(port_, &QComboBox::currentIndexChanged, this, [this] { refresh(false); });
+  connect(channel_, &QComboBox::currentIndexChanged, this, [this] { refresh(true); });
+  connect(normals_, &QComboBox::currentIndexChanged, this, [this] { refresh(true); });
+  connect(&scheduler_, &CookScheduler::resultReady, this, &ImageViewer::onResult);
+  connect(&model_, &EditorModel::paramChanged, this, [this](const std::string& n, const std::string& p) {
+    if (n == node_ && p == "points") refresh(true);
+  });
+  connect(&model_, &EditorModel::nodeRemoved, this, [this](const std::string& id) {
+    if (id == node_) showNode({});
+  });
+  connect(canvas_, &ImageCanvas::pointDragged, this, [this](int index, QPointF uv, bool finished) {
+    if (!model_.graph().hasNode(node_)) return;
+    auto pts = model_.graph().node(node_).params.getPoints("points");
+    if (index < 0 || index >= int(pts.size())) return;
+    pts[std::size_t(index)].position = {uv.x(), uv.y()};
+    model_.setParam(node_, "points", ParamValue(pts), 2);
+    if (finished) model_.endMerge();
+  });
+  connect(canvas_, &ImageCanvas::hovered, this, [this](QPoint px) {
+    const QImage& img = canvas_->image();
+    QString text = port_->itemData(port_->currentIndex(), Qt::UserRole + 1).toString();
+    if (img.valid(px)) {
+      const QColor c = img.pixelColor(px);
+      text += QString("   (%1, %2)  display %3 %4 %5").arg(px.x()).arg(px.y()).arg(c.red()).arg(c.green()).arg(c.blue());
+    }
+    text += QString("   zoom %1 %").arg(int(canvas_->zoom() * 100));
+    info_->setText(text);
+  });
+}
+
+std::string ImageViewer::albedoSource() const {
+  if (!model_.graph().hasNode(node_)) return {};
+  for (const Link& l : model_.graph().node(node_).inputs)
+    if (l.toPort == "albedo") return l.fromNode;
+  return {};
+}
+
+void ImageViewer::showNode(const std::string& id) {
+  node_ = model_.graph().hasNode(id) ? id : std::string();
+  {
+    QSignalBlocker b(port_);
+    port_->clear();
+    if (!node_.empty()) {
+      const auto& outs = model_.graph().node(node_).type->outputs;
+      for (std::size_t i = 0; i < outs.size(); ++i) port_->addItem(QString::fromStdString(outs[i].name), int(i));
+    }
+  }
+  std::vector<std::string> wanted;
+  if (!node_.empty()) wanted.push_back(node_);
+  if (const std::string a = albedoSource(); !a.empty() && model_.graph().node(node_).type->name == "RegionMask")
+    wanted.push_back(a);
+  scheduler_.setWanted("viewer", 1, wanted);
+  refresh(false);
+}
+
+void ImageViewer::onResult(const std::string& node) {
+  if (node == node_ || node == albedoSource()) refresh(true);
+}
+
+void ImageViewer::refresh(bool keepView) {
+  if (node_.empty()) {
+    canvas_->setImage({}, false);
+    canvas_->setPoints({});
+    info_->setText("Select a node to view its output.");
+    return;
+  }
+  const GraphNode& n = model_.graph().node(node_);
+  CachedResultPtr r = scheduler_.result(node_);
+  const int port = std::max(0, port_->currentIndex());
+  DisplayOptions o;
+  o.channel = DisplayChannel(channel_->currentIndex());
+  o.normals = NormalDisplay(normals_->currentIndex());
+  QImage image;
+  QString text;
+  if (r && std::size_t(port) < r->outputs.size()) {
+    const Value& v = *r->outputs[std::size_t(port)];
+    image = displayImage(v, o);
+    text = describeValue(v);
+    // RegionMask: the labels over the albedo they were made from, and its points.
+    if (n.type->name == "RegionMask" && v.type() == ValueType::LabelMap) {
+      if (CachedResultPtr a = scheduler_.result(albedoSource()); a && !a->outputs.empty()) {
+        for (const auto& out : a->outputs)
+          if (out->type() == ValueType::Image) {
+            QImage albedo = displayImage(*out, {}).scaled(image.size(), Qt::IgnoreAspectRatio, Qt::SmoothTransformation);
+            QPainter p(&albedo);
+            p.setOpacity(0.45);
+            p.drawImage(0, 0, image);
+            p.end();
+            image = albedo;
+            break;
+          }
+      }
+    }
+  } else {
+    const NodeStatus s = scheduler_.status(node_);
+    text = s.state == NodeState::Error ? "error: " + QString::fromStdString(s.message) : "cooking…";
+  }
+  std::vector<std::pair<QString, QPointF>> points;
+  if (n.type->name == "RegionMask")
+    for (const NamedPoint& pt : n.params.getPoints("points"))
+      points.emplace_back(QString::fromStdString(pt.name), QPointF(pt.position.x, pt.position.y));
+  // While a node recooks after an edit its last picture stays up (a point drag keeps its canvas).
+  if (!image.isNull() || !keepView) canvas_->setImage(image, keepView);
+  canvas_->setPoints(points);
+  port_->setItemData(port, text, Qt::UserRole + 1);
+  info_->setText(text);
+}
+
+}  // namespace skg

@@ -1,0 +1,76 @@
+#pragma once
+// The 2D viewer: the selected node's picture outputs with zoom (wheel, about
+// the cursor) and pan (drag), a channel choice, normal maps encoded or as
+// shaded relief, and the value under the cursor. For RegionMask the labels
+// are shown over the albedo, with the region points drawn on it: drag them to
+// move them (one undoable step per drag).
+
+#include <QImage>
+#include <QWidget>
+
+#include "graph_runtime/Value.h"
+#include "ValueDisplay.h"
+
+class QComboBox;
+class QLabel;
+
+namespace skg {
+
+class CookScheduler;
+class EditorModel;
+
+class ImageCanvas : public QWidget {
+  Q_OBJECT
+public:
+  explicit ImageCanvas(QWidget* parent);
+  void setImage(const QImage& image, bool keepView);
+  const QImage& image() const { return image_; }
+  void setPoints(std::vector<std::pair<QString, QPointF>> uvPoints);  // empty: no overlay
+  void fit();
+  double zoom() const { return zoom_; }
+  QPointF imageToWidget(QPointF imagePx) const;
+  QPointF widgetToImage(QPointF widgetPx) const;
+  QPointF uvToWidget(QPointF uv) const;
+
+Q_SIGNALS:
+  void pointDragged(int index, QPointF uv, bool finished);
+  void hovered(QPoint imagePixel);
+
+protected:
+  void paintEvent(QPaintEvent*) override;
+  void wheelEvent(QWheelEvent* e) override;
+  void mousePressEvent(QMouseEvent* e) override;
+  void mouseMoveEvent(QMouseEvent* e) override;
+  void mouseReleaseEvent(QMouseEvent* e) override;
+  void resizeEvent(QResizeEvent*) override;
+
+private:
+  QImage image_;
+  std::vector<std::pair<QString, QPointF>> points_;
+  double zoom_ = 1.0;
+  QPointF offset_;  // widget position of the image's top-left corner
+  QPoint lastMouse_;
+  int dragPoint_ = -1;
+  bool panning_ = false, fitted_ = false;
+};
+
+class ImageViewer : public QWidget {
+  Q_OBJECT
+public:
+  ImageViewer(EditorModel& model, CookScheduler& scheduler, QWidget* parent = nullptr);
+  void showNode(const std::string& id);
+  ImageCanvas* canvas() const { return canvas_; }
+
+private:
+  void refresh(bool keepView);
+  void onResult(const std::string& node);
+  std::string albedoSource() const;  // RegionMask's albedo input node, if linked
+  EditorModel& model_;
+  CookScheduler& scheduler_;
+  std::string node_;
+  QComboBox *port_, *channel_, *normals_;
+  QLabel* info_;
+  ImageCanvas* canvas_;
+};
+
+}  // namespace skg

@@ -1,0 +1,36 @@
+#pragma once
+// The inspector: the selected node's parameters as widgets (ParamEditors),
+// with their docs as tooltips and a reset-to-default button each. Edits go
+// to the model as undoable steps (a slider drag is one); the widgets follow
+// the model when it changes from elsewhere (undo, the viewers).
+
+#include <map>
+#include <string>
+
+#include <QScrollArea>
+
+namespace skg {
+
+class EditorModel;
+class ParamEditor;
+
+class Inspector : public QScrollArea {
+  Q_OBJECT
+public:
+  explicit Inspector(EditorModel& model, QWidget* parent = nullptr);
+  void showNode(const std::string& id);  // empty: nothing selected
+  const std::string& node() const { return node_; }
+  ParamEditor* editor(const std::string& param) const;
+
+Q_SIGNALS:
+  void message(const QString& text);
+
+private:
+  void rebuild();
+  void refresh(const std::string& node, const std::string& param);
+  EditorModel& model_;
+  std::string node_;
+  std::map<std::string, ParamEditor*> editors_;
+};
+
+}  // namespace skg

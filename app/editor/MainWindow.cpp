@@ -1,0 +1,463 @@
+#include "MainWindow.h"
+
+#include <iostream>
+
+#include <QApplication>
+#include <QCheckBox>
+#include <QClipboard>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QSettings>
+#include <QStatusBar>
+#include <QVBoxLayout>
+
+#include "CookScheduler.h"
+#include "EditorModel.h"
+#include "GraphScene.h"
+#include "GraphView.h"
+#include "ImageViewer.h"
+#include "LinkItem.h"
+#include "Inspector.h"
+#include "NodeItem.h"
+#include "NodePalette.h"
+#include "PreviewWidget.h"
+#include "graph_runtime/GraphFile.h"
+#include "graph_runtime/GraphFragment.h"
+#include "graph_runtime/Preset.h"
+
+namespace skg {
+
+namespace fs = std::filesystem;
+static const char* kMime = "application/x-skingraph-graph";
+
+MainWindow::MainWindow(const NodeRegistry& registry, EditorOptions options, QWidget* parent)
+    : QMainWindow(parent), registry_(registry), options_(std::move(options)),
+      model_(std::make_unique<EditorModel>(registry)),
+      scheduler_(std::make_unique<CookScheduler>(*model_, options_.cacheBytes)) {
+  setObjectName("mainWindow");
+  windowTag_ = std::to_string(QCoreApplication::applicationPid()) + "-" + std::to_string(reinterpret_cast<std::uintptr_t>(this));
+  scene_ = new GraphScene(*model_, *scheduler_, this);
+  palette_ = new NodePalette(registry_, this);
+  view_ = new GraphView(scene_, palette_, this);
+  setCentralWidget(view_);
+  buildDocks();
+  buildMenus();
+  statusBar()->showMessage("Ready");
+  connect(scene_, &GraphScene::message, this, [this](const QString& m) { showMessage(m); });
+  connect(inspector_, &Inspector::message, this, [this](const QString& m) { showMessage(m); });
+  connect(scene_, &GraphScene::nodeSelectionChanged, this, &MainWindow::onSelectionChanged);
+  connect(view_, &GraphView::addNodeRequested, this, [this](const QString& type, QPointF at) {
+    std::string id;
+    if (std::string why = model_->addNode(type.toStdString(), at, &id); !why.empty()) return showMessage(QString::fromStdString(why));
+    scene_->selectNodes({id});
+  });
+  connect(view_, &GraphView::contextMenuRequested, this, [this](QPoint global, QPointF at) {
+    QMenu menu(this);
+    QGraphicsItem* hit = scene_->itemAt(at, view_->transform());
+    while (hit && !dynamic_cast<NodeItem*>(hit)) hit = hit->parentItem();
+    if (auto* node = dynamic_cast<NodeItem*>(hit)) {
+      if (!node->isSelected()) scene_->selectNodes({node->id()});
+      menu.addAction("Duplicate", this, &MainWindow::duplicateSelection);
+      menu.addAction("Copy", this, &MainWindow::copySelection);
+      menu.addAction("Delete", this, &MainWindow::deleteSelection);
+      menu.addAction("Frame selection in a backdrop", this, [this] { scene_->frameSelection("Frame"); });
+      if (node->nodeType().name == "LafortuneView")
+        menu.addAction("Show in the 3D preview", this, [this, id = node->id()] { preview_->setViewNode(id); });
+    } else {
+      QMenu* add = menu.addMenu("Add node");
+      std::map<std::string, QMenu*> byCategory;
+      for (const std::string& t : registry_.typeNames()) {
+        const std::string& c = registry_.get(t).category;
+        if (!byCategory[c]) byCategory[c] = add->addMenu(QString::fromStdString(c));
+        byCategory[c]->addAction(QString::fromStdString(t), this, [this, t, at] { Q_EMIT view_->addNodeRequested(QString::fromStdString(t), at); });
+      }
+      menu.addMenu(presetMenu_);
+      menu.addAction("Paste", this, &MainWindow::paste);
+      menu.addAction("Frame all", view_, &GraphView::frameAll);
+    }
+    menu.exec(global);
+  });
+  connect(&model_->undoStack(), &QUndoStack::cleanChanged, this, &MainWindow::updateTitle);
+  connect(&model_->undoStack(), &QUndoStack::indexChanged, this, [this] { autosaveCurrent_ = false; });
+  connect(model_.get(), &EditorModel::pathChanged, this, &MainWindow::updateTitle);
+  connect(model_.get(), &EditorModel::nodeAdded, this, &MainWindow::updateThumbnailWants);
+  connect(model_.get(), &EditorModel::nodeRemoved, this, &MainWindow::updateThumbnailWants);
+  connect(model_.get(), &EditorModel::graphReset, this, &MainWindow::updateThumbnailWants);
+  autosaveTimer_.setInterval(30000);
+  connect(&autosaveTimer_, &QTimer::timeout, this, &MainWindow::autosaveNow);
+  autosaveTimer_.start();
+  resize(1600, 950);
+  updateTitle();
+  if (options_.offerRecovery)
+    QTimer::singleShot(0, this, [this] {
+      const auto found = findRecoveries();
+      if (found.empty()) return;
+      const Recovery& r = found.front();
+      const auto answer = QMessageBox::question(
+          this, "Recover", QString("SkinGraph found unsaved work from a session that did not close cleanly:\n%1\n\nRecover it?")
+                               .arg(r.document.empty() ? QString("an untitled graph") : QString::fromStdString(r.document.string())));
+      if (answer == QMessageBox::Yes) recover(r);
+      else fs::remove(r.autosaveFile);
+    });
+}
+
+MainWindow::~MainWindow() {
+  // Views observe the model and scheduler: they go first.
+  delete view_;
+  delete scene_;
+  delete preview_;
+  delete viewer_;
+  delete inspector_;
+  scheduler_.reset();
+}
+
+void MainWindow::buildDocks() {
+  inspector_ = new Inspector(*model_);
+  viewer_ = new ImageViewer(*model_, *scheduler_);
+  preview_ = new PreviewWidget(*model_, *scheduler_);
+  auto dock = [this](const QString& title, QWidget* w, Qt::DockWidgetArea area) {
+    auto* d = new QDockWidget(title, this);
+    d->setObjectName(title);
+    d->setWidget(w);
+    addDockWidget(area, d);
+    return d;
+  };
+  // 3D preview with its toggles and frame time.
+  auto* previewPane = new QWidget;
+  auto* pl = new QVBoxLayout(previewPane);
+  pl->setContentsMargins(0, 0, 0, 0);
+  auto* bar = new QHBoxLayout;
+  fineStructure_ = new QCheckBox("Fine structure");
+  fineStructure_->setObjectName("fineStructure");
+  fineStructure_->setChecked(true);
+  specular_ = new QComboBox;
+  specular_->setObjectName("specularMode");
+  specular_->addItems({"pixel", "vertex"});
+  specular_->setToolTip("Lafortune lobes on the per-pixel normal, or on vertex normals (the paper's 2001 hardware)");
+  previewStatus_ = new QLabel;
+  bar->addWidget(fineStructure_);
+  bar->addWidget(new QLabel("Specular:"));
+  bar->addWidget(specular_);
+  bar->addStretch();
+  pl->addLayout(bar);
+  pl->addWidget(preview_, 1);
+  pl->addWidget(previewStatus_);
+  auto syncToggles = [this] {
+    const std::string v = preview_->viewNode();
+    if (!model_->graph().hasNode(v)) return;
+    const ParamSet& p = model_->graph().node(v).params;
+    QSignalBlocker a(fineStructure_), b(specular_);
+    fineStructure_->setChecked(p.getBool("fine_structure"));
+    specular_->setCurrentText(QString::fromStdString(p.getString("specular")));
+  };
+  connect(model_.get(), &EditorModel::paramChanged, this, syncToggles);
+  connect(model_.get(), &EditorModel::graphReset, this, syncToggles);
+  connect(fineStructure_, &QCheckBox::toggled, this, [this](bool on) {
+    if (!preview_->viewNode().empty()) model_->setParam(preview_->viewNode(), "fine_structure", ParamValue(on));
+  });
+  connect(specular_, &QComboBox::currentTextChanged, this, [this](const QString& t) {
+    if (!preview_->viewNode().empty()) model_->setParam(preview_->viewNode(), "specular", ParamValue(t.toStdString()));
+  });
+  connect(preview_, &PreviewWidget::frameDrawn, this, [this] { previewStatus_->setText(preview_->statusText()); });
+  dock("3D Preview", previewPane, Qt::RightDockWidgetArea);
+  dock("Inspector", inspector_, Qt::RightDockWidgetArea);
+  QDockWidget* v = dock("2D Viewer", viewer_, Qt::LeftDockWidgetArea);
+  v->setMinimumWidth(360);
+}
+
+void MainWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu("&File");
+  file->addAction("&New", QKeySequence::New, this, [this] {
+    if (maybeSave()) newDocument();
+  });
+  file->addAction("&Open…", QKeySequence::Open, this, [this] {
+    if (!maybeSave()) return;
+    const QString f = QFileDialog::getOpenFileName(this, "Open graph", QString(), "SkinGraph graphs (*.json)");
+    if (!f.isEmpty()) openFile(f.toStdString());
+  });
+  recentMenu_ = file->addMenu("Open &Recent");
+  rebuildRecentMenu();
+  file->addAction("&Save", QKeySequence::Save, this, &MainWindow::save);
+  file->addAction("Save &As…", QKeySequence::SaveAs, this, [this] {
+    const QString f = QFileDialog::getSaveFileName(this, "Save graph as", QString(), "SkinGraph graphs (*.json)");
+    if (!f.isEmpty()) saveTo(f.toStdString());
+  });
+  file->addSeparator();
+  presetMenu_ = file->addMenu("Insert &Preset");
+  rebuildPresetMenu();
+  file->addSeparator();
+  file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
+
+  QMenu* edit = menuBar()->addMenu("&Edit");
+  QAction* undo = model_->undoStack().createUndoAction(this, "&Undo");
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = model_->undoStack().createRedoAction(this, "&Redo");
+  redo->setShortcut(QKeySequence::Redo);
+  edit->addAction(undo);
+  edit->addAction(redo);
+  edit->addSeparator();
+  edit->addAction("&Copy", QKeySequence::Copy, this, &MainWindow::copySelection);
+  edit->addAction("&Paste", QKeySequence::Paste, this, &MainWindow::paste);
+  edit->addAction("D&uplicate", QKeySequence(Qt::CTRL | Qt::Key_D), this, &MainWindow::duplicateSelection);
+  QAction* del = edit->addAction("&Delete", this, &MainWindow::deleteSelection);
+  del->setShortcuts({QKeySequence::Delete, QKeySequence(Qt::Key_Backspace)});
+  edit->addAction("Select &All", QKeySequence::SelectAll, this, [this] {
+    for (QGraphicsItem* i : scene_->items())
+      if (dynamic_cast<NodeItem*>(i)) i->setSelected(true);
+  });
+  edit->addAction("&Frame Selection in a Backdrop", QKeySequence(Qt::CTRL | Qt::Key_G), this, [this] { scene_->frameSelection("Frame"); });
+
+  QMenu* viewMenu = menuBar()->addMenu("&View");
+  viewMenu->addAction("Frame &All", view_, &GraphView::frameAll);
+  viewMenu->addAction("Frame &Selected", view_, &GraphView::frameSelected);
+  for (QDockWidget* d : findChildren<QDockWidget*>()) viewMenu->addAction(d->toggleViewAction());
+}
+
+void MainWindow::showMessage(const QString& text, int ms) {
+  lastMessage_ = text;
+  statusBar()->showMessage(text, ms);
+}
+
+void MainWindow::reportError(const QString& title, const QString& text) {
+  showMessage(text);
+  if (options_.batch) std::cerr << "skingraph: " << text.toStdString() << "\n";
+  else QMessageBox::warning(this, title, text);
+}
+
+void MainWindow::updateTitle() {
+  const fs::path& p = model_->path();
+  setWindowTitle(QString("%1[*] — SkinGraph").arg(p.empty() ? QString("untitled") : QString::fromStdString(p.filename().string())));
+  setWindowModified(model_->isModified());
+}
+
+void MainWindow::updateThumbnailWants() {
+  std::vector<std::string> nodes;
+  for (const auto& [id, n] : model_->graph().nodes()) {
+    if (n.type->sink || n.type->category == "Render") continue;  // renders live in the 3D preview
+    for (const auto& o : n.type->outputs)
+      if (o.type == ValueType::Image || o.type == ValueType::NormalMap || o.type == ValueType::LabelMap ||
+          o.type == ValueType::PhotoSet) {
+        nodes.push_back(id);
+        break;
+      }
+  }
+  scheduler_->setWanted("thumbnails", 2, nodes);
+}
+
+void MainWindow::onSelectionChanged() {
+  const auto sel = scene_->selectedNodes();
+  const std::string id = sel.size() == 1 ? *sel.begin() : std::string();
+  inspector_->showNode(id);
+  if (!id.empty()) viewer_->showNode(id);
+}
+
+// --- Files ----------------------------------------------------------------------
+
+void MainWindow::newDocument() {
+  removeAutosave();
+  model_->reset(Graph(registry_), {});
+  autosaveCurrent_ = true;
+}
+
+bool MainWindow::openFile(const fs::path& path) {
+  try {
+    Graph g = loadGraph(path, registry_);
+    removeAutosave();
+    model_->reset(g, path);
+    autosaveCurrent_ = true;
+    addRecent(path);
+    view_->frameAll();
+    showMessage(QString("Opened %1 (%2 nodes)").arg(QString::fromStdString(path.string())).arg(g.nodes().size()));
+    return true;
+  } catch (const std::exception& e) {
+    reportError("Open", QString::fromStdString(e.what()));
+    return false;
+  }
+}
+
+bool MainWindow::saveTo(const fs::path& path) {
+  try {
+    const fs::path previousAutosave = autosaveFile();
+    model_->setPath(path);
+    saveDocument(model_->graph(), path);
+    model_->markSaved();
+    std::error_code ec;
+    fs::remove(previousAutosave, ec);
+    removeAutosave();
+    addRecent(path);
+    showMessage("Saved " + QString::fromStdString(path.string()));
+    return true;
+  } catch (const std::exception& e) {
+    reportError("Save", QString::fromStdString(e.what()));
+    return false;
+  }
+}
+
+bool MainWindow::save() {
+  if (model_->path().empty()) {
+    const QString f = QFileDialog::getSaveFileName(this, "Save graph", QString(), "SkinGraph graphs (*.json)");
+    return !f.isEmpty() && saveTo(f.toStdString());
+  }
+  return saveTo(model_->path());
+}
+
+fs::path MainWindow::autosaveFile() const { return autosavePathFor(model_->path(), windowTag_); }
+
+void MainWindow::autosaveNow() {
+  if (!model_->isModified() || autosaveCurrent_) return;
+  try {
+    writeAutosave(model_->graph(), model_->path(), autosaveFile());
+    autosaveCurrent_ = true;
+  } catch (const std::exception& e) {
+    showMessage(QString("Autosave failed: %1").arg(e.what()));
+  }
+}
+
+void MainWindow::removeAutosave() {
+  std::error_code ec;
+  fs::remove(autosaveFile(), ec);
+}
+
+bool MainWindow::recover(const Recovery& r) {
+  try {
+    Graph g = loadRecovery(r, registry_);
+    model_->reset(g, r.document);
+    // The recovered graph is not what is on disk: it shows as modified until saved.
+    model_->undoStack().resetClean();
+    updateTitle();
+    std::error_code ec;
+    fs::remove(r.autosaveFile, ec);
+    autosaveCurrent_ = false;
+    view_->frameAll();
+    showMessage("Recovered " + QString::fromStdString(r.autosaveFile.string()));
+    return true;
+  } catch (const std::exception& e) {
+    showMessage(QString("Recovery failed: %1").arg(e.what()));
+    return false;
+  }
+}
+
+bool MainWindow::maybeSave() {
+  if (!model_->isModified()) return true;
+  const auto answer = QMessageBox::warning(this, "Unsaved changes",
+                                           QString("%1 has unsaved changes. Save them?")
+                                               .arg(model_->path().empty() ? QString("The graph")
+                                                                            : QString::fromStdString(model_->path().filename().string())),
+                                           QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+  if (answer == QMessageBox::Cancel) return false;
+  if (answer == QMessageBox::Save) return save();
+  return true;
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+  if (!maybeSave()) return e->ignore();
+  removeAutosave();  // a clean close: nothing to recover
+  e->accept();
+}
+
+void MainWindow::addRecent(const fs::path& path) {
+  QSettings settings("SkinGraph", "editor");
+  QStringList recent = settings.value("recent").toStringList();
+  const QString p = QString::fromStdString(fs::absolute(path).string());
+  recent.removeAll(p);
+  recent.prepend(p);
+  while (recent.size() > 10) recent.removeLast();
+  settings.setValue("recent", recent);
+  rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+  recentMenu_->clear();
+  const QStringList recent = QSettings("SkinGraph", "editor").value("recent").toStringList();
+  for (const QString& p : recent)
+    recentMenu_->addAction(p, this, [this, p] {
+      if (maybeSave()) openFile(p.toStdString());
+    });
+  recentMenu_->setEnabled(!recent.isEmpty());
+}
+
+void MainWindow::rebuildPresetMenu() {
+  presetMenu_->clear();
+  for (const PresetEntry& e : findPresets(presetSearchPath(options_.presetDir)))
+    presetMenu_->addAction(QString::fromStdString(e.name), this, [this, path = e.path] { insertPreset(path); })
+        ->setToolTip(QString::fromStdString(e.path.string()));
+}
+
+// --- Edit -----------------------------------------------------------------------
+
+void MainWindow::copySelection() {
+  const auto ids = scene_->selectedNodes();
+  if (ids.empty()) return;
+  const std::string text = graphToJson(extractFragment(model_->graph(), ids)).dump(1);
+  auto* mime = new QMimeData;
+  mime->setData(kMime, QByteArray::fromStdString(text));
+  mime->setText(QString::fromStdString(text));
+  QApplication::clipboard()->setMimeData(mime);
+  showMessage(QString("Copied %1 node(s)").arg(ids.size()));
+}
+
+void MainWindow::paste() {
+  const QMimeData* mime = QApplication::clipboard()->mimeData();
+  if (!mime) return;
+  const QByteArray data = mime->hasFormat(kMime) ? mime->data(kMime) : mime->text().toUtf8();
+  try {
+    const Graph fragment = graphFromJson(upgradeGraphDocument(nlohmann::json::parse(data.toStdString()), "clipboard"), registry_, "clipboard");
+    const QPoint local = view_->mapFromGlobal(QCursor::pos());
+    const QPointF at = view_->mapToScene(view_->rect().contains(local) ? local : view_->rect().center());
+    const auto ids = model_->addFragment(fragment, at, "Paste");
+    scene_->selectNodes({ids.begin(), ids.end()});
+  } catch (const std::exception& e) {
+    showMessage(QString("Paste: the clipboard holds no SkinGraph nodes (%1)").arg(e.what()));
+  }
+}
+
+void MainWindow::duplicateSelection() {
+  const auto ids = scene_->selectedNodes();
+  if (ids.empty()) return;
+  const Graph fragment = extractFragment(model_->graph(), ids);
+  QPointF topLeft(1e300, 1e300);
+  for (const auto& id : ids) {
+    const QPointF p = EditorModel::nodePosition(model_->graph().node(id));
+    topLeft = QPointF(std::min(topLeft.x(), p.x()), std::min(topLeft.y(), p.y()));
+  }
+  const auto added = model_->addFragment(fragment, topLeft + QPointF(40, 40), "Duplicate");
+  scene_->selectNodes({added.begin(), added.end()});
+}
+
+void MainWindow::deleteSelection() {
+  if (scene_->connecting()) return;
+  const auto ids = scene_->selectedNodes();
+  model_->undoStack().beginMacro("Delete");
+  for (QGraphicsItem* i : scene_->selectedItems())
+    if (auto* l = dynamic_cast<LinkItem*>(i); l && !ids.count(l->link().toNode) && !ids.count(l->link().fromNode))
+      model_->disconnectLink(l->link());
+  model_->removeNodes(ids);
+  model_->undoStack().endMacro();
+}
+
+void MainWindow::insertPreset(const fs::path& path) {
+  try {
+    const Graph preset = loadGraph(path, registry_);
+    const PresetInfo info = presetInfo(preset, path.string());
+    Graph prefixed(registry_);
+    skg::insertPreset(prefixed, preset, info, path.stem().string());
+    const QPointF at = view_->mapToScene(view_->rect().center());
+    model_->undoStack().beginMacro("Insert preset " + QString::fromStdString(path.stem().string()));
+    const auto ids = model_->addFragment(prefixed, at, "Insert preset");
+    scene_->selectNodes({ids.begin(), ids.end()});
+    scene_->frameSelection(QString::fromStdString(path.stem().string()));
+    model_->undoStack().endMacro();
+    showMessage(QString("Inserted preset %1 (%2 nodes)").arg(QString::fromStdString(path.stem().string())).arg(ids.size()));
+  } catch (const std::exception& e) {
+    showMessage(QString::fromStdString(e.what()));
+  }
+}
+
+}  // namespace skg

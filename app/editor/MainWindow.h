@@ -1,0 +1,110 @@
+#pragma once
+// The editor's window: the graph view in the middle, the inspector, the 2D
+// viewer and the live 3D preview in docks, File/Edit/View menus. It wires the
+// model (the document), the scheduler (all computation, off the UI thread)
+// and the views together; it owns no computation itself.
+
+#include <filesystem>
+#include <memory>
+
+#include <QMainWindow>
+#include <QTimer>
+
+#include "Document.h"
+
+class QCheckBox;
+class QComboBox;
+class QLabel;
+class QMenu;
+
+namespace skg {
+
+class CookScheduler;
+class EditorModel;
+class GraphScene;
+class GraphView;
+class ImageViewer;
+class Inspector;
+class NodePalette;
+class NodeRegistry;
+class PreviewWidget;
+
+struct EditorOptions {
+  std::filesystem::path presetDir;  // the install's presets folder (Insert Preset, the default graph)
+  std::size_t cacheBytes = std::size_t(3) << 30;
+  bool offerRecovery = true;        // ask about autosaves at start-up (tests drive recovery directly)
+  bool batch = false;               // --screenshot: errors go to stderr, never to a modal dialog
+};
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+public:
+  MainWindow(const NodeRegistry& registry, EditorOptions options, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  // File operations; each returns false (with the reason shown) when it did not happen.
+  bool openFile(const std::filesystem::path& path);
+  bool saveTo(const std::filesystem::path& path);
+  bool save();
+  void newDocument();
+  void autosaveNow();
+  std::filesystem::path autosaveFile() const;
+  bool recover(const Recovery& recovery);
+  // Asks about unsaved changes: true when it is fine to discard the document.
+  bool maybeSave();
+
+  // Edit operations (also the menu actions).
+  void copySelection();
+  void paste();
+  void duplicateSelection();
+  void deleteSelection();
+  void insertPreset(const std::filesystem::path& preset);
+
+  EditorModel& model() { return *model_; }
+  CookScheduler& scheduler() { return *scheduler_; }
+  GraphScene& scene() { return *scene_; }
+  GraphView& view() { return *view_; }
+  Inspector& inspector() { return *inspector_; }
+  ImageViewer& viewer() { return *viewer_; }
+  PreviewWidget& preview() { return *preview_; }
+  NodePalette& palette() { return *palette_; }
+  QString lastMessage() const { return lastMessage_; }
+
+protected:
+  void closeEvent(QCloseEvent* e) override;
+
+private:
+  void buildMenus();
+  void buildDocks();
+  void showMessage(const QString& text, int ms = 8000);
+  void reportError(const QString& title, const QString& text);
+  void updateTitle();
+  void updateThumbnailWants();
+  void onSelectionChanged();
+  void addRecent(const std::filesystem::path& path);
+  void rebuildRecentMenu();
+  void rebuildPresetMenu();
+  void removeAutosave();
+
+  const NodeRegistry& registry_;
+  EditorOptions options_;
+  std::unique_ptr<EditorModel> model_;
+  std::unique_ptr<CookScheduler> scheduler_;
+  GraphScene* scene_ = nullptr;
+  GraphView* view_ = nullptr;
+  NodePalette* palette_ = nullptr;
+  Inspector* inspector_ = nullptr;
+  ImageViewer* viewer_ = nullptr;
+  PreviewWidget* preview_ = nullptr;
+  QCheckBox* fineStructure_ = nullptr;
+  QComboBox* specular_ = nullptr;
+  QLabel* previewStatus_ = nullptr;
+  QMenu* recentMenu_ = nullptr;
+  QMenu* presetMenu_ = nullptr;
+  QTimer autosaveTimer_;
+  QString lastMessage_;
+  std::string windowTag_;
+  bool autosaveCurrent_ = true;  // the autosave file (if any) holds the document as it is
+};
+
+}  // namespace skg

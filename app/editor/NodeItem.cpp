@@ -1,0 +1,183 @@
+#include "NodeItem.h"
+
+#include <QGraphicsScene>
+#include <QGraphicsSceneMouseEvent>
+#include <QPainter>
+#include <QToolTip>
+
+#include "EditorStyle.h"
+#include "GraphScene.h"
+
+namespace skg {
+
+namespace {
+constexpr double kHeader = 22, kPortRow = 16, kThumb = 64, kPad = 6;
+
+bool hasPicture(ValueType t) {
+  return t == ValueType::Image || t == ValueType::NormalMap || t == ValueType::LabelMap || t == ValueType::PhotoSet;
+}
+}  // namespace
+
+PortItem::PortItem(NodeItem* node, std::string port, bool isInput, std::vector<ValueType> types, bool multi)
+    : QGraphicsItem(node), node_(node), port_(std::move(port)), isInput_(isInput), types_(std::move(types)), multi_(multi) {
+  setAcceptHoverEvents(true);
+  setCursor(Qt::CrossCursor);
+  QString tip = QString::fromStdString(port_) + " (";
+  for (std::size_t i = 0; i < types_.size(); ++i)
+    tip += (i ? " | " : "") + QString::fromStdString(std::string(valueTypeName(types_[i])));
+  setToolTip(tip + (multi_ ? ", several links" : "") + ")");
+}
+
+QRectF PortItem::boundingRect() const { return {-kRadius - 2, -kRadius - 2, 2 * kRadius + 4, 2 * kRadius + 4}; }
+
+void PortItem::paint(QPainter* p, const QStyleOptionGraphicsItem*, QWidget*) {
+  QColor c = valueTypeColor(types_.front());
+  if (dimmed_) c = c.darker(300);
+  p->setRenderHint(QPainter::Antialiasing);
+  p->setPen(QPen(highlighted_ ? Qt::white : QColor(20, 20, 20), highlighted_ ? 2.5 : 1.2));
+  p->setBrush(c);
+  if (multi_) p->drawRoundedRect(QRectF(-kRadius, -kRadius, 2 * kRadius, 2 * kRadius), 2, 2);
+  else p->drawEllipse(QPointF(0, 0), kRadius, kRadius);
+}
+
+void PortItem::setDimmed(bool d) {
+  if (d == dimmed_) return;
+  dimmed_ = d;
+  update();
+}
+
+void PortItem::setHighlighted(bool h) {
+  if (h == highlighted_) return;
+  highlighted_ = h;
+  update();
+}
+
+void PortItem::mousePressEvent(QGraphicsSceneMouseEvent* e) {
+  if (e->button() != Qt::LeftButton) return QGraphicsItem::mousePressEvent(e);
+  if (auto* s = dynamic_cast<GraphScene*>(scene())) s->beginConnection(this, e->scenePos());
+  e->accept();
+}
+
+void PortItem::hoverEnterEvent(QGraphicsSceneHoverEvent*) { setHighlighted(true); }
+void PortItem::hoverLeaveEvent(QGraphicsSceneHoverEvent*) { setHighlighted(false); }
+
+NodeItem::NodeItem(const GraphNode& node) : id_(node.id), type_(node.type) {
+  setFlags(ItemIsMovable | ItemIsSelectable | ItemSendsGeometryChanges);
+  // Nodes redraw from a cached pixmap while the view pans and zooms: what
+  // keeps a 500-node graph fluid on a software rasteriser.
+  // setCacheMode(DeviceCoordinateCache);
+  const auto& t = *node.type;
+  for (std::size_t i = 0; i < t.outputs.size(); ++i)
+    if (thumbnailOutput_ < 0 && hasPicture(t.outputs[i].type) && t.category != "Render") thumbnailOutput_ = int(i);
+  const std::size_t rows = std::max(t.inputs.size(), t.outputs.size());
+  bodyTop_ = kHeader + kPad + rows * kPortRow;
+  height_ = bodyTop_ + (thumbnailOutput_ >= 0 ? kThumb + kPad : 0) + 10;
+  for (std::size_t i = 0; i < t.inputs.size(); ++i) {
+    auto* p = new PortItem(this, t.inputs[i].name, true, t.inputs[i].accepts, t.inputs[i].multi);
+    p->setPos(0, kHeader + kPad + kPortRow * (i + 0.5));
+    ports_.push_back(p);
+  }
+  for (std::size_t i = 0; i < t.outputs.size(); ++i) {
+    auto* p = new PortItem(this, t.outputs[i].name, false, {t.outputs[i].type}, false);
+    p->setPos(width_, kHeader + kPad + kPortRow * (i + 0.5));
+    ports_.push_back(p);
+  }
+  updateToolTip();
+}
+
+QRectF NodeItem::boundingRect() const { return {-2, -2, width_ + 4, height_ + 4}; }
+
+PortItem* NodeItem::input(const std::string& port) const {
+  for (PortItem* p : ports_)
+    if (p->isInput() && p->port() == port) return p;
+  return nullptr;
+}
+
+PortItem* NodeItem::output(const std::string& port) const {
+  for (PortItem* p : ports_)
+    if (!p->isInput() && p->port() == port) return p;
+  return nullptr;
+}
+
+void NodeItem::paint(QPainter* p, const QStyleOptionGraphicsItem*, QWidget*) {
+  p->setRenderHint(QPainter::Antialiasing);
+  const QRectF body(0, 0, width_, height_);
+  p->setPen(QPen(isSelected() ? QColor(255, 200, 60) : QColor(15, 15, 15), isSelected() ? 2.5 : 1.0));
+  p->setBrush(QColor(48, 48, 52));
+  p->drawRoundedRect(body, 5, 5);
+  // Header
+  QPainterPath header;
+  header.addRoundedRect(QRectF(0, 0, width_, kHeader), 5, 5);
+  p->fillPath(header, categoryColor(type_->category));
+  p->setPen(Qt::white);
+  QFont f = p->font();
+  f.setBold(true);
+  f.setPointSizeF(8.5);
+  p->setFont(f);
+  p->drawText(QRectF(8, 0, width_ - 30, kHeader), Qt::AlignVCenter | Qt::AlignLeft,
+              p->fontMetrics().elidedText(QString::fromStdString(id_), Qt::ElideRight, int(width_ - 34)));
+  // Status badge
+  p->setPen(QPen(QColor(20, 20, 20), 1));
+  p->setBrush(nodeStateColor(status_.state));
+  p->drawEllipse(QPointF(width_ - 12, kHeader / 2), 5, 5);
+  // Port labels
+  f.setBold(false);
+  f.setPointSizeF(7.5);
+  p->setFont(f);
+  p->setPen(QColor(210, 210, 210));
+  for (const PortItem* port : ports_) {
+    const QPointF at = port->pos();
+    const QRectF r = port->isInput() ? QRectF(at.x() + 10, at.y() - 8, width_ / 2, 16)
+                                     : QRectF(at.x() - width_ / 2 - 10, at.y() - 8, width_ / 2, 16);
+    p->drawText(r, Qt::AlignVCenter | (port->isInput() ? Qt::AlignLeft : Qt::AlignRight), QString::fromStdString(port->port()));
+  }
+  // Type name and thumbnail
+  p->setPen(QColor(150, 150, 150));
+  if (thumbnailOutput_ >= 0) {
+    const QRectF box((width_ - kThumb * 1.6) / 2, bodyTop_, kThumb * 1.6, kThumb);
+    p->fillRect(box, QColor(30, 30, 32));
+    if (!thumbnail_.isNull()) {
+      QSizeF s = thumbnail_.size();
+      s.scale(box.size(), Qt::KeepAspectRatio);
+      p->drawImage(QRectF(box.center() - QPointF(s.width() / 2, s.height() / 2), s), thumbnail_);
+    }
+  }
+  p->drawText(QRectF(6, height_ - 14, width_ - 12, 12), Qt::AlignCenter, QString::fromStdString(type_->name));
+  // Progress bar while computing
+  if (status_.state == NodeState::Computing) {
+    const QRectF bar(4, kHeader + 1, width_ - 8, 3);
+    p->fillRect(bar, QColor(20, 20, 20));
+    p->fillRect(QRectF(bar.left(), bar.top(), bar.width() * std::clamp(status_.progress, 0.0, 1.0), bar.height()),
+                nodeStateColor(NodeState::Computing));
+  }
+}
+
+void NodeItem::setStatus(const NodeStatus& status) {
+  const bool changed = status.state != status_.state || status.progress != status_.progress || status.message != status_.message;
+  status_ = status;
+  if (!changed) return;
+  updateToolTip();
+  update();
+}
+
+void NodeItem::setThumbnail(const QImage& image) {
+  thumbnail_ = image;
+  update();
+}
+
+void NodeItem::updateToolTip() {
+  QString tip = QString("<b>%1</b> (%2)<br>%3").arg(QString::fromStdString(id_), QString::fromStdString(type_->name),
+                                                    QString::fromStdString(type_->doc).toHtmlEscaped());
+  tip += "<br>status: " + QString::fromStdString(std::string(nodeStateName(status_.state)));
+  if (status_.state == NodeState::Computing) tip += QString(" %1 %").arg(int(status_.progress * 100));
+  if (status_.state == NodeState::Clean && status_.seconds > 0) tip += QString(" (%1 s)").arg(status_.seconds, 0, 'f', 2);
+  if (!status_.message.empty()) tip += "<br><span style='color:#e44'>" + QString::fromStdString(status_.message).toHtmlEscaped() + "</span>";
+  setToolTip(tip);
+}
+
+QVariant NodeItem::itemChange(GraphicsItemChange change, const QVariant& value) {
+  if (change == ItemPositionHasChanged) Q_EMIT moved();
+  return QGraphicsObject::itemChange(change, value);
+}
+
+}  // namespace skg

@@ -1,0 +1,83 @@
+#pragma once
+// One node in the graph view: a header coloured by category, typed ports,
+// a status badge (clean, dirty, computing with progress, error with the
+// message on hover) and a thumbnail of its first picture output. Items only
+// draw; edits go to the EditorModel through the GraphScene.
+
+#include <QGraphicsObject>
+#include <QImage>
+
+#include "graph_runtime/Graph.h"
+#include "graph_runtime/NodeStatus.h"
+
+namespace skg {
+
+class NodeItem;
+
+class PortItem : public QGraphicsItem {
+public:
+  PortItem(NodeItem* node, std::string port, bool isInput, std::vector<ValueType> types, bool multi);
+  QRectF boundingRect() const override;
+  void paint(QPainter* p, const QStyleOptionGraphicsItem*, QWidget*) override;
+
+  NodeItem* nodeItem() const { return node_; }
+  const std::string& port() const { return port_; }
+  bool isInput() const { return isInput_; }
+  const std::vector<ValueType>& types() const { return types_; }
+  QPointF anchor() const { return scenePos(); }  // where links attach
+  void setDimmed(bool d);
+  void setHighlighted(bool h);
+  static constexpr double kRadius = 6.0;
+
+protected:
+  void mousePressEvent(QGraphicsSceneMouseEvent* e) override;
+  void hoverEnterEvent(QGraphicsSceneHoverEvent* e) override;
+  void hoverLeaveEvent(QGraphicsSceneHoverEvent* e) override;
+
+private:
+  NodeItem* node_;
+  std::string port_;
+  bool isInput_;
+  std::vector<ValueType> types_;
+  bool multi_;
+  bool dimmed_ = false, highlighted_ = false;
+};
+
+class NodeItem : public QGraphicsObject {
+  Q_OBJECT
+public:
+  NodeItem(const GraphNode& node);
+  QRectF boundingRect() const override;
+  void paint(QPainter* p, const QStyleOptionGraphicsItem*, QWidget*) override;
+
+  const std::string& id() const { return id_; }
+  const NodeTypeInfo& nodeType() const { return *type_; }
+  PortItem* input(const std::string& port) const;
+  PortItem* output(const std::string& port) const;
+  const std::vector<PortItem*>& ports() const { return ports_; }
+
+  void setStatus(const NodeStatus& status);
+  const NodeStatus& status() const { return status_; }
+  void setThumbnail(const QImage& image);
+  bool hasThumbnail() const { return !thumbnail_.isNull(); }
+  // The first output with a picture (Image, NormalMap, LabelMap, PhotoSet), or -1.
+  int thumbnailOutput() const { return thumbnailOutput_; }
+
+Q_SIGNALS:
+  void moved();
+
+protected:
+  QVariant itemChange(GraphicsItemChange change, const QVariant& value) override;
+
+private:
+  void updateToolTip();
+  std::string id_;
+  const NodeTypeInfo* type_;
+  std::vector<PortItem*> ports_;
+  NodeStatus status_;
+  QImage thumbnail_;
+  int thumbnailOutput_ = -1;
+  double width_ = 170, height_ = 0, bodyTop_ = 0;
+};
+
+}  // namespace skg

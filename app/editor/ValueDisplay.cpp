@@ -1,0 +1,162 @@
+#include "ValueDisplay.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include "graph_runtime/values/ImageValue.h"
+#include "graph_runtime/values/LabelMapValue.h"
+#include "graph_runtime/values/MeshValue.h"
+#include "graph_runtime/values/NormalMapValue.h"
+#include "graph_runtime/values/PhotoSetValue.h"
+#include "graph_runtime/values/ReportValue.h"
+#include "graph_runtime/values/TangentFramesValue.h"
+#include "io/ImageFile.h"
+
+namespace skg {
+
+namespace {
+
+cv::Mat shrink(const cv::Mat& m, int maxSide, int interpolation = cv::INTER_AREA) {
+  if (maxSide <= 0 || std::max(m.cols, m.rows) <= maxSide) return m;
+  const double s = double(maxSide) / std::max(m.cols, m.rows);
+  cv::Mat out;
+  cv::resize(m, out, cv::Size(std::max(1, int(m.cols * s)), std::max(1, int(m.rows * s))), 0, 0, interpolation);
+  return out;
+}
+
+// float32 display values in [0,1] (1 or 3 channels, RGB order) -> QImage.
+QImage toQImage(const cv::Mat& f) {
+  cv::Mat rgb;
+  if (f.channels() == 1) cv::cvtColor(f, rgb, cv::COLOR_GRAY2RGB);
+  else rgb = f;
+  cv::Mat bytes;
+  rgb.convertTo(bytes, CV_8UC3, 255.0);
+  QImage img(bytes.cols, bytes.rows, QImage::Format_RGB888);
+  for (int y = 0; y < bytes.rows; ++y) std::memcpy(img.scanLine(y), bytes.ptr(y), std::size_t(bytes.cols) * 3);
+  return img;
+}
+
+cv::Mat pickChannel(const cv::Mat& image, DisplayChannel c) {
+  const int n = image.channels();
+  if (c == DisplayChannel::RGB) {
+    if (n == 1) return image;
+    cv::Mat rgb;
+    if (n == 2) {
+      cv::Mat planes[2];
+      cv::split(image, planes);
+      cv::merge(std::vector<cv::Mat>{planes[0], planes[1], cv::Mat::zeros(image.size(), CV_32F)}, rgb);
+    } else if (n == 4) {
+      cv::cvtColor(image, rgb, cv::COLOR_RGBA2RGB);
+    } else {
+      rgb = image;
+    }
+    return rgb;
+  }
+  const int index = c == DisplayChannel::R ? 0 : c == DisplayChannel::G ? 1 : c == DisplayChannel::B ? 2 : 3;
+  if (index >= n) return cv::Mat(image.size(), CV_32F, cv::Scalar(c == DisplayChannel::A ? 1.0 : 0.0));
+  cv::Mat out;
+  cv::extractChannel(image, out, index);
+  return out;
+}
+
+QImage imagePicture(const cv::Mat& image, const DisplayOptions& o) {
+  cv::Mat m = pickChannel(shrink(image, o.maxSide), o.channel).clone();
+  // Colour is linear in memory; a screen wants sRGB. Alpha and single
+  // channels are data, shown as they are.
+  if (o.channel == DisplayChannel::RGB && m.channels() == 3) {
+    cv::max(m, 0.0, m);
+    linearToSrgbInPlace(m);
+  }
+  cv::min(cv::max(m, 0.0), 1.0, m);
+  return toQImage(m);
+}
+
+QImage normalPicture(const NormalMapValue& v, const DisplayOptions& o) {
+  const cv::Mat n = shrink(v.normals(), o.maxSide);
+  cv::Mat out(n.size(), CV_32FC3);
+  const glm::vec3 light = glm::normalize(glm::vec3(-0.5f, 0.6f, 0.62f));  // from the upper left, as relief maps are lit
+  for (int y = 0; y < n.rows; ++y) {
+    const auto* src = n.ptr<cv::Vec3f>(y);
+    auto* dst = out.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < n.cols; ++x) {
+      const cv::Vec3f& v3 = src[x];
+      if (o.normals == NormalDisplay::Relief) {
+        // Rows run downward in memory while +y of the normal points up the texture.
+        const float s = std::clamp(v3[0] * light.x + v3[1] * light.y + v3[2] * light.z, 0.0f, 1.0f);
+        dst[x] = cv::Vec3f(s, s, s);
+      } else {
+        dst[x] = cv::Vec3f(v3[0] * 0.5f + 0.5f, v3[1] * 0.5f + 0.5f, v3[2] * 0.5f + 0.5f);
+      }
+    }
+  }
+  if (o.channel != DisplayChannel::RGB && o.normals == NormalDisplay::Encoded) out = pickChannel(out, o.channel);
+  return toQImage(out);
+}
+
+QImage labelPicture(const LabelMapValue& v, const DisplayOptions& o) {
+  const cv::Mat l = shrink(v.labels(), o.maxSide, cv::INTER_NEAREST);
+  QImage img(l.cols, l.rows, QImage::Format_RGB32);
+  for (int y = 0; y < l.rows; ++y) {
+    auto* dst = reinterpret_cast<QRgb*>(img.scanLine(y));
+    const int* src = l.ptr<int>(y);
+    for (int x = 0; x < l.cols; ++x) dst[x] = regionColor(src[x]);
+  }
+  return img;
+}
+
+}  // namespace
+
+QRgb regionColor(int label) {
+  static const QRgb palette[] = {qRgb(230, 159, 0), qRgb(86, 180, 233), qRgb(0, 158, 115), qRgb(240, 228, 66),
+                                 qRgb(0, 114, 178), qRgb(213, 94, 0),   qRgb(204, 121, 167), qRgb(160, 160, 160)};
+  if (label < 0) return qRgb(40, 40, 40);
+  return palette[label % 8];
+}
+
+QImage displayImage(const Value& value, const DisplayOptions& o) {
+  switch (value.type()) {
+    case ValueType::Image:
+      return imagePicture(static_cast<const ImageValue&>(value).image(), o);
+    case ValueType::NormalMap:
+      return normalPicture(static_cast<const NormalMapValue&>(value), o);
+    case ValueType::LabelMap:
+      return labelPicture(static_cast<const LabelMapValue&>(value), o);
+    case ValueType::PhotoSet: {
+      const auto& images = static_cast<const PhotoSetValue&>(value).images();
+      return images.empty() ? QImage() : imagePicture(images.front(), o);
+    }
+    default:
+      return {};
+  }
+}
+
+QString describeValue(const Value& value) {
+  auto size = [](const cv::Mat& m) { return QString("%1 x %2").arg(m.cols).arg(m.rows); };
+  switch (value.type()) {
+    case ValueType::Image: {
+      const auto& m = static_cast<const ImageValue&>(value).image();
+      return QString("Image %1, %2 channel(s)").arg(size(m)).arg(m.channels());
+    }
+    case ValueType::NormalMap:
+      return "NormalMap " + size(static_cast<const NormalMapValue&>(value).normals());
+    case ValueType::LabelMap: {
+      const auto& v = static_cast<const LabelMapValue&>(value);
+      return QString("LabelMap %1, %2 regions").arg(size(v.labels())).arg(v.names().size());
+    }
+    case ValueType::PhotoSet: {
+      const auto& v = static_cast<const PhotoSetValue&>(value);
+      return QString("PhotoSet: %1 photographs").arg(v.images().size()) +
+             (v.images().empty() ? QString() : ", " + size(v.images().front()));
+    }
+    case ValueType::Mesh: {
+      const auto& m = static_cast<const MeshValue&>(value).mesh();
+      return QString("Mesh: %1 vertices, %2 triangles").arg(m.positions.size()).arg(m.triangles.size());
+    }
+    case ValueType::TangentFrames:
+      return "TangentFrames";
+    case ValueType::Report:
+      return "Report: " + QString::fromStdString(static_cast<const ReportValue&>(value).doc().dump()).left(200);
+  }
+  return {};
+}
+
+}  // namespace skg

@@ -1,0 +1,29 @@
+#pragma once
+// Pictures of port values for the editor: thumbnails on nodes and the 2D
+// viewer. Images are linear in memory and shown sRGB-encoded; normal maps
+// encoded (n * 0.5 + 0.5) or as shaded relief; label maps in region colours.
+
+#include <QImage>
+#include <QString>
+
+#include "graph_runtime/Value.h"
+
+namespace skg {
+
+enum class DisplayChannel { RGB, R, G, B, A };
+enum class NormalDisplay { Encoded, Relief };
+
+struct DisplayOptions {
+  DisplayChannel channel = DisplayChannel::RGB;
+  NormalDisplay normals = NormalDisplay::Encoded;
+  int maxSide = 0;  // > 0: downsampled (area filter) so the longer side is at most this
+};
+
+// A null QImage when the value has no picture (meshes, frames, reports).
+QImage displayImage(const Value& value, const DisplayOptions& options = {});
+// One line: type and size ("NormalMap 4096 x 2048", "Mesh: 12928 vertices, 25600 triangles").
+QString describeValue(const Value& value);
+// A distinct colour per region label (labels < 0: dark grey).
+QRgb regionColor(int label);
+
+}  // namespace skg

@@ -1,0 +1,50 @@
+// skingraph: the node editor. Opens the default full-face graph unless a
+// graph file is given; `--screenshot` cooks, saves the window and exits.
+#include <iostream>
+
+#include <QApplication>
+
+#include "BuiltinNodes.h"
+#include "EditorApp.h"
+#include "GraphView.h"
+#include "MainWindow.h"
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  skg::EditorCommandLine cl;
+  try {
+    cl = skg::parseEditorCommandLine(args);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "skingraph: " << e.what() << "\n\n" << skg::editorUsage();
+    return 2;
+  }
+  if (cl.help) {
+    std::cout << skg::editorUsage();
+    return 0;
+  }
+  skg::prepareEditorProcess();
+  QApplication app(argc, argv);
+  QApplication::setApplicationName("SkinGraph");
+  skg::NodeRegistry registry;
+  skg::registerBuiltinNodes(registry);
+  skg::EditorOptions options;
+  options.presetDir = SKINGRAPH_PRESET_DIR;
+  options.offerRecovery = cl.screenshot.empty();
+  options.batch = !cl.screenshot.empty();
+  if (const char* mb = std::getenv("SKINGRAPH_CACHE_MB")) options.cacheBytes = std::size_t(std::atoll(mb)) << 20;
+  skg::MainWindow window(registry, options);
+  const std::filesystem::path graph = cl.graph.empty() ? options.presetDir / "full_face.json" : cl.graph;
+  window.show();
+  if (!window.openFile(graph)) {
+    if (!cl.screenshot.empty()) return 1;
+  }
+  if (!cl.screenshot.empty()) {
+    if (!skg::waitUntilCooked(window, cl.timeoutSeconds)) {
+      std::cerr << "skingraph: the graph did not finish cooking within " << cl.timeoutSeconds << " s\n";
+      return 1;
+    }
+    window.view().frameAll();
+    return skg::saveWindowScreenshot(window, cl.screenshot) ? 0 : 1;
+  }
+  return app.exec();
+}

@@ -1,0 +1,142 @@
+// The editor's interactive figures. Needs a display with GL (the 3D preview
+// is a QOpenGLWidget): run as
+//   xvfb-run -a -s "-screen 0 1920x1080x24" build/bench/bench_editor
+// - a 500-node graph panned and zoomed: the time of one repaint of the view;
+// - opening the default graph: the time until the 3D preview shows the head.
+#include <benchmark/benchmark.h>
+
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QThread>
+
+#include "BuiltinNodes.h"
+#include "CookScheduler.h"
+#include "EditorApp.h"
+#include "EditorModel.h"
+#include "GraphScene.h"
+#include "GraphView.h"
+#include "MainWindow.h"
+#include "NodePalette.h"
+#include "PreviewWidget.h"
+#include "graph_runtime/Memory.h"
+
+namespace {
+
+const skg::NodeRegistry& registry() {
+  static const skg::NodeRegistry r = [] {
+    skg::NodeRegistry reg;
+    skg::registerBuiltinNodes(reg);
+    return reg;
+  }();
+  return r;
+}
+
+// 125 capture chains (VirtualMold -> PhotometricStereo -> Flatten -> Synthesize) in a grid: 500 nodes, 375 links.
+skg::Graph fiveHundredNodes() {
+  skg::Graph g(registry());
+  for (int c = 0; c < 125; ++c) {
+    const std::string s = std::to_string(c);
+    const double x0 = (c % 5) * 960.0, y0 = (c / 5) * 200.0;
+    const char* types[] = {"VirtualMold", "PhotometricStereo", "Flatten", "Synthesize"};
+    const std::string ids[] = {"mold" + s, "ps" + s, "flat" + s, "grow" + s};
+    for (int i = 0; i < 4; ++i) {
+      g.addNode(types[i], ids[i]);
+      g.setUi(ids[i], {{"x", x0 + i * 230.0}, {"y", y0}});
+    }
+    g.connect(ids[0] + ".photos", ids[1] + ".photos");
+    g.connect(ids[1] + ".normals", ids[2] + ".normals");
+    g.connect(ids[2] + ".normals", ids[3] + ".exemplar");
+  }
+  return g;
+}
+
+struct ViewFixture {
+  skg::EditorModel model{registry()};
+  skg::CookScheduler scheduler{model, std::size_t(256) << 20};
+  skg::GraphScene scene{model, scheduler};
+  skg::NodePalette palette{registry(), nullptr};
+  skg::GraphView view{&scene, &palette};
+  ViewFixture() {
+    model.reset(fiveHundredNodes(), {});
+    view.resize(1280, 800);
+    view.show();
+    QApplication::processEvents();
+  }
+};
+
+void repaint(skg::GraphView& v) {
+  v.viewport()->repaint();
+  v.minimap()->viewport()->repaint();
+}
+
+// The whole graph in view (every node and link drawn): the worst case.
+void BM_PanFrame500Nodes_All(benchmark::State& state) {
+  ViewFixture f;
+  f.view.frameAll();
+  int i = 0;
+  for (auto _ : state) {
+    f.view.translate((i++ % 2) ? 7 : -7, 3 * ((i % 4) - 1.5));
+    repaint(f.view);
+  }
+}
+BENCHMARK(BM_PanFrame500Nodes_All)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// Working zoom (1:1), a few dozen nodes on screen.
+void BM_PanFrame500Nodes_Working(benchmark::State& state) {
+  ViewFixture f;
+  f.view.setTransform(QTransform());
+  f.view.centerOn(1000, 1000);
+  int i = 0;
+  for (auto _ : state) {
+    f.view.translate((i++ % 2) ? 9 : -9, 4);
+    repaint(f.view);
+  }
+}
+BENCHMARK(BM_PanFrame500Nodes_Working)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_ZoomFrame500Nodes(benchmark::State& state) {
+  ViewFixture f;
+  f.view.frameAll();
+  f.view.zoomBy(4.0, QPointF(640, 400));
+  int i = 0;
+  for (auto _ : state) {
+    f.view.zoomBy((i++ / 10) % 2 ? 1.05 : 1 / 1.05, QPointF(640, 400));
+    repaint(f.view);
+  }
+}
+BENCHMARK(BM_ZoomFrame500Nodes)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// From opening presets/full_face.json to the first preview frame with the head on it.
+void BM_OpenDefaultGraphToFirstPreview(benchmark::State& state) {
+  for (auto _ : state) {
+    skg::EditorOptions o;
+    o.presetDir = SKINGRAPH_PRESETS;
+    o.offerRecovery = false;
+    QElapsedTimer t;
+    t.start();
+    skg::MainWindow w(registry(), o);
+    w.show();
+    w.openFile(o.presetDir / "full_face.json");
+    while (!w.preview().hasHead()) {
+      QApplication::processEvents(QEventLoop::AllEvents, 5);
+      if (t.elapsed() > 120000) {
+        state.SkipWithError("no preview within 120 s");
+        break;
+      }
+    }
+    state.SetIterationTime(t.elapsed() / 1000.0);
+  }
+}
+BENCHMARK(BM_OpenDefaultGraphToFirstPreview)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  skg::prepareEditorProcess();
+  QApplication app(argc, argv);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,153 @@
+// The editor's document handling: prompts, atomic saves, autosave and
+// recovery, and the --screenshot command.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <fstream>
+#include <random>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <QMessageBox>
+
+#include "Document.h"
+#include "EditorApp.h"
+#include "EditorModel.h"
+#include "EditorTestSupport.h"
+#include "graph_runtime/GraphFile.h"
+
+using namespace skg;
+using namespace skg::test;
+
+namespace {
+std::filesystem::path smallGraph() { return fixtures() / "editor_small.json"; }
+
+// Points autosaves at a fresh folder for one test.
+struct AutosaveFolder {
+  TempDir dir;
+  AutosaveFolder() { setenv("SKINGRAPH_AUTOSAVE_DIR", dir.path().c_str(), 1); }
+  ~AutosaveFolder() { unsetenv("SKINGRAPH_AUTOSAVE_DIR"); }
+};
+}  // namespace
+
+TEST(EditorFiles, ClosingWithUnsavedChangesPromptsAndCancelKeepsTheWindow) {
+  AutosaveFolder autosave;
+  auto w = openWindow(smallGraph());
+  ASSERT_EQ(w->model().setParam("render", "exposure", ParamValue(4.0)), "");
+  ASSERT_TRUE(w->model().isModified());
+  QString text;
+  answerNextMessageBox(QMessageBox::Cancel, &text);
+  EXPECT_FALSE(w->close());
+  EXPECT_TRUE(text.contains("unsaved")) << text.toStdString();
+  EXPECT_TRUE(w->isVisible());
+  answerNextMessageBox(QMessageBox::Discard, &text);
+  EXPECT_TRUE(w->close());
+}
+
+TEST(EditorFiles, SaveWritesTheGraphAndClearsTheModifiedMark) {
+  AutosaveFolder autosave;
+  TempDir dir;
+  auto w = openWindow(smallGraph());
+  w->model().setParam("render", "exposure", ParamValue(4.0));
+  ASSERT_TRUE(w->saveTo(dir / "saved.json"));
+  EXPECT_FALSE(w->model().isModified());
+  const Graph back = loadGraph(dir / "saved.json", editorRegistry());
+  EXPECT_DOUBLE_EQ(back.node("render").params.getFloat("exposure"), 4.0);
+  EXPECT_EQ(back.nodes().size(), w->model().graph().nodes().size());
+  // A failed save says why and keeps the document modified.
+  w->model().setParam("render", "exposure", ParamValue(5.0));
+  QString text;
+  answerNextMessageBox(QMessageBox::Ok, &text);
+  EXPECT_FALSE(w->saveTo("/proc/definitely/not/writable.json"));
+  EXPECT_TRUE(w->model().isModified());
+  EXPECT_TRUE(text.contains("writable.json")) << text.toStdString();
+}
+
+TEST(EditorFiles, AKillDuringSaveLeavesThePreviousFileIntact) {
+  TempDir dir;
+  const auto path = dir / "graph.json";
+  // A large graph makes each save long enough to be killed in the middle.
+  Graph big(editorRegistry());
+  for (int i = 0; i < 3000; ++i) big.addNode("Flatten", "flat" + std::to_string(i));
+  Graph small = loadGraph(smallGraph(), editorRegistry());
+  saveDocument(small, path);
+  std::mt19937 rng(7);
+  for (int attempt = 0; attempt < 12; ++attempt) {
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      for (;;) saveDocument(big, path);  // the editor's save path, until killed
+    }
+    usleep(2000 + rng() % 60000);
+    kill(child, SIGKILL);
+    int status = 0;
+    waitpid(child, &status, 0);
+    // Whatever the moment, the file is a whole graph: the old one or the new one.
+    Graph g(editorRegistry());
+    ASSERT_NO_THROW(g = loadGraph(path, editorRegistry())) << "attempt " << attempt;
+    EXPECT_TRUE(g.nodes().size() == small.nodes().size() || g.nodes().size() == big.nodes().size());
+    saveDocument(small, path);
+  }
+  // No temporary files are left beside it... except what a kill interrupted, which a later save replaces.
+  std::size_t graphs = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+    if (e.path().extension() == ".json") ++graphs;
+  EXPECT_EQ(graphs, 1u);
+}
+
+TEST(EditorFiles, AutosaveRecoversTheGraphAfterACrash) {
+  AutosaveFolder autosave;
+  TempDir dir;
+  const auto doc = dir / "work.json";
+  std::filesystem::copy_file(smallGraph(), doc);
+  {
+    auto w = openWindow(doc);
+    ASSERT_EQ(w->model().setParam("grow", "seed", ParamValue(std::int64_t(77))), "");
+    std::string id;
+    w->model().addNode("Flatten", QPointF(0, 500), &id);
+    w->autosaveNow();
+    ASSERT_TRUE(std::filesystem::exists(w->autosaveFile()));
+    // The window goes away without closing: as a crash would leave it.
+  }
+  const auto found = findRecoveries();
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(std::filesystem::absolute(found[0].document), std::filesystem::absolute(doc));
+  auto w = openWindow({});
+  ASSERT_TRUE(w->recover(found[0]));
+  EXPECT_EQ(w->model().graph().node("grow").params.getInt("seed"), 77);
+  EXPECT_TRUE(w->model().graph().hasNode("flatten1"));
+  EXPECT_EQ(w->model().path(), doc);
+  EXPECT_TRUE(w->model().isModified()) << "recovered work is not on disk yet";
+  EXPECT_TRUE(findRecoveries().empty()) << "a recovered autosave is consumed";
+  // A clean close leaves nothing to recover.
+  ASSERT_TRUE(w->saveTo(doc));
+  EXPECT_TRUE(w->close());
+  EXPECT_TRUE(findRecoveries().empty());
+}
+
+TEST(EditorFiles, CommandLineIsParsedWithClearErrors) {
+  const auto cl = parseEditorCommandLine({"g.json", "--screenshot", "s.png", "--timeout", "30"});
+  EXPECT_EQ(cl.graph, "g.json");
+  EXPECT_EQ(cl.screenshot, "s.png");
+  EXPECT_DOUBLE_EQ(cl.timeoutSeconds, 30);
+  EXPECT_THROW(parseEditorCommandLine({"--screenshot"}), std::invalid_argument);
+  EXPECT_THROW(parseEditorCommandLine({"--bogus"}), std::invalid_argument);
+  EXPECT_THROW(parseEditorCommandLine({"--timeout", "soon"}), std::invalid_argument);
+  EXPECT_THROW(parseEditorCommandLine({"a.json", "b.json"}), std::invalid_argument);
+}
+
+TEST(EditorFiles, ScreenshotCommandCooksAndSavesTheWholeWindow) {
+  TempDir dir;
+  const auto shot = dir / "window.png";
+  const auto r = runCommand(std::string(SKINGRAPH_EDITOR_EXE) + " " + smallGraph().string() + " --screenshot " +
+                            shot.string() + " --timeout 120");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  QImage img(QString::fromStdString(shot.string()));
+  ASSERT_FALSE(img.isNull());
+  EXPECT_GE(img.width(), 1200);
+  EXPECT_GE(img.height(), 700);
+  // A missing graph fails with the file named.
+  const auto bad = runCommand(std::string(SKINGRAPH_EDITOR_EXE) + " /nonexistent/graph.json --screenshot " +
+                              (dir / "x.png").string() + " --timeout 20");
+  EXPECT_NE(bad.exitCode, 0);
+}
