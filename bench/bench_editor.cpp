@@ -66,7 +66,7 @@ struct ViewFixture {
 
 void repaint(skg::GraphView& v) {
   v.viewport()->repaint();
-  v.minimap()->viewport()->repaint();
+  v.minimap()->repaint();
 }
 
 // The whole graph in view (every node and link drawn): the worst case.
@@ -75,7 +75,8 @@ void BM_PanFrame500Nodes_All(benchmark::State& state) {
   f.view.frameAll();
   int i = 0;
   for (auto _ : state) {
-    f.view.translate((i++ % 2) ? 7 : -7, 3 * ((i % 4) - 1.5));
+    ++i;
+    f.view.translate(i % 2 ? 7 : -7, 3 * ((i % 4) - 1.5));
     repaint(f.view);
   }
 }

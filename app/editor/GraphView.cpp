@@ -2,6 +2,7 @@
 
 #include <QContextMenuEvent>
 #include <QKeyEvent>
+#include <QPainter>
 #include <QScrollBar>
 #include <QWheelEvent>
 
@@ -11,33 +12,59 @@
 
 namespace skg {
 
-Minimap::Minimap(QGraphicsScene* scene, QGraphicsView* main) : QGraphicsView(scene, main), main_(main) {
+Minimap::Minimap(QGraphicsScene* scene, QGraphicsView* main) : QWidget(main), scene_(scene), main_(main) {
   setObjectName("minimap");
-  setInteractive(false);
-  setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  setFrameStyle(QFrame::Box);
-  setRenderHint(QPainter::Antialiasing, false);
   setToolTip("Minimap: click or drag to move the view");
   resize(200, 130);
+  timer_.setSingleShot(true);
+  timer_.setInterval(250);
+  connect(&timer_, &QTimer::timeout, this, &Minimap::renderPicture);
 }
 
 void Minimap::refit() {
-  QRectF r = scene()->itemsBoundingRect().adjusted(-100, -100, 100, 100);
-  fitInView(r, Qt::KeepAspectRatio);
-  viewport()->update();
+  if (!timer_.isActive()) timer_.start();
 }
 
-void Minimap::drawForeground(QPainter* p, const QRectF&) {
-  const QRectF visible = main_->mapToScene(main_->viewport()->rect()).boundingRect();
-  p->setPen(QPen(QColor(255, 200, 60), 0));
-  p->setBrush(QColor(255, 200, 60, 40));
-  p->drawRect(visible);
+void Minimap::renderPicture() {
+  QRectF r;
+  for (QGraphicsItem* i : scene_->items())
+    if (!i->parentItem()) r = r.united(i->sceneBoundingRect());
+  sceneRect_ = r.adjusted(-100, -100, 100, 100);
+  QSizeF s = sceneRect_.size();
+  s.scale(size(), Qt::KeepAspectRatio);
+  target_ = QRectF(QPointF((width() - s.width()) / 2, (height() - s.height()) / 2), s);
+  picture_ = QPixmap(size());
+  picture_.fill(QColor(24, 24, 28));
+  QPainter p(&picture_);
+  scene_->render(&p, target_, sceneRect_);
+  update();
 }
 
-void Minimap::mousePressEvent(QMouseEvent* e) { main_->centerOn(mapToScene(e->pos())); }
+QPointF Minimap::toScene(QPointF w) const {
+  if (target_.isEmpty()) return {};
+  return sceneRect_.topLeft() + QPointF((w.x() - target_.left()) / target_.width() * sceneRect_.width(),
+                                        (w.y() - target_.top()) / target_.height() * sceneRect_.height());
+}
+
+void Minimap::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.drawPixmap(0, 0, picture_);
+  p.setPen(QColor(90, 90, 100));
+  p.drawRect(rect().adjusted(0, 0, -1, -1));
+  if (target_.isEmpty()) return;
+  const QRectF v = main_->mapToScene(main_->viewport()->rect()).boundingRect();
+  auto map = [&](QPointF sp) {
+    return target_.topLeft() + QPointF((sp.x() - sceneRect_.left()) / sceneRect_.width() * target_.width(),
+                                       (sp.y() - sceneRect_.top()) / sceneRect_.height() * target_.height());
+  };
+  p.setPen(QPen(QColor(255, 200, 60), 1));
+  p.setBrush(QColor(255, 200, 60, 40));
+  p.drawRect(QRectF(map(v.topLeft()), map(v.bottomRight())).intersected(QRectF(rect())));
+}
+
+void Minimap::mousePressEvent(QMouseEvent* e) { main_->centerOn(toScene(e->position())); }
 void Minimap::mouseMoveEvent(QMouseEvent* e) {
-  if (e->buttons() & Qt::LeftButton) main_->centerOn(mapToScene(e->pos()));
+  if (e->buttons() & Qt::LeftButton) main_->centerOn(toScene(e->position()));
 }
 
 GraphView::GraphView(GraphScene* scene, NodePalette* palette, QWidget* parent)
@@ -61,12 +88,22 @@ void GraphView::fitRect(QRectF r) {
   if (r.isNull()) return;
   r.adjust(-40, -40, 40, 40);
   fitInView(r, Qt::KeepAspectRatio);
+  updateDetail();
   if (zoom() > 1.5) {  // a single small node is not blown up
     const QPointF c = r.center();
     setTransform(QTransform::fromScale(1.5, 1.5));
     centerOn(c);
   }
-  minimap_->viewport()->update();
+  minimap_->update();
+}
+
+void GraphView::updateDetail() {
+  const bool detailed = zoom() >= 0.3;
+  if (detailed == detailed_) return;
+  detailed_ = detailed;
+  setRenderHint(QPainter::Antialiasing, detailed);
+  for (QGraphicsItem* i : scene()->items())
+    if (auto* n = dynamic_cast<NodeItem*>(i)) n->setDetailed(detailed);
 }
 
 void GraphView::frameAll() {
@@ -88,9 +125,10 @@ void GraphView::zoomBy(double factor, QPointF viewPos) {
   factor = std::clamp(z * factor, 0.05, 4.0) / z;
   const QPointF before = mapToScene(viewPos.toPoint());
   scale(factor, factor);
+  updateDetail();
   const QPointF after = mapToScene(viewPos.toPoint());
   translate(after.x() - before.x(), after.y() - before.y());
-  minimap_->viewport()->update();
+  minimap_->update();
 }
 
 void GraphView::openPalette() {
@@ -121,7 +159,7 @@ void GraphView::mouseMoveEvent(QMouseEvent* e) {
     const QPointF d = (mapToScene(e->pos()) - mapToScene(panFrom_));
     panFrom_ = e->pos();
     translate(d.x(), d.y());
-    minimap_->viewport()->update();
+    minimap_->update();
     e->accept();
     return;
   }
@@ -173,7 +211,7 @@ void GraphView::resizeEvent(QResizeEvent* e) {
 
 void GraphView::scrollContentsBy(int dx, int dy) {
   QGraphicsView::scrollContentsBy(dx, dy);
-  minimap_->viewport()->update();
+  minimap_->update();
 }
 
 void GraphView::drawBackground(QPainter* p, const QRectF& rect) {

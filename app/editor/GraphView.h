@@ -6,26 +6,37 @@
 // the MainWindow's actions; the view only navigates and asks.
 
 #include <QGraphicsView>
+#include <QPixmap>
+#include <QTimer>
 
 namespace skg {
 
 class GraphScene;
 class NodePalette;
 
-class Minimap : public QGraphicsView {
+// The minimap: the whole graph rendered into a picture (again only when the
+// scene changes, a little later), with the visible area drawn over it, so
+// panning a large graph never repaints it node by node.
+class Minimap : public QWidget {
   Q_OBJECT
 public:
   Minimap(QGraphicsScene* scene, QGraphicsView* main);
-  void refit();
+  void refit();  // schedules a new picture
 
 protected:
-  void drawForeground(QPainter* p, const QRectF& rect) override;
+  void paintEvent(QPaintEvent*) override;
   void mousePressEvent(QMouseEvent* e) override;
   void mouseMoveEvent(QMouseEvent* e) override;
-  void wheelEvent(QWheelEvent*) override {}
 
 private:
+  void renderPicture();
+  QPointF toScene(QPointF widgetPos) const;
+  QGraphicsScene* scene_;
   QGraphicsView* main_;
+  QPixmap picture_;
+  QRectF sceneRect_;  // what the picture shows
+  QRectF target_;     // where in the widget
+  QTimer timer_;
 };
 
 class GraphView : public QGraphicsView {
@@ -59,6 +70,8 @@ protected:
 
 private:
   void fitRect(QRectF r);
+  void updateDetail();  // level of detail follows the zoom
+  bool detailed_ = true;
   GraphScene* scene_;
   NodePalette* palette_;
   Minimap* minimap_;

@@ -3,6 +3,7 @@
 #include <QGraphicsScene>
 #include <QGraphicsSceneMouseEvent>
 #include <QPainter>
+#include <QStyleOptionGraphicsItem>
 #include <QToolTip>
 
 #include "EditorStyle.h"
@@ -30,7 +31,8 @@ PortItem::PortItem(NodeItem* node, std::string port, bool isInput, std::vector<V
 
 QRectF PortItem::boundingRect() const { return {-kRadius - 2, -kRadius - 2, 2 * kRadius + 4, 2 * kRadius + 4}; }
 
-void PortItem::paint(QPainter* p, const QStyleOptionGraphicsItem*, QWidget*) {
+void PortItem::paint(QPainter* p, const QStyleOptionGraphicsItem* o, QWidget*) {
+  if (o->levelOfDetailFromTransform(p->worldTransform()) < 0.3) return;  // too small to aim at
   QColor c = valueTypeColor(types_.front());
   if (dimmed_) c = c.darker(300);
   p->setRenderHint(QPainter::Antialiasing);
@@ -63,9 +65,7 @@ void PortItem::hoverLeaveEvent(QGraphicsSceneHoverEvent*) { setHighlighted(false
 
 NodeItem::NodeItem(const GraphNode& node) : id_(node.id), type_(node.type) {
   setFlags(ItemIsMovable | ItemIsSelectable | ItemSendsGeometryChanges);
-  // Nodes redraw from a cached pixmap while the view pans and zooms: what
-  // keeps a 500-node graph fluid on a software rasteriser.
-  // setCacheMode(DeviceCoordinateCache);
+  setDetailed(true);
   const auto& t = *node.type;
   for (std::size_t i = 0; i < t.outputs.size(); ++i)
     if (thumbnailOutput_ < 0 && hasPicture(t.outputs[i].type) && t.category != "Render") thumbnailOutput_ = int(i);
@@ -99,9 +99,16 @@ PortItem* NodeItem::output(const std::string& port) const {
   return nullptr;
 }
 
-void NodeItem::paint(QPainter* p, const QStyleOptionGraphicsItem*, QWidget*) {
-  p->setRenderHint(QPainter::Antialiasing);
+void NodeItem::paint(QPainter* p, const QStyleOptionGraphicsItem* o, QWidget*) {
   const QRectF body(0, 0, width_, height_);
+  if (o->levelOfDetailFromTransform(p->worldTransform()) < 0.3) {
+    // Zoomed far out (a whole large graph): blocks in their category colour, with the status.
+    p->fillRect(body, isSelected() ? QColor(255, 200, 60) : QColor(48, 48, 52));
+    p->fillRect(QRectF(0, 0, width_, kHeader), status_.state == NodeState::Error ? nodeStateColor(NodeState::Error)
+                                                                                  : categoryColor(type_->category));
+    return;
+  }
+  p->setRenderHint(QPainter::Antialiasing);
   p->setPen(QPen(isSelected() ? QColor(255, 200, 60) : QColor(15, 15, 15), isSelected() ? 2.5 : 1.0));
   p->setBrush(QColor(48, 48, 52));
   p->drawRoundedRect(body, 5, 5);
@@ -150,6 +157,13 @@ void NodeItem::paint(QPainter* p, const QStyleOptionGraphicsItem*, QWidget*) {
     p->fillRect(QRectF(bar.left(), bar.top(), bar.width() * std::clamp(status_.progress, 0.0, 1.0), bar.height()),
                 nodeStateColor(NodeState::Computing));
   }
+}
+
+void NodeItem::setDetailed(bool detailed) {
+  // Detailed nodes redraw from a cached picture while the view pans and
+  // zooms; far out they are two rectangles, cheaper to draw than to scale a
+  // picture: together what keeps a 500-node graph fluid on a software rasteriser.
+  setCacheMode(detailed ? ItemCoordinateCache : NoCache);
 }
 
 void NodeItem::setStatus(const NodeStatus& status) {

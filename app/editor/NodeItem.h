@@ -57,6 +57,7 @@ public:
   const std::vector<PortItem*>& ports() const { return ports_; }
 
   void setStatus(const NodeStatus& status);
+  void setDetailed(bool detailed);  // false when zoomed far out (see paint())
   const NodeStatus& status() const { return status_; }
   void setThumbnail(const QImage& image);
   bool hasThumbnail() const { return !thumbnail_.isNull(); }
