@@ -315,4 +315,16 @@ void Graph::notifyDirty(const std::string& id) {
   notify([&](GraphObserver& o) { o.dirtied(affected); });
 }
 
+std::set<std::string> Graph::upstream(const std::vector<std::string>& ids) const {
+  std::set<std::string> seen;
+  std::vector<std::string> stack(ids.begin(), ids.end());
+  while (!stack.empty()) {
+    std::string id = std::move(stack.back());
+    stack.pop_back();
+    if (!hasNode(id) || !seen.insert(id).second) continue;
+    for (const Link& l : node(id).inputs) stack.push_back(l.fromNode);
+  }
+  return seen;
+}
+
 }  // namespace skg

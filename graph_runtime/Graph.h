@@ -87,6 +87,8 @@ public:
   const std::map<std::string, GraphNode>& nodes() const { return nodes_; }
   std::vector<Link> links() const;
   std::set<std::string> downstream(const std::string& id) const;  // includes id
+  // Everything a cook of `ids` reads: the ids (those that exist) and all upstream of them.
+  std::set<std::string> upstream(const std::vector<std::string>& ids) const;
   std::vector<std::string> sinks() const;
   // Problems that stop a cook but are allowed while editing: required inputs
   // not connected. One message per problem, each naming node and port.

@@ -15,18 +15,6 @@
 namespace skg {
 namespace {
 
-std::set<std::string> upstreamOf(const Graph& g, const std::vector<std::string>& targets) {
-  std::set<std::string> seen;
-  std::vector<std::string> stack(targets.begin(), targets.end());
-  while (!stack.empty()) {
-    const std::string id = stack.back();
-    stack.pop_back();
-    if (!seen.insert(id).second) continue;
-    for (const Link& l : g.node(id).inputs) stack.push_back(l.fromNode);
-  }
-  return seen;
-}
-
 void writeReport(const CookCommandLine& cl, const nlohmann::json& report, std::ostream& err) {
   if (cl.reportPath.empty()) return;
   try {
@@ -98,7 +86,7 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
     }
     sinks = loaded->sinks();
     if (sinks.empty()) throw GraphError(cl.graph.string() + ": the graph has no sink node (SaveImage...) to cook");
-    used = upstreamOf(*loaded, sinks);
+    used = loaded->upstream(sinks);
     std::string problems;
     for (const std::string& p : loaded->validate(used)) problems += "\n  " + p;
     if (!problems.empty()) throw GraphError(cl.graph.string() + ": the graph cannot be cooked:" + problems);

@@ -6,21 +6,6 @@
 
 namespace skg {
 
-namespace {
-// Everything a cook of `targets` reads: the targets and all upstream of them.
-std::set<std::string> upstreamOf(const Graph& g, const std::vector<std::string>& targets) {
-  std::set<std::string> seen;
-  std::vector<std::string> stack(targets.begin(), targets.end());
-  while (!stack.empty()) {
-    std::string id = std::move(stack.back());
-    stack.pop_back();
-    if (!g.hasNode(id) || !seen.insert(id).second) continue;
-    for (const Link& l : g.node(id).inputs) stack.push_back(l.fromNode);
-  }
-  return seen;
-}
-}  // namespace
-
 CookScheduler::CookScheduler(EditorModel& model, std::size_t cacheBytes, QObject* parent)
     : QObject(parent), model_(model), cache_(cacheBytes), evaluator_(cache_, nullptr, &board_) {
   // Statuses are written by TBB workers; the node badges are updated on the UI thread.
@@ -109,13 +94,13 @@ void CookScheduler::startIfNeeded() {
   for (const auto& [consumer, byStage] : wanted_)
     for (const auto& [stage, nodes] : byStage)
       for (const auto& n : nodes)
-        if (g.hasNode(n) && g.validate(upstreamOf(g, {n})).empty()) stages[stage].push_back(n);
+        if (g.hasNode(n) && g.validate(g.upstream({n})).empty()) stages[stage].push_back(n);
   for (auto& [stage, nodes] : stages) {
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
     std::erase_if(nodes, [&](const std::string& n) { return settled_.count(n) != 0; });  // already current (or failed)
     if (nodes.empty()) continue;
-    const auto up = upstreamOf(g, nodes);
+    const auto up = g.upstream(nodes);
     job->visits.insert(up.begin(), up.end());
     job->stages.push_back(std::move(nodes));
   }

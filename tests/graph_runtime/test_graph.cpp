@@ -184,3 +184,16 @@ TEST_F(GraphTest, RegistryRefusesBrokenDeclarations) {
   dup.kernel = t.kernel;
   EXPECT_THROW(registry.add(dup), std::logic_error);
 }
+
+TEST_F(GraphTest, UpstreamAndDownstreamFollowLinks) {
+  Graph g(registry);
+  g.addNode("Constant", "c");
+  g.addNode("Scale", "a");
+  g.addNode("Scale", "b");
+  g.addNode("Constant", "lone");
+  g.connect("c.out", "a.in");
+  g.connect("a.out", "b.in");
+  EXPECT_EQ(g.upstream({"b"}), (std::set<std::string>{"a", "b", "c"}));
+  EXPECT_EQ(g.upstream({"a", "lone", "missing"}), (std::set<std::string>{"a", "c", "lone"}));
+  EXPECT_EQ(g.downstream("a"), (std::set<std::string>{"a", "b"}));
+}
