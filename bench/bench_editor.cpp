@@ -107,8 +107,9 @@ void BM_ZoomFrame500Nodes(benchmark::State& state) {
 }
 BENCHMARK(BM_ZoomFrame500Nodes)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
-// From opening presets/full_face.json to the first preview frame with the head on it.
-void BM_OpenDefaultGraphToFirstPreview(benchmark::State& state) {
+// From opening presets/full_face.json to the preview's milestones: the head
+// (mesh, frames, albedo), the face map as a quarter-resolution proxy, the full face map.
+void openDefaultGraphUntil(benchmark::State& state, int milestone) {
   for (auto _ : state) {
     skg::EditorOptions o;
     o.presetDir = SKINGRAPH_PRESETS;
@@ -118,17 +119,27 @@ void BM_OpenDefaultGraphToFirstPreview(benchmark::State& state) {
     skg::MainWindow w(registry(), o);
     w.show();
     w.openFile(o.presetDir / "full_face.json");
-    while (!w.preview().hasHead()) {
+    auto reached = [&] {
+      if (milestone == 0) return w.preview().hasHead();
+      if (!w.preview().hasNormalMap()) return false;
+      return milestone == 1 || !w.scheduler().isProxy("spline");
+    };
+    while (!reached()) {
       QApplication::processEvents(QEventLoop::AllEvents, 5);
-      if (t.elapsed() > 120000) {
-        state.SkipWithError("no preview within 120 s");
+      if (t.elapsed() > 180000) {
+        state.SkipWithError("milestone not reached within 180 s");
         break;
       }
     }
     state.SetIterationTime(t.elapsed() / 1000.0);
   }
 }
+void BM_OpenDefaultGraphToFirstPreview(benchmark::State& state) { openDefaultGraphUntil(state, 0); }
+void BM_OpenDefaultGraphToProxyFaceMap(benchmark::State& state) { openDefaultGraphUntil(state, 1); }
+void BM_OpenDefaultGraphToFullFaceMap(benchmark::State& state) { openDefaultGraphUntil(state, 2); }
 BENCHMARK(BM_OpenDefaultGraphToFirstPreview)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1);
+BENCHMARK(BM_OpenDefaultGraphToProxyFaceMap)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1);
+BENCHMARK(BM_OpenDefaultGraphToFullFaceMap)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1);
 
 }  // namespace
 

@@ -17,6 +17,7 @@ add_library(skingraph_runtime STATIC
   NodeType.cpp
   Parameter.cpp
   Preset.cpp
+  Proxy.cpp
   Value.cpp
   values/ImageValue.cpp
   values/LabelMapValue.cpp

@@ -304,6 +304,7 @@ json describeParamSpec(const ParamSpec& spec) {
   if (spec.min) d["min"] = *spec.min;
   if (spec.max) d["max"] = *spec.max;
   if (spec.type == ParamType::Enum) d["options"] = spec.options;
+  if (spec.resolution) d["resolution"] = true;
   if (spec.type == ParamType::FilePath) {
     d["role"] = spec.fileRole == FileRole::Write ? "write" : spec.fileRole == FileRole::ReadFolder ? "read_folder" : "read";
     if (!spec.fileFilter.empty()) d["filter"] = spec.fileFilter;

@@ -49,6 +49,15 @@ struct ParamSpec {
   FileRole fileRole = FileRole::Read;   // FilePath
   std::string fileFilter;               // FilePath, for file pickers: e.g. "Images (*.png *.exr)"
   bool optionalPath = false;            // FilePath: an empty value is allowed
+  // Int and Float: a size in pixels or texels of what the node creates (an
+  // output's width, a patch, a margin, a curve's wavelength). A proxy cook
+  // scales every such value (graph_runtime/Proxy.h); nothing else reads it.
+  bool resolution = false;
+
+  ParamSpec asResolution() && {
+    resolution = true;
+    return std::move(*this);
+  }
 
   // Builders that keep node declarations short and readable.
   static ParamSpec boolean(std::string name, bool def, std::string doc);

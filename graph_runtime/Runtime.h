@@ -76,6 +76,7 @@
 #include "Hash.h"
 #include "MemoryCache.h"
 #include "NodeRegistry.h"
+#include "Proxy.h"
 #include "NodeStatus.h"
 #include "NodeType.h"
 #include "Parameter.h"

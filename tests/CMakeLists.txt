@@ -26,7 +26,8 @@ skingraph_test(test_graph_runtime
     graph_runtime/test_evaluator.cpp
     graph_runtime/test_caches.cpp
     graph_runtime/test_graph_file.cpp
-    graph_runtime/test_preset.cpp)
+    graph_runtime/test_preset.cpp
+    graph_runtime/test_proxy.cpp)
 
 skingraph_test(test_nodes
   SOURCES

@@ -1,5 +1,6 @@
 #include "CookCommandLine.h"
 
+#include <cstdlib>
 #include <stdexcept>
 
 namespace skg {
@@ -44,6 +45,7 @@ std::string cookUsage() {
          "  --output-dir DIR        folder for relative output paths (created if needed)\n"
          "  --report FILE.json      write a JSON report: per node status, seconds, cache use, files\n"
          "  --threads N             worker threads (default: all cores)\n"
+         "  --proxy SCALE           quick look: every output size, patch, margin... scaled by SCALE in (0,1]\n"
          "  --cache-mb N            in-memory result cache budget in MiB (default 4096)\n"
          "  --cache-dir DIR         on-disk result cache, reused across runs\n"
          "  --list-nodes            print every node type as JSON and exit\n"
@@ -82,7 +84,12 @@ CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
     else if (inlineOr("--report", v)) cl.reportPath = v;
     else if (inlineOr("--cache-dir", v)) cl.cacheDir = v;
     else if (inlineOr("--threads", v)) cl.threads = static_cast<int>(parseCount("--threads", v, 1, 1024));
-    else if (inlineOr("--cache-mb", v)) cl.cacheMB = static_cast<std::size_t>(parseCount("--cache-mb", v, 0, 1 << 24));
+    else if (inlineOr("--proxy", v)) {
+      char* end = nullptr;
+      cl.proxy = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end || !(cl.proxy > 0.0 && cl.proxy <= 1.0))
+        throw std::invalid_argument("--proxy: '" + v + "' is not a scale in (0, 1] (e.g. 0.25)");
+    } else if (inlineOr("--cache-mb", v)) cl.cacheMB = static_cast<std::size_t>(parseCount("--cache-mb", v, 0, 1 << 24));
     else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option '" + a + "'");
     else if (cl.graph.empty()) cl.graph = a;
     else throw std::invalid_argument("only one graph file can be cooked at a time (got '" + cl.graph.string() + "' and '" + a + "')");

@@ -19,6 +19,7 @@ struct CookCommandLine {
   std::filesystem::path reportPath;
   std::filesystem::path cacheDir;
   int threads = 0;
+  double proxy = 1.0;  // --proxy: every resolution parameter scaled (graph_runtime/Proxy.h)
   std::size_t cacheMB = 4096;
   bool listNodes = false;
   bool listPresets = false;

@@ -84,6 +84,7 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
       if (!loaded->hasNode(o.node)) throw GraphError("--set " + o.node + "." + o.param + ": no node '" + o.node + "' in the graph");
       loaded->setParamText(o.node, o.param, o.text);
     }
+    if (cl.proxy < 1.0) loaded.emplace(proxyGraph(*loaded, cl.proxy));
     sinks = loaded->sinks();
     if (sinks.empty()) throw GraphError(cl.graph.string() + ": the graph has no sink node (SaveImage...) to cook");
     used = loaded->upstream(sinks);

@@ -3,6 +3,7 @@
 #include <QMetaObject>
 
 #include "EditorModel.h"
+#include "graph_runtime/Proxy.h"
 
 namespace skg {
 
@@ -20,6 +21,7 @@ CookScheduler::CookScheduler(EditorModel& model, std::size_t cacheBytes, QObject
     }
     results_.clear();
     settled_.clear();
+    proxies_.clear();
     dirtiedAt_.clear();
     board_.markDirty([this] {
       std::set<std::string> all;
@@ -72,6 +74,7 @@ void CookScheduler::onDirtied(const std::set<std::string>& ids) {
     dirtiedAt_[id] = model_.generation();
     results_.erase(id);
     settled_.erase(id);
+    proxies_.erase(id);
   }
   {
     std::lock_guard lock(mutex_);
@@ -102,7 +105,19 @@ void CookScheduler::startIfNeeded() {
     if (nodes.empty()) continue;
     const auto up = g.upstream(nodes);
     job->visits.insert(up.begin(), up.end());
-    job->stages.push_back(std::move(nodes));
+    job->stages.push_back({std::move(nodes), false});
+  }
+  // Proxies of everything after stage 0 (the head: cheap), cooked before any of it at full resolution.
+  const std::size_t firstLater = stages.count(0) && !job->stages.empty() && !stages.at(0).empty() ? 1 : 0;
+  if (proxyEnabled_ && job->stages.size() > firstLater) {
+    Stage proxy{{}, true};
+    for (std::size_t i = firstLater; i < job->stages.size(); ++i)
+      for (const auto& n : job->stages[i].nodes)
+        if (!results_.count(n)) proxy.nodes.push_back(n);
+    if (!proxy.nodes.empty()) {
+      job->proxySnapshot = std::make_unique<Graph>(proxyGraph(g, kProxyScale));
+      job->stages.insert(job->stages.begin() + std::ptrdiff_t(firstLater), std::move(proxy));
+    }
   }
   if (job->stages.empty()) {
     if (!busy()) Q_EMIT idle();
@@ -137,7 +152,7 @@ void CookScheduler::workerLoop() {
       options.cancel = job->cancel;
       CookResult r;
       try {
-        r = evaluator_.cook(*job->snapshot, stage, options);
+        r = evaluator_.cook(stage.proxy ? *job->proxySnapshot : *job->snapshot, stage.nodes, options);
       } catch (const std::exception&) {
         break;  // a target vanished between snapshot and cook: the next job has the new graph
       }
@@ -166,22 +181,26 @@ void CookScheduler::workerLoop() {
   }
 }
 
-void CookScheduler::deliver(std::uint64_t generation, const std::vector<std::string>& targets,
-                            std::map<std::string, CachedResultPtr> results, int computed) {
+void CookScheduler::deliver(std::uint64_t generation, const Stage& stage, std::map<std::string, CachedResultPtr> results,
+                            int computed) {
   {
     std::lock_guard lock(mutex_);
     --undelivered_;
   }
   computedTotal_ += computed;
-  for (const auto& node : targets) {
-    auto it = dirtiedAt_.find(node);
-    if (it == dirtiedAt_.end() || it->second <= generation) settled_.insert(node);
-  }
+  if (!stage.proxy)
+    for (const auto& node : stage.nodes) {
+      auto it = dirtiedAt_.find(node);
+      if (it == dirtiedAt_.end() || it->second <= generation) settled_.insert(node);
+    }
   for (auto& [node, result] : results) {
     auto it = dirtiedAt_.find(node);
     if (it != dirtiedAt_.end() && it->second > generation) continue;  // edited since this snapshot
     if (!model_.graph().hasNode(node)) continue;
+    if (stage.proxy && results_.count(node) && !proxies_.count(node)) continue;  // the full result came first
     results_[node] = std::move(result);
+    if (stage.proxy) proxies_.insert(node);
+    else proxies_.erase(node);
     Q_EMIT resultReady(node);
   }
 }

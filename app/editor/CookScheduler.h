@@ -7,6 +7,11 @@
 // once, so only what an edit affects recomputes. Results and statuses are
 // delivered on the UI thread; a result older than the last edit of its node
 // is dropped.
+//
+// Stages after the first are cooked twice: first as a proxy (the graph with
+// every resolution parameter at a quarter, graph_runtime/Proxy.h: the default
+// face map grows in ~3 s instead of ~25 s), then at full resolution. A proxy
+// result stands in until the full one replaces it.
 
 #include <condition_variable>
 #include <map>
@@ -38,6 +43,10 @@ public:
 
   // The latest delivered result of a node (null while none is current).
   CachedResultPtr result(const std::string& node) const;
+  // True while the node's result is a proxy (reduced resolution) waiting for the full one.
+  bool isProxy(const std::string& node) const { return proxies_.count(node) != 0; }
+  static constexpr double kProxyScale = 0.25;
+  void setProxyEnabled(bool on) { proxyEnabled_ = on; }
   NodeStatus status(const std::string& node) const { return board_.get(node); }
   bool busy() const;
   MemoryCache& cache() { return cache_; }
@@ -51,9 +60,13 @@ Q_SIGNALS:
   void idle();
 
 private:
+  struct Stage {
+    std::vector<std::string> nodes;
+    bool proxy = false;
+  };
   struct Job {
-    std::unique_ptr<Graph> snapshot;
-    std::vector<std::vector<std::string>> stages;
+    std::unique_ptr<Graph> snapshot, proxySnapshot;
+    std::vector<Stage> stages;
     std::set<std::string> visits;
     std::uint64_t generation = 0;
     std::shared_ptr<CancelToken> cancel;
@@ -61,8 +74,8 @@ private:
   void onDirtied(const std::set<std::string>& ids);
   void startIfNeeded();
   void workerLoop();
-  void deliver(std::uint64_t generation, const std::vector<std::string>& targets,
-               std::map<std::string, CachedResultPtr> results, int computed);
+  void deliver(std::uint64_t generation, const Stage& stage, std::map<std::string, CachedResultPtr> results,
+               int computed);
 
   EditorModel& model_;
   MemoryCache cache_;
@@ -72,6 +85,8 @@ private:
   std::map<std::string, std::map<int, std::vector<std::string>>> wanted_;  // consumer -> stage -> nodes
   std::map<std::string, CachedResultPtr> results_;
   std::set<std::string> settled_;  // cooked (clean or failed) since their last edit
+  std::set<std::string> proxies_;  // nodes whose delivered result is a proxy
+  bool proxyEnabled_ = true;
   std::map<std::string, std::uint64_t> dirtiedAt_;  // node -> generation of the last edit that dirtied it
   bool needCook_ = false;
   int cooksStarted_ = 0, computedTotal_ = 0;

@@ -136,7 +136,7 @@ void GraphScene::updateThumbnail(const std::string& id) {
   if (!r || std::size_t(item->thumbnailOutput()) >= r->outputs.size()) return;
   DisplayOptions o;
   o.maxSide = 192;
-  item->setThumbnail(displayImage(*r->outputs[std::size_t(item->thumbnailOutput())], o));
+  item->setThumbnail(displayImage(*r->outputs[std::size_t(item->thumbnailOutput())], o), scheduler_.isProxy(id));
 }
 
 // --- Frames ----------------------------------------------------------------

@@ -221,6 +221,7 @@ void ImageViewer::refresh(bool keepView) {
     const Value& v = *r->outputs[std::size_t(port)];
     image = displayImage(v, o);
     text = describeValue(v);
+    if (scheduler_.isProxy(node_)) text += "  (quarter-resolution proxy, refining…)";
     // RegionMask: the labels over the albedo they were made from, and its points.
     if (n.type->name == "RegionMask" && v.type() == ValueType::LabelMap) {
       if (CachedResultPtr a = scheduler_.result(albedoSource()); a && !a->outputs.empty()) {

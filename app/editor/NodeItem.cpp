@@ -147,6 +147,11 @@ void NodeItem::paint(QPainter* p, const QStyleOptionGraphicsItem* o, QWidget*) {
       QSizeF s = thumbnail_.size();
       s.scale(box.size(), Qt::KeepAspectRatio);
       p->drawImage(QRectF(box.center() - QPointF(s.width() / 2, s.height() / 2), s), thumbnail_);
+      if (thumbnailProxy_) {  // a quarter-resolution proxy until the full result arrives
+        p->setPen(QColor(240, 190, 40));
+        p->drawText(box.adjusted(3, 1, -3, -1), Qt::AlignTop | Qt::AlignRight, "proxy");
+        p->setPen(QColor(150, 150, 150));
+      }
     }
   }
   p->drawText(QRectF(6, height_ - 14, width_ - 12, 12), Qt::AlignCenter, QString::fromStdString(type_->name));
@@ -174,8 +179,9 @@ void NodeItem::setStatus(const NodeStatus& status) {
   update();
 }
 
-void NodeItem::setThumbnail(const QImage& image) {
+void NodeItem::setThumbnail(const QImage& image, bool proxy) {
   thumbnail_ = image;
+  thumbnailProxy_ = proxy;
   update();
 }
 

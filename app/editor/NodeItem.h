@@ -59,7 +59,7 @@ public:
   void setStatus(const NodeStatus& status);
   void setDetailed(bool detailed);  // false when zoomed far out (see paint())
   const NodeStatus& status() const { return status_; }
-  void setThumbnail(const QImage& image);
+  void setThumbnail(const QImage& image, bool proxy = false);
   bool hasThumbnail() const { return !thumbnail_.isNull(); }
   // The first output with a picture (Image, NormalMap, LabelMap, PhotoSet), or -1.
   int thumbnailOutput() const { return thumbnailOutput_; }
@@ -77,6 +77,7 @@ private:
   std::vector<PortItem*> ports_;
   NodeStatus status_;
   QImage thumbnail_;
+  bool thumbnailProxy_ = false;
   int thumbnailOutput_ = -1;
   double width_ = 170, height_ = 0, bodyTop_ = 0;
 };

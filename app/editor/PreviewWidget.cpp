@@ -158,6 +158,12 @@ QString PreviewWidget::statusText() const {
   QString s = QString("%1 · frame %2 ms").arg(QString::fromStdString(view_)).arg(frameMs_, 0, 'f', 1);
   if (!hasHead_) s += " · cooking the head…";
   else if (!hasNormals_ && !inputValue("normals")) s += " · cooking the face map…";
+  if (model_.graph().hasNode(view_))
+    for (const Link& l : model_.graph().node(view_).inputs)
+      if (scheduler_.isProxy(l.fromNode)) {
+        s += " · quarter-resolution proxy, refining…";
+        break;
+      }
   return s;
 }
 

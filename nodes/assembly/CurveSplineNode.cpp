@@ -20,11 +20,11 @@ NodeTypeInfo makeCurveSplineNode() {
   };
   t.outputs = {{"normals", ValueType::NormalMap, "the face normal map (mask = texels the UV islands use)"}};
   t.params = {
-      ParamSpec::integer("width", 4096, 16, 16384, "face map width"),
-      ParamSpec::integer("height", 2048, 16, 16384, "face map height"),
+      ParamSpec::integer("width", 4096, 16, 16384, "face map width").asResolution(),
+      ParamSpec::integer("height", 2048, 16, 16384, "face map height").asResolution(),
       ParamSpec::integer("seed", 1, 0, 1000000000, "seed of the random curves"),
-      ParamSpec::real("amplitude", 48.0, 0.0, 1024.0, "how far (texels) the curves wander from the straight boundaries"),
-      ParamSpec::real("wavelength", 256.0, 4.0, 16384.0, "the curves' wavelength (texels)"),
+      ParamSpec::real("amplitude", 48.0, 0.0, 1024.0, "how far (texels) the curves wander from the straight boundaries").asResolution(),
+      ParamSpec::real("wavelength", 256.0, 4.0, 16384.0, "the curves' wavelength (texels)").asResolution(),
       ParamSpec::integer("levels", 0, 0, 10, "pyramid levels of the spline (0 = automatic)"),
   };
   t.kernel = std::make_shared<FunctionKernel>([](ComputeContext& ctx) {

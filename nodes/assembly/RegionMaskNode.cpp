@@ -49,9 +49,9 @@ NodeTypeInfo makeRegionSelectNode() {
   t.outputs = {{"mask", ValueType::Image, "1 inside the region (and its margin), 0 elsewhere"}};
   t.params = {
       ParamSpec::text("region", "forehead", "the region's name"),
-      ParamSpec::integer("margin", 160, 0, 4096, "texels added around the region (at the mask's size): cover CurveSpline's amplitude plus its widest blend"),
-      ParamSpec::integer("width", 4096, 16, 16384, "mask width (the grown map's)"),
-      ParamSpec::integer("height", 2048, 16, 16384, "mask height"),
+      ParamSpec::integer("margin", 160, 0, 4096, "texels added around the region (at the mask's size): cover CurveSpline's amplitude plus its widest blend").asResolution(),
+      ParamSpec::integer("width", 4096, 16, 16384, "mask width (the grown map's)").asResolution(),
+      ParamSpec::integer("height", 2048, 16, 16384, "mask height").asResolution(),
   };
   t.kernel = std::make_shared<FunctionKernel>([](ComputeContext& ctx) {
     const auto labels = ctx.input<LabelMapValue>("labels");

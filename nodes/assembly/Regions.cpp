@@ -1,5 +1,7 @@
 #include "Regions.h"
 
+#include "common/NormalMaps.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -173,10 +175,7 @@ cv::Mat multiresolutionSpline(const std::vector<cv::Mat>& images, const std::vec
     cv::pyrUp(out, up, blended[l].size());
     out = up + blended[l];
   }
-  out.forEach<cv::Vec3f>([](cv::Vec3f& n, const int*) {
-    const float len = std::sqrt(n.dot(n));
-    n = len > 1e-6f ? n / len : cv::Vec3f(0, 0, 1);
-  });
+  renormalize(out);
   return out;
 }
 

@@ -16,7 +16,7 @@ NodeTypeInfo makeDefaultHeadNode() {
       {"albedo", ValueType::Image, "RGBA linear skin tone in the head's UV space; alpha = texels the UV islands use"},
   };
   t.params = {
-      ParamSpec::integer("albedo_width", 2048, 64, 16384, "albedo width, pixels (the height is half)"),
+      ParamSpec::integer("albedo_width", 2048, 64, 16384, "albedo width, pixels (the height is half)").asResolution(),
       ParamSpec::integer("seed", 1, 0, 1000000000, "seed of the albedo's mottling"),
       ParamSpec::real("scale", 1.0, 0.01, 100.0, "uniform scale of the mesh (1 = metres)"),
   };

@@ -2,12 +2,27 @@
 
 #include "PatchSynthesis.h"
 #include "WeiLevoy.h"
+#include "common/NormalMaps.h"
 #include "graph_runtime/ComputeContext.h"
 #include "graph_runtime/values/ImageValue.h"
 #include "graph_runtime/values/NormalMapValue.h"
 
+#include <opencv2/imgproc.hpp>
+
 namespace skg {
 namespace {
+
+// The exemplar resampled by `scale` (area filter, renormalised; the mask by
+// nearest texel): coarser texels, the same structures.
+std::pair<cv::Mat, cv::Mat> resampledExemplar(const NormalMapValue& e, double scale) {
+  if (scale >= 1.0) return {e.normals(), e.mask()};
+  const cv::Size size(std::max(8, int(std::lround(e.normals().cols * scale))), std::max(8, int(std::lround(e.normals().rows * scale))));
+  cv::Mat n, m;
+  cv::resize(e.normals(), n, size, 0, 0, cv::INTER_AREA);
+  renormalize(n);
+  if (!e.mask().empty()) cv::resize(e.mask(), m, size, 0, 0, cv::INTER_NEAREST);
+  return {n, m};
+}
 
 cv::Mat coverageMask(const ImageValue* coverage, int width, int height) {
   if (!coverage) return {};
@@ -36,18 +51,21 @@ NodeTypeInfo makeSynthesizeNode() {
       ParamSpec::choice("method", "patch", {"patch", "wei_levoy"},
                         "patch: fast patch-based quilting for production sizes; wei_levoy: the paper's pixel-based multiresolution method"),
       ParamSpec::choice("search", "tsvq", {"tsvq", "exhaustive"}, "wei_levoy: tree-structured vector quantisation, or the exact search"),
-      ParamSpec::integer("width", 1024, 16, 16384, "output width, pixels"),
-      ParamSpec::integer("height", 1024, 16, 16384, "output height, pixels"),
+      ParamSpec::integer("width", 1024, 16, 16384, "output width, pixels").asResolution(),
+      ParamSpec::integer("height", 1024, 16, 16384, "output height, pixels").asResolution(),
       ParamSpec::integer("seed", 1, 0, 1000000000, "random seed: the same seed gives the same output, bit for bit"),
       ParamSpec::integer("levels", 0, 0, 8, "wei_levoy: pyramid levels (0 = automatic)"),
       ParamSpec::integer("neighborhood", 7, 3, 15, "wei_levoy: side of the causal neighbourhood on the current level (odd)"),
-      ParamSpec::integer("patch", 32, 8, 256, "patch: patch side in pixels (larger keeps bigger structures whole)"),
+      ParamSpec::integer("patch", 32, 8, 256, "patch: patch side in pixels (larger keeps bigger structures whole)").asResolution(),
+      ParamSpec::real("exemplar_scale", 1.0, 0.05, 1.0,
+                      "resample the exemplar by this factor first (< 1: coarser texels, e.g. a proxy cook's quarter resolution)")
+          .asResolution(),
       ParamSpec::boolean("tileable", false, "the output wraps seamlessly"),
       ParamSpec::vec2("seed_point", {0.5, 0.5}, "with coverage: where growth starts, in [0,1]^2 of the output"),
   };
   t.kernel = std::make_shared<FunctionKernel>([](ComputeContext& ctx) {
     const ParamSet& p = ctx.params();
-    const auto exemplar = ctx.input<NormalMapValue>("exemplar");
+    const auto [exemplarNormals, exemplarMask] = resampledExemplar(*ctx.input<NormalMapValue>("exemplar"), p.getFloat("exemplar_scale"));
     const int width = static_cast<int>(p.getInt("width")), height = static_cast<int>(p.getInt("height"));
     const auto coverageValue = ctx.optionalInput<ImageValue>("coverage");
     const cv::Mat coverage = coverageMask(coverageValue.get(), width, height);
@@ -65,7 +83,7 @@ NodeTypeInfo makeSynthesizeNode() {
       o.tileable = p.getBool("tileable");
       o.coverage = coverage;
       o.progress = progress;
-      out = synthesizeWeiLevoy(exemplar->normals(), exemplar->mask(), o);
+      out = synthesizeWeiLevoy(exemplarNormals, exemplarMask, o);
     } else {
       PatchSynthesisOptions o;
       o.width = width;
@@ -77,10 +95,10 @@ NodeTypeInfo makeSynthesizeNode() {
       const glm::dvec2 sp = p.getVec2("seed_point");
       o.seedPoint = cv::Point2d(sp.x, sp.y);
       o.progress = progress;
-      const int side = std::min(exemplar->normals().cols, exemplar->normals().rows);
+      const int side = std::min(exemplarNormals.cols, exemplarNormals.rows);
       if (o.patch > side)
         throw std::runtime_error("parameter 'patch' (" + std::to_string(o.patch) + ") is larger than the exemplar (" + std::to_string(side) + " px)");
-      out = synthesizePatches(exemplar->normals(), exemplar->mask(), o);
+      out = synthesizePatches(exemplarNormals, exemplarMask, o);
     }
     ctx.setOutput("normals", std::make_shared<NormalMapValue>(std::move(out), coverage));
   });

@@ -113,3 +113,22 @@ TEST(Presets, SameNamedPresetsOnTheSearchPathAreReportedNotShadowedSilently) {
   EXPECT_NE(r.output.find("also named 'nose': " + (studio / "nose.json").string()), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("warning: two presets named 'nose'"), std::string::npos) << r.output;
 }
+
+TEST(Presets, FullFaceCooksAsAProxyWithEveryResolutionScaled) {
+  test::TempDir out;
+  const auto res = cook((test::presets() / "full_face.json").string() + " --proxy 0.125 --quiet --output-dir " + out.path().string());
+  ASSERT_EQ(res.exitCode, 0) << res.output;
+  const cv::Mat face = readImageFile(out / "face_normals.exr", ColorSpace::Linear);
+  EXPECT_EQ(face.cols, 512);
+  EXPECT_EQ(face.rows, 256);
+  EXPECT_EQ(readImageFile(out / "albedo.png", ColorSpace::Auto).cols, 256);
+  // Still textured: the pores and furrows survive the coarser texels.
+  cv::Mat z;
+  cv::extractChannel(face, z, 2);
+  double minZ = 0, maxZ = 0;
+  cv::minMaxLoc(z, &minZ, &maxZ);
+  EXPECT_LT(minZ, 0.98) << "pores and furrows survive the proxy";
+  const auto bad = cook((test::presets() / "full_face.json").string() + " --proxy 2 --output-dir " + out.path().string());
+  EXPECT_EQ(bad.exitCode, 2);
+  EXPECT_NE(bad.output.find("--proxy"), std::string::npos) << bad.output;
+}

@@ -11,6 +11,7 @@
 #include "capture/PhotoSetLoader.h"
 #include "capture/PhotometricStereo.h"
 #include "capture/VirtualMold.h"
+#include "common/NormalMaps.h"
 #include "graph_runtime/Runtime.h"
 #include "support/TestPaths.h"
 #include "synthesis/PatchSynthesis.h"
@@ -292,4 +293,34 @@ TEST(SynthesizeNode, RefusesBadParametersClearly) {
   const CookResult r = ev.cook(g, {"grow"});
   EXPECT_NE(r.nodes.at("grow").message.find("parameter 'patch'"), std::string::npos) << r.nodes.at("grow").message;
   EXPECT_THROW(g.setParamJson("grow", "width", 0), ParamError);
+}
+
+TEST(SynthesizeNode, ExemplarScaleGrowsTheSameSkinAtCoarserTexels) {
+  NodeRegistry registry;
+  Graph g = moldToSynthesize(registry);
+  g.setParamJson("mold", "size", 256);
+  g.setParamJson("mold", "region", "nose");
+  g.setParamJson("grow", "width", 256);
+  g.setParamJson("grow", "height", 256);
+  g.setParamJson("grow", "patch", 16);
+  g.setParamJson("grow", "exemplar_scale", 0.5);
+  MemoryCache cache(std::size_t(1) << 30);
+  Evaluator ev(cache);
+  const auto ex = std::static_pointer_cast<const NormalMapValue>(pullOutput(ev, g, "ps", "normals"));
+  const auto out = std::static_pointer_cast<const NormalMapValue>(pullOutput(ev, g, "grow", "normals"));
+  cv::Mat half;
+  cv::resize(ex->normals(), half, cv::Size(128, 128), 0, 0, cv::INTER_AREA);
+  renormalize(half);
+  // The output matches the exemplar as seen at half resolution (pores 2x smaller, so ~4x as many
+  // per pixel as in the full-resolution exemplar), and is unit length.
+  EXPECT_NEAR(poreDensity(out->normals()), poreDensity(half), 0.35 * poreDensity(half));
+  EXPECT_GT(poreDensity(out->normals()), 2.0 * poreDensity(ex->normals()));
+  EXPECT_LT(measureTexture(half, out->normals()).histL1, 0.15);
+  cv::Mat len;
+  cv::multiply(out->normals(), out->normals(), len);
+  cv::transform(len, len, cv::Matx13f(1, 1, 1));
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(len, &lo, &hi);
+  EXPECT_NEAR(lo, 1.0, 1e-3);
+  EXPECT_NEAR(hi, 1.0, 1e-3);
 }

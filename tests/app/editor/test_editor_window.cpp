@@ -21,6 +21,7 @@
 #include "ParamEditors.h"
 #include "PreviewWidget.h"
 #include "graph_runtime/GraphFile.h"
+#include "graph_runtime/values/NormalMapValue.h"
 
 using namespace skg;
 using namespace skg::test;
@@ -227,4 +228,23 @@ TEST(EditorWindow, RegionPointsAreDraggedOnTheAlbedoInOneUndoStep) {
   EXPECT_EQ(w->model().undoStack().count(), steps + 1);
   w->model().undoStack().undo();
   EXPECT_EQ(w->model().graph().node("regions").params.getPoints("points"), points);
+}
+
+TEST(EditorWindow, PreviewsCookAsAQuarterResolutionProxyFirstThenRefine) {
+  auto w = openWindow({});
+  std::vector<std::pair<bool, int>> deliveries;  // (proxy?, width) of each result for "grow"
+  QObject::connect(&w->scheduler(), &CookScheduler::resultReady, [&](const std::string& node) {
+    if (node != "grow") return;
+    const auto r = w->scheduler().result("grow");
+    const auto* n = dynamic_cast<const NormalMapValue*>(r->outputs.at(0).get());
+    deliveries.emplace_back(w->scheduler().isProxy("grow"), n ? n->normals().cols : 0);
+  });
+  w->openFile(smallGraph());
+  ASSERT_TRUE(waitCooked(*w));
+  ASSERT_GE(deliveries.size(), 2u);
+  EXPECT_TRUE(deliveries.front().first) << "the first picture is the proxy";
+  EXPECT_EQ(deliveries.front().second, 128) << "a quarter of the 512-texel width";
+  EXPECT_FALSE(deliveries.back().first);
+  EXPECT_EQ(deliveries.back().second, 512);
+  EXPECT_FALSE(w->scheduler().isProxy("grow"));
 }
