@@ -15,7 +15,7 @@ constexpr double kTitle = 24;
 FrameItem::FrameItem(int index, FrameData data) : index_(index), data_(std::move(data)) {
   setZValue(-10);
   setPos(data_.rect.topLeft());
-  setToolTip("Frame: drag the title bar to move it with its nodes, double-click to rename");
+  setToolTip("Frame: drag the title bar to move it with its nodes; double-click the title to rename it, the body to edit its comment");
 }
 
 QRectF FrameItem::boundingRect() const { return {0, 0, data_.rect.width(), data_.rect.height()}; }
@@ -32,6 +32,14 @@ void FrameItem::paint(QPainter* p, const QStyleOptionGraphicsItem*, QWidget*) {
   f.setBold(true);
   p->setFont(f);
   p->drawText(QRectF(8, 0, r.width() - 16, kTitle), Qt::AlignVCenter | Qt::AlignLeft, data_.title);
+  if (!data_.comment.isEmpty()) {
+    f.setBold(false);
+    f.setPointSizeF(9);
+    p->setFont(f);
+    p->setPen(QColor(210, 210, 225));
+    p->drawText(QRectF(8, kTitle + 4, r.width() - 16, r.height() - kTitle - 8), Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap,
+                data_.comment);
+  }
 }
 
 void FrameItem::mousePressEvent(QGraphicsSceneMouseEvent* e) {
@@ -54,7 +62,13 @@ void FrameItem::mouseReleaseEvent(QGraphicsSceneMouseEvent* e) {
 }
 
 void FrameItem::mouseDoubleClickEvent(QGraphicsSceneMouseEvent* e) {
-  if (e->pos().y() > kTitle) return e->ignore();
+  if (e->pos().y() > kTitle) {
+    bool ok = false;
+    const QString text = QInputDialog::getMultiLineText(nullptr, "Frame", "Comment:", data_.comment, &ok);
+    if (ok)
+      if (auto* s = dynamic_cast<GraphScene*>(scene())) s->editFrameComment(index_, text);
+    return;
+  }
   bool ok = false;
   const QString title = QInputDialog::getText(nullptr, "Frame", "Title:", QLineEdit::Normal, data_.title, &ok);
   if (ok)

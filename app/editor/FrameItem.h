@@ -2,7 +2,7 @@
 // A frame: a titled backdrop grouping nodes, with an optional comment. Kept
 // in the graph's metadata ("editor.frames"), so it is saved, undone and
 // copied like anything else. Dragging its title bar moves it with the nodes
-// inside; double-clicking edits the title.
+// inside; double-clicking the title renames it, the body edits the comment.
 
 #include <QGraphicsObject>
 
@@ -11,6 +11,7 @@ namespace skg {
 struct FrameData {
   QString title;
   QRectF rect;
+  QString comment;  // free text shown in the frame's body
 };
 
 class FrameItem : public QGraphicsObject {

@@ -148,7 +148,8 @@ void GraphScene::rebuildFrames() {
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const auto& j = frames[i];
     FrameData d{QString::fromStdString(j.value("title", std::string("Frame"))),
-                QRectF(j.value("x", 0.0), j.value("y", 0.0), j.value("w", 200.0), j.value("h", 120.0))};
+                QRectF(j.value("x", 0.0), j.value("y", 0.0), j.value("w", 200.0), j.value("h", 120.0)),
+                QString::fromStdString(j.value("comment", std::string()))};
     auto* item = new FrameItem(int(i), d);
     addItem(item);
     frames_.push_back(item);
@@ -198,6 +199,15 @@ void GraphScene::editFrameTitle(int index, const QString& title) {
   frames[std::size_t(index)]["title"] = title.toStdString();
   md["editor"]["frames"] = frames;
   model_.setMetadata(md, "Rename frame");
+}
+
+void GraphScene::editFrameComment(int index, const QString& comment) {
+  nlohmann::json md = model_.graph().metadata;
+  nlohmann::json frames = framesOf(md);
+  if (index < 0 || std::size_t(index) >= frames.size()) return;
+  frames[std::size_t(index)]["comment"] = comment.toStdString();
+  md["editor"]["frames"] = frames;
+  model_.setMetadata(md, "Edit comment");
 }
 
 void GraphScene::removeFrame(int index) {

@@ -39,6 +39,7 @@ public:
   void frameSelection(const QString& title);
   void moveFrameGesture(int index, QPointF delta, bool finished);
   void editFrameTitle(int index, const QString& title);
+  void editFrameComment(int index, const QString& comment);
   void removeFrame(int index);
 
 Q_SIGNALS:

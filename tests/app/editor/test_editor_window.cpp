@@ -248,3 +248,24 @@ TEST(EditorWindow, PreviewsCookAsAQuarterResolutionProxyFirstThenRefine) {
   EXPECT_EQ(deliveries.back().second, 512);
   EXPECT_FALSE(w->scheduler().isProxy("grow"));
 }
+
+TEST(EditorWindow, InsertPresetAddsItsNodesAsOneFramedUndoStep) {
+  auto w = openWindow(smallGraph());
+  const std::size_t nodes = w->model().graph().nodes().size();
+  const int steps = w->model().undoStack().count();
+  w->insertPreset(presets() / "regions" / "nose.json");
+  const Graph preset = loadGraph(presets() / "regions" / "nose.json", editorRegistry());
+  ASSERT_EQ(w->model().graph().nodes().size(), nodes + preset.nodes().size()) << w->lastMessage().toStdString();
+  for (const auto& [id, n] : preset.nodes()) EXPECT_TRUE(w->model().graph().hasNode("nose_" + id)) << id;
+  EXPECT_EQ(w->model().graph().links().size(), loadGraph(smallGraph(), editorRegistry()).links().size() + preset.links().size());
+  ASSERT_TRUE(w->model().graph().metadata.contains("editor"));
+  EXPECT_EQ(w->model().graph().metadata["editor"]["frames"].size(), 1u) << "the preset comes framed";
+  EXPECT_EQ(w->model().undoStack().count(), steps + 1);
+  // Frames carry a comment, saved in the graph like the title.
+  w->scene().editFrameComment(0, "grown for the nose");
+  EXPECT_EQ(w->model().graph().metadata["editor"]["frames"][0]["comment"], "grown for the nose");
+  w->model().undoStack().undo();
+  w->model().undoStack().undo();
+  EXPECT_EQ(w->model().graph().nodes().size(), nodes);
+  EXPECT_FALSE(w->model().graph().metadata.contains("editor") && !w->model().graph().metadata["editor"]["frames"].empty());
+}
