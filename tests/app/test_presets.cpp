@@ -1,4 +1,6 @@
 // Every shipped preset cooks headless, through the real skingraph-cook.
+#include <set>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -131,4 +133,27 @@ TEST(Presets, FullFaceCooksAsAProxyWithEveryResolutionScaled) {
   const auto bad = cook((test::presets() / "full_face.json").string() + " --proxy 2 --output-dir " + out.path().string());
   EXPECT_EQ(bad.exitCode, 2);
   EXPECT_NE(bad.output.find("--proxy"), std::string::npos) << bad.output;
+}
+
+TEST(Presets, LeePerrySmithRendersWithItsColourMapAndAFaceMapGrownInItsUvLayout) {
+  SKG_REQUIRE_SHARED_DATA("heads/LeePerrySmith/LeePerrySmith.glb");
+  test::TempDir out;
+  const auto graph = test::presets().parent_path() / "docs" / "graphs" / "leeperrysmith_face.json";
+  const auto res = cook(graph.string() + " --proxy 0.5 --quiet --output-dir " + out.path().string() +
+                        " --set render.width=400 --set render.height=400 --set render_flat.width=400 --set render_flat.height=400");
+  ASSERT_EQ(res.exitCode, 0) << res.output;
+  EXPECT_EQ(readImageFile(out / "lee_face_normals.exr", ColorSpace::Linear).cols, 1024);
+  // Five points on the colour map make four regions, each present in the labels.
+  const cv::Mat labels = readImageFile(out / "lee_regions.png", ColorSpace::Linear);
+  std::set<int> seen;
+  for (int y = 0; y < labels.rows; y += 8)
+    for (int x = 0; x < labels.cols; x += 8) seen.insert(int(std::lround(labels.at<float>(y, x) * 255)));
+  EXPECT_EQ(seen.size(), 4u);
+  const cv::Mat with = readImageFile(out / "lee_head.png", ColorSpace::Auto);
+  const cv::Mat without = readImageFile(out / "lee_head_no_fine_structure.png", ColorSpace::Auto);
+  ASSERT_EQ(with.size(), cv::Size(400, 400));
+  EXPECT_GT(cv::mean(with)[0], 0.05) << "the head is lit and textured";
+  // The centre of the frame is the face: there the grown map changes the shading measurably.
+  const cv::Rect face(100, 60, 200, 200);
+  EXPECT_GT(cv::norm(with(face), without(face), cv::NORM_L1) / cv::norm(without(face), cv::NORM_L1), 0.01);
 }
