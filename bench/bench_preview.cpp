@@ -70,6 +70,21 @@ void BM_Frame640x480(benchmark::State& state) {
 }
 BENCHMARK(BM_Frame640x480)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Where a 640x480 frame's time goes: the same frame without each part.
+void BM_Frame640x480Without(benchmark::State& state) {
+  PreviewSettings s = frame(640, 480);
+  const int part = int(state.range(0));
+  if (part == 0) s.fineStructure = false;          // no normal-map fetch
+  if (part == 1) s.specular = SpecularMode::Vertex; // no per-pixel Lafortune
+  if (part == 2) s.toneMap = false;                 // no ACES
+  if (part == 3) s.output = PreviewOutput::Linear;  // no sRGB encode (half-float target)
+  scene().renderer->renderFrame(s);
+  for (auto _ : state) scene().renderer->renderFrame(s);
+  static const char* names[] = {"fine_structure", "pixel_specular", "tone_map", "srgb_encode"};
+  state.SetLabel(std::string("without ") + names[part]);
+}
+BENCHMARK(BM_Frame640x480Without)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // What a frame costs whatever its size (vertex work, triangle setup, blit,
 // finish): the floor under the per-pixel cost.
 void BM_Frame64x64(benchmark::State& state) {

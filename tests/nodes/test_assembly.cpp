@@ -143,12 +143,16 @@ TEST(CurveSpline, EveryBoundaryBecomesALongerRandomCurveAndTheSeedDecides) {
 }
 
 TEST(CurveSpline, TheSplineHidesTheSeamThatAHardCutShows) {
-  // Two different skins along a curved boundary, the second with a 4 degree
-  // residual tilt (as captures have). Stated metric (band of +-6 texels vs
-  // interiors): fine-scale gradient energy within 15 % of 1 and pore density
-  // within 35 % (the finest levels still mix both skins over a few texels);
-  // coarse-scale (sigma 8) gradient energy, the step in shading a seam shows,
-  // at most 0.8 of a hard cut's.
+  // Two skins of one kind along a curved boundary, the second with a 4 degree
+  // residual tilt (as captures have). Stated metric: statistics in a band of
+  // +-6 texels along a boundary relative to the region interiors (>= 24
+  // texels from it): fine-scale gradient energy, pore density, and
+  // coarse-scale (sigma 8) gradient energy, the step in shading a seam shows.
+  // Along the boundary as placed (the straight Voronoi edge, where a seam
+  // would be seen as a line): fine energy within 15 % of 1, pores within
+  // 35 %, coarse energy at most 0.9 of a straight-line spline's and of a hard
+  // cut's (on the curve or on the line). Along the curve itself: coarse
+  // energy at most 0.8 of the hard cut's there.
   const cv::Size size(768, 384);
   const cv::Mat a = grown(SkinRegion::Nose, size, 1);
   cv::Mat b = grown(SkinRegion::Nose, size, 2);
@@ -156,16 +160,64 @@ TEST(CurveSpline, TheSplineHidesTheSeamThatAHardCutShows) {
   b.forEach<cv::Vec3f>([t](cv::Vec3f& n, const int*) { n = cv::Vec3f(n[0] * std::cos(t) + n[2] * std::sin(t), n[1], -n[0] * std::sin(t) + n[2] * std::cos(t)); });
   const cv::Mat straight = voronoiLabels({{"a", {0.3, 0.5}, 1.0}, {"b", {0.7, 0.5}, 1.0}}, {"a", "b"}, size, {});
   const cv::Mat labels = curveLabels(straight, 9, 30, 128);
-  const std::vector<cv::Mat> masks{regionMask(labels, 0, 0), regionMask(labels, 1, 0)};
-  const cv::Mat spline = multiresolutionSpline({a, b}, masks, 0);
-  cv::Mat cut = b.clone();
-  a.copyTo(cut, masks[0]);
+  auto join = [&](const cv::Mat& l, bool splined) {
+    const std::vector<cv::Mat> masks{regionMask(l, 0, 0), regionMask(l, 1, 0)};
+    if (splined) return multiresolutionSpline({a, b}, masks, 0);
+    cv::Mat cut = b.clone();
+    a.copyTo(cut, masks[0]);
+    return cut;
+  };
+  const cv::Mat spline = join(labels, true), cut = join(labels, false);
+  const SeamStats placed = seamStats(spline, straight, 6);
+  const SeamStats straightSpline = seamStats(join(straight, true), straight, 6);
+  const SeamStats cutOnCurve = seamStats(cut, straight, 6), cutOnLine = seamStats(join(straight, false), straight, 6);
+  std::printf("along the placed edge: spline fine %.3f coarse %.3f pores %.3f; straight spline coarse %.3f; cut on the curve %.3f, on the line %.3f\n",
+              placed.fineEnergy, placed.coarseEnergy, placed.pores, straightSpline.coarseEnergy, cutOnCurve.coarseEnergy, cutOnLine.coarseEnergy);
+  EXPECT_NEAR(placed.fineEnergy, 1.0, 0.15);
+  EXPECT_NEAR(placed.pores, 1.0, 0.35);
+  EXPECT_LT(placed.coarseEnergy, 0.9 * straightSpline.coarseEnergy) << "a straight seam shows as a line";
+  EXPECT_LT(placed.coarseEnergy, 0.9 * cutOnCurve.coarseEnergy);
+  EXPECT_LT(placed.coarseEnergy, 0.9 * cutOnLine.coarseEnergy);
   const SeamStats s = seamStats(spline, labels, 6), c = seamStats(cut, labels, 6);
-  std::printf("band / interior: spline fine %.3f coarse %.3f pores %.3f; hard cut fine %.3f coarse %.3f pores %.3f\n", s.fineEnergy,
+  std::printf("along the curve: spline fine %.3f coarse %.3f pores %.3f; hard cut fine %.3f coarse %.3f pores %.3f\n", s.fineEnergy,
               s.coarseEnergy, s.pores, c.fineEnergy, c.coarseEnergy, c.pores);
   EXPECT_NEAR(s.fineEnergy, 1.0, 0.15);
   EXPECT_NEAR(s.pores, 1.0, 0.35);
   EXPECT_LT(s.coarseEnergy, 0.8 * c.coarseEnergy) << "the hard cut steps";
   for (int y = 0; y < spline.rows; y += 17)
     for (int x = 0; x < spline.cols; x += 19) ASSERT_NEAR(cv::norm(spline.at<cv::Vec3f>(y, x)), 1.0, 1e-5);
+}
+
+TEST(CurveSpline, ACurvedSeamShowsLessThanAStraightSplineOrAHardCut) {
+  // Where the regions were placed to meet (the straight Voronoi edge) is
+  // where a seam would be seen as a line. Stated metric: coarse-scale
+  // (sigma 8) gradient energy in a +-6-texel band along that edge, relative
+  // to the region interiors; the same for every variant. Two different
+  // skins (as neighbouring face regions are), the second tilted 4 degrees.
+  // The curved spline must score at most 0.8 of a straight-line spline's and
+  // of a hard cut's, along the curve or the line.
+  const cv::Size size(768, 384);
+  const float t = 4.0f * 3.14159265f / 180.0f;
+  const cv::Mat straight = voronoiLabels({{"a", {0.3, 0.5}, 1.0}, {"b", {0.7, 0.5}, 1.0}}, {"a", "b"}, size, {});
+  const cv::Mat curved = curveLabels(straight, 9, 30, 128);
+  for (auto [ra, rb] : {std::pair{SkinRegion::Nose, SkinRegion::Cheek}, std::pair{SkinRegion::Forehead, SkinRegion::Cheek}}) {
+    const cv::Mat a = grown(ra, size, 1);
+    cv::Mat b = grown(rb, size, 2);
+    b.forEach<cv::Vec3f>([t](cv::Vec3f& n, const int*) { n = cv::Vec3f(n[0] * std::cos(t) + n[2] * std::sin(t), n[1], -n[0] * std::sin(t) + n[2] * std::cos(t)); });
+    auto join = [&](const cv::Mat& labels, bool spline) {
+      const std::vector<cv::Mat> masks{regionMask(labels, 0, 0), regionMask(labels, 1, 0)};
+      if (spline) return multiresolutionSpline({a, b}, masks, 0);
+      cv::Mat cut = b.clone();
+      a.copyTo(cut, masks[0]);
+      return cut;
+    };
+    auto seam = [&](const cv::Mat& m) { return seamStats(m, straight, 6).coarseEnergy; };
+    const double curvedSpline = seam(join(curved, true)), straightSpline = seam(join(straight, true));
+    const double curvedCut = seam(join(curved, false)), straightCut = seam(join(straight, false));
+    std::printf("%s|%s seam along the placed edge: curved spline %.3f, straight spline %.3f, cut on the curve %.3f, cut on the line %.3f\n",
+                skinRegionNames()[std::size_t(ra)].c_str(), skinRegionNames()[std::size_t(rb)].c_str(), curvedSpline, straightSpline, curvedCut, straightCut);
+    EXPECT_LT(curvedSpline, 0.8 * straightSpline) << "a straight seam shows as a line";
+    EXPECT_LT(curvedSpline, 0.8 * curvedCut);
+    EXPECT_LT(curvedSpline, 0.8 * straightCut);
+  }
 }
