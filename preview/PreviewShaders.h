@@ -87,11 +87,14 @@ void main() {
   vec3 c = vec3(0.0);
   for (int i = 0; i < LIGHT_COUNT; ++i) {
     vec3 L = normalize(vL[i]);
-    float ndl = max(dot(N, L), 0.0);
-    c += albedo * (uDiffuseScale / 3.14159265) * uLightE[i] * ndl;
+    float ndl = dot(N, L);
+    // Unlit texels skip the lobes (llvmpipe skips a branch no pixel of a block takes).
+    if (ndl > 0.0) {
+      c += albedo * (uDiffuseScale / 3.14159265) * uLightE[i] * ndl;
 #ifdef SPECULAR_PIXEL
-    c += lafortune(L, V, N) * uLightE[i] * ndl;
+      c += lafortune(L, V, N) * uLightE[i] * ndl;
 #endif
+    }
   }
 #ifdef SPECULAR_VERTEX
   c += vSpecular;
