@@ -192,31 +192,25 @@ void GraphScene::moveFrameGesture(int index, QPointF delta, bool finished) {
   framePositions_.clear();
 }
 
-void GraphScene::editFrameTitle(int index, const QString& title) {
+void GraphScene::editFrame(int index, const QString& label, const std::function<void(nlohmann::json& frames)>& edit) {
   nlohmann::json md = model_.graph().metadata;
   nlohmann::json frames = framesOf(md);
   if (index < 0 || std::size_t(index) >= frames.size()) return;
-  frames[std::size_t(index)]["title"] = title.toStdString();
+  edit(frames);
   md["editor"]["frames"] = frames;
-  model_.setMetadata(md, "Rename frame");
+  model_.setMetadata(md, label);
+}
+
+void GraphScene::editFrameTitle(int index, const QString& title) {
+  editFrame(index, "Rename frame", [&](nlohmann::json& f) { f[std::size_t(index)]["title"] = title.toStdString(); });
 }
 
 void GraphScene::editFrameComment(int index, const QString& comment) {
-  nlohmann::json md = model_.graph().metadata;
-  nlohmann::json frames = framesOf(md);
-  if (index < 0 || std::size_t(index) >= frames.size()) return;
-  frames[std::size_t(index)]["comment"] = comment.toStdString();
-  md["editor"]["frames"] = frames;
-  model_.setMetadata(md, "Edit comment");
+  editFrame(index, "Edit comment", [&](nlohmann::json& f) { f[std::size_t(index)]["comment"] = comment.toStdString(); });
 }
 
 void GraphScene::removeFrame(int index) {
-  nlohmann::json md = model_.graph().metadata;
-  nlohmann::json frames = framesOf(md);
-  if (index < 0 || std::size_t(index) >= frames.size()) return;
-  frames.erase(frames.begin() + index);
-  md["editor"]["frames"] = frames;
-  model_.setMetadata(md, "Delete frame");
+  editFrame(index, "Delete frame", [&](nlohmann::json& f) { f.erase(f.begin() + index); });
 }
 
 // --- Connection and move gestures --------------------------------------------

@@ -4,6 +4,7 @@
 // nodes to move them) into model edits. It never edits the Graph itself and
 // never computes: statuses and thumbnails come from the CookScheduler.
 
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -59,6 +60,7 @@ private:
   void removeLinkItem(const Link& link);
   void syncPosition(const std::string& id);
   void rebuildFrames();
+  void editFrame(int index, const QString& label, const std::function<void(nlohmann::json& frames)>& edit);
   void updateThumbnail(const std::string& id);
   void endConnection(QPointF scenePos);
   PortItem* portAt(QPointF scenePos) const;

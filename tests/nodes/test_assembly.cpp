@@ -85,6 +85,15 @@ SeamStats seamStats(const cv::Mat& normals, const cv::Mat& labels, int band) {
   return {energyRatio(1.0), energyRatio(8.0), pores};
 }
 
+// Two maps joined along `labels`: by the multiresolution spline, or cut hard.
+cv::Mat joinRegions(const cv::Mat& a, const cv::Mat& b, const cv::Mat& labels, bool spline) {
+  const std::vector<cv::Mat> masks{regionMask(labels, 0, 0), regionMask(labels, 1, 0)};
+  if (spline) return multiresolutionSpline({a, b}, masks, 0);
+  cv::Mat cut = b.clone();
+  a.copyTo(cut, masks[0]);
+  return cut;
+}
+
 }  // namespace
 
 TEST(RegionMask, WeightedVoronoiPutsBoundariesWhereTheyBelong) {
@@ -160,13 +169,7 @@ TEST(CurveSpline, TheSplineHidesTheSeamThatAHardCutShows) {
   b.forEach<cv::Vec3f>([t](cv::Vec3f& n, const int*) { n = cv::Vec3f(n[0] * std::cos(t) + n[2] * std::sin(t), n[1], -n[0] * std::sin(t) + n[2] * std::cos(t)); });
   const cv::Mat straight = voronoiLabels({{"a", {0.3, 0.5}, 1.0}, {"b", {0.7, 0.5}, 1.0}}, {"a", "b"}, size, {});
   const cv::Mat labels = curveLabels(straight, 9, 30, 128);
-  auto join = [&](const cv::Mat& l, bool splined) {
-    const std::vector<cv::Mat> masks{regionMask(l, 0, 0), regionMask(l, 1, 0)};
-    if (splined) return multiresolutionSpline({a, b}, masks, 0);
-    cv::Mat cut = b.clone();
-    a.copyTo(cut, masks[0]);
-    return cut;
-  };
+  auto join = [&](const cv::Mat& l, bool splined) { return joinRegions(a, b, l, splined); };
   const cv::Mat spline = join(labels, true), cut = join(labels, false);
   const SeamStats placed = seamStats(spline, straight, 6);
   const SeamStats straightSpline = seamStats(join(straight, true), straight, 6);
@@ -204,13 +207,7 @@ TEST(CurveSpline, ACurvedSeamShowsLessThanAStraightSplineOrAHardCut) {
     const cv::Mat a = grown(ra, size, 1);
     cv::Mat b = grown(rb, size, 2);
     b.forEach<cv::Vec3f>([t](cv::Vec3f& n, const int*) { n = cv::Vec3f(n[0] * std::cos(t) + n[2] * std::sin(t), n[1], -n[0] * std::sin(t) + n[2] * std::cos(t)); });
-    auto join = [&](const cv::Mat& labels, bool spline) {
-      const std::vector<cv::Mat> masks{regionMask(labels, 0, 0), regionMask(labels, 1, 0)};
-      if (spline) return multiresolutionSpline({a, b}, masks, 0);
-      cv::Mat cut = b.clone();
-      a.copyTo(cut, masks[0]);
-      return cut;
-    };
+    auto join = [&](const cv::Mat& labels, bool spline) { return joinRegions(a, b, labels, spline); };
     auto seam = [&](const cv::Mat& m) { return seamStats(m, straight, 6).coarseEnergy; };
     const double curvedSpline = seam(join(curved, true)), straightSpline = seam(join(straight, true));
     const double curvedCut = seam(join(curved, false)), straightCut = seam(join(straight, false));
