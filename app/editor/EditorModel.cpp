@@ -139,13 +139,11 @@ std::vector<std::string> EditorModel::addFragment(const Graph& fragment, QPointF
     minY = std::min(minY, p.y());
   }
   // Rename against the document first, then push a command that keeps those ids.
-  Graph renamed(graph_.registry());
   Graph probe = graph_;  // a copy: no observers, so the dry run is silent
   const auto ids = skg::addFragment(probe, fragment, false, at.x() - minX, at.y() - minY);
   std::set<std::string> added;
   for (const auto& [from, to] : ids) added.insert(to);
-  renamed = extractFragment(probe, added);
-  undo_.push(new AddFragmentCommand(*this, renamed, label));
+  undo_.push(new AddFragmentCommand(*this, extractFragment(probe, added), label));
   return {added.begin(), added.end()};
 }
 

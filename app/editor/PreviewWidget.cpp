@@ -92,6 +92,13 @@ ValuePtr PreviewWidget::inputValue(const std::string& port) const {
   return nullptr;
 }
 
+bool PreviewWidget::linked(const std::string& port) const {
+  if (!model_.graph().hasNode(view_)) return false;
+  for (const Link& l : model_.graph().node(view_).inputs)
+    if (l.toPort == port) return true;
+  return false;
+}
+
 void PreviewWidget::onResult(const std::string&) { update(); }
 
 void PreviewWidget::initializeGL() {
@@ -126,6 +133,22 @@ void PreviewWidget::paintGL() {
     if (albedo && albedo != albedo_) {
       renderer_->setAlbedo(static_cast<const ImageValue&>(*albedo).image());
       albedo_ = albedo;
+    }
+    // An input that is no longer linked at all goes back to the node's default (no head, flat, white).
+    if (!linked("mesh") && mesh_) {
+      renderer_->setMesh(MeshData{}, TangentFramesData{});
+      mesh_.reset();
+      frames_.reset();
+      hasHead_ = false;
+    }
+    if (!linked("normals") && normals_) {
+      renderer_->setNormalMap(cv::Mat(1, 1, CV_32FC3, cv::Scalar(0, 0, 1)));
+      normals_.reset();
+      hasNormals_ = false;
+    }
+    if (!linked("albedo") && albedo_) {
+      renderer_->setAlbedo(cv::Mat(1, 1, CV_32FC3, cv::Scalar(1, 1, 1)));
+      albedo_.reset();
     }
     PreviewSettings s;
     if (model_.graph().hasNode(view_)) s = previewSettingsFromParams(model_.graph().node(view_).params);

@@ -63,6 +63,7 @@ private:
   void updateWanted();
   void onResult(const std::string& node);
   ValuePtr inputValue(const std::string& port) const;
+  bool linked(const std::string& port) const;
   void setParams(std::initializer_list<std::pair<const char*, ParamValue>> values, int mergeKey);
 
   EditorModel& model_;

@@ -269,3 +269,20 @@ TEST(EditorWindow, InsertPresetAddsItsNodesAsOneFramedUndoStep) {
   EXPECT_EQ(w->model().graph().nodes().size(), nodes);
   EXPECT_FALSE(w->model().graph().metadata.contains("editor") && !w->model().graph().metadata["editor"]["frames"].empty());
 }
+
+TEST(EditorWindow, UnlinkingTheNormalMapShowsTheHeadFlatAgain) {
+  auto w = openWindow(smallGraph());
+  ASSERT_TRUE(waitCooked(*w));
+  ASSERT_TRUE(w->preview().hasNormalMap());
+  const QImage bumped = previewImage(*w);
+  w->model().setParam("render", "fine_structure", ParamValue(false));
+  waitCooked(*w);
+  const QImage flat = previewImage(*w);
+  w->model().undoStack().undo();
+  for (const Link& l : w->model().graph().node("render").inputs)
+    if (l.toPort == "normals") w->model().disconnectLink(l);
+  waitCooked(*w);
+  EXPECT_FALSE(w->preview().hasNormalMap());
+  EXPECT_LT(meanAbsDifference(previewImage(*w), flat), 0.5) << "no normal map renders as fine structure off";
+  EXPECT_GT(meanAbsDifference(previewImage(*w), bumped), 0.5);
+}
