@@ -18,6 +18,7 @@ struct EditorCommandLine {
   std::filesystem::path graph;       // empty: the default full-face graph
   std::filesystem::path screenshot;  // --screenshot FILE.png: cook, save the window, exit
   double timeoutSeconds = 600;       // --timeout for --screenshot
+  std::string select;                // --select NODE: selected at start (inspector and 2D viewer show it)
   bool help = false;
 };
 // Throws std::invalid_argument with a message naming the bad argument.

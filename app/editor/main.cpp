@@ -6,6 +6,8 @@
 
 #include "BuiltinNodes.h"
 #include "EditorApp.h"
+#include "EditorModel.h"
+#include "GraphScene.h"
 #include "GraphView.h"
 #include "MainWindow.h"
 
@@ -37,6 +39,13 @@ int main(int argc, char** argv) {
   window.show();
   if (!window.openFile(graph)) {
     if (!cl.screenshot.empty()) return 1;
+  }
+  if (!cl.select.empty()) {
+    if (!window.model().graph().hasNode(cl.select)) {
+      std::cerr << "skingraph: --select: no node '" << cl.select << "' in " << graph << "\n";
+      if (!cl.screenshot.empty()) return 2;
+    }
+    window.scene().selectNodes({cl.select});
   }
   if (!cl.screenshot.empty()) {
     if (!skg::waitUntilCooked(window, cl.timeoutSeconds)) {

@@ -126,7 +126,8 @@ TEST(EditorFiles, AutosaveRecoversTheGraphAfterACrash) {
 }
 
 TEST(EditorFiles, CommandLineIsParsedWithClearErrors) {
-  const auto cl = parseEditorCommandLine({"g.json", "--screenshot", "s.png", "--timeout", "30"});
+  const auto cl = parseEditorCommandLine({"g.json", "--screenshot", "s.png", "--timeout", "30", "--select", "grow"});
+  EXPECT_EQ(cl.select, "grow");
   EXPECT_EQ(cl.graph, "g.json");
   EXPECT_EQ(cl.screenshot, "s.png");
   EXPECT_DOUBLE_EQ(cl.timeoutSeconds, 30);
