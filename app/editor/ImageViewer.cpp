@@ -55,7 +55,7 @@ void ImageCanvas::paintEvent(QPaintEvent*) {
   p.fillRect(rect(), QColor(28, 28, 30));
   if (image_.isNull()) {
     p.setPen(QColor(160, 160, 160));
-    p.drawText(rect(), Qt::AlignCenter, "no picture yet");
+    p.drawText(rect().adjusted(12, 12, -12, -12), Qt::AlignCenter | Qt::TextWordWrap, placeholder_);
     return;
   }
   // Magnified texels stay crisp; minified ones are filtered.
@@ -147,6 +147,9 @@ ImageViewer::ImageViewer(EditorModel& model, CookScheduler& scheduler, QWidget* 
   connect(channel_, &QComboBox::currentIndexChanged, this, [this] { refresh(true); });
   connect(normals_, &QComboBox::currentIndexChanged, this, [this] { refresh(true); });
   connect(&scheduler_, &CookScheduler::resultReady, this, &ImageViewer::onResult);
+  connect(&scheduler_, &CookScheduler::statusChanged, this, [this](const std::string& node) {
+    if (node == node_ && !scheduler_.result(node_)) refresh(true);  // "cooking…" becomes the error, or progress
+  });
   connect(&model_, &EditorModel::paramChanged, this, [this](const std::string& n, const std::string& p) {
     if (n == node_ && p == "points") refresh(true);
   });
@@ -239,7 +242,10 @@ void ImageViewer::refresh(bool keepView) {
     }
   } else {
     const NodeStatus s = scheduler_.status(node_);
-    text = s.state == NodeState::Error ? "error: " + QString::fromStdString(s.message) : "cooking…";
+    text = s.state == NodeState::Error       ? "error: " + QString::fromStdString(s.message)
+           : s.state == NodeState::Computing ? QString("cooking… %1 %").arg(int(s.progress * 100))
+                                             : QString("cooking…");
+    canvas_->setPlaceholder(s.state == NodeState::Error ? text : QString("no picture yet"));
   }
   std::vector<std::pair<QString, QPointF>> points;
   if (n.type->name == "RegionMask")

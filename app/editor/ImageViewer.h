@@ -26,6 +26,10 @@ public:
   void setImage(const QImage& image, bool keepView);
   const QImage& image() const { return image_; }
   void setPoints(std::vector<std::pair<QString, QPointF>> uvPoints);  // empty: no overlay
+  void setPlaceholder(const QString& text) {  // shown while there is no picture
+    placeholder_ = text;
+    update();
+  }
   void fit();
   double zoom() const { return zoom_; }
   QPointF imageToWidget(QPointF imagePx) const;
@@ -47,6 +51,7 @@ protected:
 private:
   QImage image_;
   std::vector<std::pair<QString, QPointF>> points_;
+  QString placeholder_ = "no picture yet";
   double zoom_ = 1.0;
   QPointF offset_;  // widget position of the image's top-left corner
   QPoint lastMouse_;

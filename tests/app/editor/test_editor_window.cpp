@@ -22,6 +22,7 @@
 #include "PreviewWidget.h"
 #include "graph_runtime/GraphFile.h"
 #include "graph_runtime/values/NormalMapValue.h"
+#include "support/TestPaths.h"
 
 using namespace skg;
 using namespace skg::test;
@@ -285,4 +286,31 @@ TEST(EditorWindow, UnlinkingTheNormalMapShowsTheHeadFlatAgain) {
   EXPECT_FALSE(w->preview().hasNormalMap());
   EXPECT_LT(meanAbsDifference(previewImage(*w), flat), 0.5) << "no normal map renders as fine structure off";
   EXPECT_GT(meanAbsDifference(previewImage(*w), bumped), 0.5);
+}
+
+TEST(EditorWindow, AFailingNodeShowsItsErrorOnTheNodeAndInTheViewer) {
+  TempDir dir;
+  {
+    Graph g(editorRegistry());
+    g.addNode("LoadImage", "img");
+    g.setParamJson("img", "path", (dir / "missing.png").string());
+    saveGraph(g, dir / "bad.json");
+  }
+  auto w = openWindow(dir / "bad.json");
+  w->scene().selectNodes({"img"});
+  ASSERT_TRUE(waitFor([&] { return w->scheduler().status("img").state == NodeState::Error; }, 30));
+  waitFor([] { return false; }, 0.2);
+  NodeItem* item = w->scene().nodeItem("img");
+  EXPECT_EQ(item->status().state, NodeState::Error);
+  EXPECT_TRUE(item->toolTip().contains("missing.png")) << item->toolTip().toStdString();
+  EXPECT_TRUE(w->viewer().canvas()->image().isNull());
+  // Pointing it at a real file clears the error: the node cooks and the viewer shows the picture.
+  QImage picture(64, 32, QImage::Format_RGB32);
+  picture.fill(qRgb(200, 120, 40));
+  ASSERT_TRUE(picture.save(QString::fromStdString((dir / "present.png").string())));
+  ASSERT_EQ(w->model().setParam("img", "path", ParamValue((dir / "present.png").string())), "");
+  ASSERT_TRUE(waitFor([&] { return !w->viewer().canvas()->image().isNull(); }, 30));
+  EXPECT_EQ(w->scheduler().status("img").state, NodeState::Clean);
+  EXPECT_EQ(w->viewer().canvas()->image().size(), QSize(64, 32));
+  EXPECT_NEAR(qRed(w->viewer().canvas()->image().pixel(10, 10)), 200, 2) << "shown as it is on disk (sRGB in, sRGB out)";
 }
