@@ -248,6 +248,10 @@ TEST(EditorWindow, PreviewsCookAsAQuarterResolutionProxyFirstThenRefine) {
   EXPECT_FALSE(deliveries.back().first);
   EXPECT_EQ(deliveries.back().second, 512);
   EXPECT_FALSE(w->scheduler().isProxy("grow"));
+  // Thumbnails are made off the UI thread and arrive for every picture-producing node.
+  for (const char* id : {"head", "mold", "ps", "flat", "grow"})
+    EXPECT_TRUE(waitFor([&] { return w->scene().nodeItem(id)->hasThumbnail(); }, 10)) << id;
+  EXPECT_FALSE(w->scene().nodeItem("render")->hasThumbnail()) << "renders live in the 3D preview";
 }
 
 TEST(EditorWindow, InsertPresetAddsItsNodesAsOneFramedUndoStep) {
