@@ -94,6 +94,7 @@ void CookScheduler::startIfNeeded() {
   const Graph& g = model_.graph();
   auto job = std::make_unique<Job>();
   std::map<int, std::vector<std::string>> stages;
+  std::size_t firstLater = 0;  // index in job->stages of the first stage after stage 0
   for (const auto& [consumer, byStage] : wanted_)
     for (const auto& [stage, nodes] : byStage)
       for (const auto& n : nodes)
@@ -106,9 +107,9 @@ void CookScheduler::startIfNeeded() {
     const auto up = g.upstream(nodes);
     job->visits.insert(up.begin(), up.end());
     job->stages.push_back({std::move(nodes), false});
+    if (stage == 0) firstLater = 1;
   }
   // Proxies of everything after stage 0 (the head: cheap), cooked before any of it at full resolution.
-  const std::size_t firstLater = stages.count(0) && !job->stages.empty() && !stages.at(0).empty() ? 1 : 0;
   if (proxyEnabled_ && job->stages.size() > firstLater) {
     Stage proxy{{}, true};
     for (std::size_t i = firstLater; i < job->stages.size(); ++i)

@@ -28,6 +28,7 @@
 #include "NodeItem.h"
 #include "NodePalette.h"
 #include "PreviewWidget.h"
+#include "ValueDisplay.h"
 #include "graph_runtime/GraphFile.h"
 #include "graph_runtime/GraphFragment.h"
 #include "graph_runtime/Preset.h"
@@ -239,15 +240,8 @@ void MainWindow::updateTitle() {
 
 void MainWindow::updateThumbnailWants() {
   std::vector<std::string> nodes;
-  for (const auto& [id, n] : model_->graph().nodes()) {
-    if (n.type->sink || n.type->category == "Render") continue;  // renders live in the 3D preview
-    for (const auto& o : n.type->outputs)
-      if (o.type == ValueType::Image || o.type == ValueType::NormalMap || o.type == ValueType::LabelMap ||
-          o.type == ValueType::PhotoSet) {
-        nodes.push_back(id);
-        break;
-      }
-  }
+  for (const auto& [id, n] : model_->graph().nodes())
+    if (thumbnailOutput(*n.type) >= 0) nodes.push_back(id);
   scheduler_->setWanted("thumbnails", 2, nodes);
 }
 

@@ -8,15 +8,12 @@
 
 #include "EditorStyle.h"
 #include "GraphScene.h"
+#include "ValueDisplay.h"
 
 namespace skg {
 
 namespace {
 constexpr double kHeader = 22, kPortRow = 16, kThumb = 64, kPad = 6;
-
-bool hasPicture(ValueType t) {
-  return t == ValueType::Image || t == ValueType::NormalMap || t == ValueType::LabelMap || t == ValueType::PhotoSet;
-}
 }  // namespace
 
 PortItem::PortItem(NodeItem* node, std::string port, bool isInput, std::vector<ValueType> types, bool multi)
@@ -67,8 +64,7 @@ NodeItem::NodeItem(const GraphNode& node) : id_(node.id), type_(node.type) {
   setFlags(ItemIsMovable | ItemIsSelectable | ItemSendsGeometryChanges);
   setDetailed(true);
   const auto& t = *node.type;
-  for (std::size_t i = 0; i < t.outputs.size(); ++i)
-    if (thumbnailOutput_ < 0 && hasPicture(t.outputs[i].type) && t.category != "Render") thumbnailOutput_ = int(i);
+  thumbnailOutput_ = skg::thumbnailOutput(t);
   const std::size_t rows = std::max(t.inputs.size(), t.outputs.size());
   bodyTop_ = kHeader + kPad + rows * kPortRow;
   height_ = bodyTop_ + (thumbnailOutput_ >= 0 ? kThumb + kPad : 0) + 10;

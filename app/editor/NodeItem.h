@@ -61,7 +61,7 @@ public:
   const NodeStatus& status() const { return status_; }
   void setThumbnail(const QImage& image, bool proxy = false);
   bool hasThumbnail() const { return !thumbnail_.isNull(); }
-  // The first output with a picture (Image, NormalMap, LabelMap, PhotoSet), or -1.
+  // The output its thumbnail shows (see skg::thumbnailOutput in ValueDisplay.h), or -1.
   int thumbnailOutput() const { return thumbnailOutput_; }
 
 Q_SIGNALS:

@@ -105,6 +105,15 @@ QImage labelPicture(const LabelMapValue& v, const DisplayOptions& o) {
 
 }  // namespace
 
+int thumbnailOutput(const NodeTypeInfo& type) {
+  if (type.sink || type.category == "Render") return -1;
+  for (std::size_t i = 0; i < type.outputs.size(); ++i) {
+    const ValueType t = type.outputs[i].type;
+    if (t == ValueType::Image || t == ValueType::NormalMap || t == ValueType::LabelMap || t == ValueType::PhotoSet) return int(i);
+  }
+  return -1;
+}
+
 QRgb regionColor(int label) {
   static const QRgb palette[] = {qRgb(230, 159, 0), qRgb(86, 180, 233), qRgb(0, 158, 115), qRgb(240, 228, 66),
                                  qRgb(0, 114, 178), qRgb(213, 94, 0),   qRgb(204, 121, 167), qRgb(160, 160, 160)};

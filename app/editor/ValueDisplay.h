@@ -6,6 +6,7 @@
 #include <QImage>
 #include <QString>
 
+#include "graph_runtime/NodeType.h"
 #include "graph_runtime/Value.h"
 
 namespace skg {
@@ -23,6 +24,10 @@ struct DisplayOptions {
 QImage displayImage(const Value& value, const DisplayOptions& options = {});
 // One line: type and size ("NormalMap 4096 x 2048", "Mesh: 12928 vertices, 25600 triangles").
 QString describeValue(const Value& value);
+// Which output of a node type its thumbnail shows: the first with a picture
+// (Image, NormalMap, LabelMap, PhotoSet), or -1 for none, for sinks and for
+// renders (those live in the 3D preview).
+int thumbnailOutput(const NodeTypeInfo& type);
 // A distinct colour per region label (labels < 0: dark grey).
 QRgb regionColor(int label);
 
