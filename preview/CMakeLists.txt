@@ -4,6 +4,7 @@
 add_library(skingraph_preview STATIC
   GLFunctions.cpp
   Lafortune.cpp
+  LobeTable.cpp
   PreviewRenderer.cpp
 )
 target_include_directories(skingraph_preview PUBLIC ${CMAKE_SOURCE_DIR})

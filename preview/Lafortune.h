@@ -11,12 +11,14 @@ namespace skg {
 
 struct LafortuneLobe {
   glm::vec3 cxy, cz, n;  // per RGB channel
+  bool operator==(const LafortuneLobe&) const = default;
 };
 
 struct LafortuneBrdf {
   std::array<LafortuneLobe, 3> lobes;
   glm::vec3 rhoD;  // the measured diffuse (the renderer takes albedo from the map instead)
   static LafortuneBrdf measuredSkin();
+  bool operator==(const LafortuneBrdf&) const = default;
 };
 
 // f_r(u, v) = sum_i [C_xy,i (u.v - u_z v_z) + C_z,i u_z v_z]^n_i per channel,

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "LobeTable.h"
 #include "PreviewShaders.h"
 
 namespace skg {
@@ -35,7 +36,7 @@ cv::Mat flipForUpload(const cv::Mat& m) {
 
 struct PreviewRenderer::Program {
   GLuint id = 0;
-  GLint viewProj, model, cameraObj, lightObj, lightE, cxy, cz, n, normalMap, albedo, diffuseScale, exposure, toneMap;
+  GLint viewProj, model, cameraObj, lightObj, lightE, cxy, cz, n, normalMap, albedo, diffuseScale, exposure, toneMap, lobeTable, lobeTableScale;
 };
 
 PreviewRenderer::PreviewRenderer(const gl::ProcLoader& getProc) {
@@ -67,6 +68,7 @@ PreviewRenderer::~PreviewRenderer() {
   gl_.DeleteVertexArrays(1, &vao_);
   gl_.DeleteTextures(1, &normalTex_);
   gl_.DeleteTextures(1, &albedoTex_);
+  if (lobeTex_) gl_.DeleteTextures(1, &lobeTex_);
   if (fboMsaa_) gl_.DeleteFramebuffers(1, &fboMsaa_);
   if (fboResolve_) gl_.DeleteFramebuffers(1, &fboResolve_);
   const GLuint rbs[3] = {rbColorMsaa_, rbDepth_, rbColor_};
@@ -117,24 +119,36 @@ void PreviewRenderer::setNormalMap(const cv::Mat& normals) {
 
 void PreviewRenderer::setAlbedo(const cv::Mat& albedo) {
   if (albedo.depth() != CV_32F || albedo.channels() < 3) throw std::runtime_error("the albedo must be float32 RGB or RGBA");
-  cv::Mat rgb;
   std::vector<cv::Mat> ch;
   cv::split(albedo, ch);
-  // sRGB-encoded 8-bit: the sampler decodes to linear exactly, at RGBA8 cost.
-  cv::merge(std::vector<cv::Mat>{ch[0], ch[1], ch[2], cv::Mat(ch[0].size(), CV_32F, cv::Scalar(1))}, rgb);
-  rgb = rgb.clone();
-  rgb.forEach<cv::Vec4f>([](cv::Vec4f& p, const int*) {
-    for (int c = 0; c < 3; ++c) {
-      const float l = std::clamp(p[c], 0.0f, 1.0f);
-      p[c] = l <= 0.0031308f ? l * 12.92f : 1.055f * std::pow(l, 1.0f / 2.4f) - 0.055f;
-    }
-  });
-  cv::Mat rgba8;
-  rgb.convertTo(rgba8, CV_8UC4, 255.0);
-  uploadMipmapped(albedoTex_, GL_SRGB8_ALPHA8, rgba8);
+  cv::Mat level;
+  cv::merge(std::vector<cv::Mat>{ch[0], ch[1], ch[2], cv::Mat(ch[0].size(), CV_32F, cv::Scalar(1))}, level);
+  // sRGB-encoded RGBA8, decoded in the shader (PreviewShaders.h, albedoLinear):
+  // llvmpipe filters plain RGBA8 on its fast path and sRGB textures on its
+  // general one. The mip levels are averaged here in linear light, as an
+  // sRGB texture's would be; only the bilinear blend between neighbouring
+  // texels of a level happens on encoded values.
+  gl_.BindTexture(GL_TEXTURE_2D, albedoTex_);
+  gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  for (int i = 0;; ++i) {
+    cv::Mat encoded = level.clone();
+    encoded.forEach<cv::Vec4f>([](cv::Vec4f& p, const int*) {
+      for (int c = 0; c < 3; ++c) {
+        const float l = std::clamp(p[c], 0.0f, 1.0f);
+        p[c] = l <= 0.0031308f ? l * 12.92f : 1.055f * std::pow(l, 1.0f / 2.4f) - 0.055f;
+      }
+    });
+    cv::Mat rgba8;
+    encoded.convertTo(rgba8, CV_8UC4, 255.0);
+    const cv::Mat up = flipForUpload(rgba8);
+    gl_.TexImage2D(GL_TEXTURE_2D, i, GL_RGBA8, up.cols, up.rows, 0, GL_RGBA, GL_UNSIGNED_BYTE, up.data);
+    if (level.cols == 1 && level.rows == 1) break;
+    cv::resize(level, level, cv::Size(std::max(1, level.cols / 2), std::max(1, level.rows / 2)), 0, 0, cv::INTER_AREA);
+  }
   // The albedo varies slowly: bilinear from the nearest mip level is
   // indistinguishable and saves a second trilinear fetch per pixel.
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   ++uploads_;
 }
 
@@ -148,6 +162,30 @@ void PreviewRenderer::uploadMipmapped(unsigned texture, unsigned internalFormat,
   gl_.GenerateMipmap(GL_TEXTURE_2D);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+}
+
+// The pixel shader's lobes (LobeTable.h), rebuilt when the BRDF changes.
+void PreviewRenderer::updateLobeTable(const LafortuneBrdf& brdf) {
+  if (lobeTableBuilds_ > 0 && brdf == lobeTableBrdf_) return;
+  const LobeTable t = tabulateLobes(brdf, kLobeTableSize);
+  if (!lobeTex_) gl_.GenTextures(1, &lobeTex_);
+  gl_.ActiveTexture(GL_TEXTURE2);
+  gl_.BindTexture(GL_TEXTURE_2D, lobeTex_);
+  gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  // RGBA32F although A is unused: llvmpipe fetches a 16-byte texel in one load,
+  // a 12-byte one channel by channel (5 % of a 640x480 frame's instructions).
+  std::vector<float> rgba(std::size_t(t.size) * t.size * 4, 0.0f);
+  for (std::size_t i = 0; i < std::size_t(t.size) * t.size; ++i)
+    for (int c = 0; c < 3; ++c) rgba[4 * i + c] = t.log2Rgb[3 * i + c];
+  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, t.size, t.size, 0, GL_RGBA, GL_FLOAT, rgba.data());
+  // Bilinear, no mipmaps; the domain ends at the edge texels' centres.
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  gl_.ActiveTexture(GL_TEXTURE0);
+  lobeTableBrdf_ = brdf;
+  ++lobeTableBuilds_;
 }
 
 PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
@@ -174,7 +212,7 @@ PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
     return sh;
   };
   const GLuint vs = compile(GL_VERTEX_SHADER, defines + shaders::kLafortune + shaders::kVertex);
-  const GLuint fs = compile(GL_FRAGMENT_SHADER, defines + shaders::kLafortune + shaders::kFragment);
+  const GLuint fs = compile(GL_FRAGMENT_SHADER, defines + shaders::kLobeTable + shaders::kFragment);
   auto p = std::make_unique<Program>();
   p->id = gl_.CreateProgram();
   gl_.AttachShader(p->id, vs);
@@ -203,6 +241,8 @@ PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
   p->diffuseScale = loc("uDiffuseScale");
   p->exposure = loc("uExposure");
   p->toneMap = loc("uToneMap");
+  p->lobeTable = loc("uLobeTable");
+  p->lobeTableScale = loc("uLobeTableScale");
   programs_[index] = std::move(p);
   return *programs_[index];
 }
@@ -268,6 +308,14 @@ void PreviewRenderer::draw(const PreviewSettings& s) {
   gl_.ActiveTexture(GL_TEXTURE1);
   gl_.BindTexture(GL_TEXTURE_2D, albedoTex_);
   gl_.Uniform1i(p.albedo, 1);
+  if (s.specular == SpecularMode::Pixel) {
+    updateLobeTable(s.brdf);
+    gl_.ActiveTexture(GL_TEXTURE2);
+    gl_.BindTexture(GL_TEXTURE_2D, lobeTex_);
+    gl_.Uniform1i(p.lobeTable, 2);
+    gl_.Uniform1f(p.lobeTableScale, lobeTableScale(kLobeTableSize));
+    gl_.ActiveTexture(GL_TEXTURE0);
+  }
   gl_.BindVertexArray(vao_);
   gl_.DrawElements(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr);
   gl_.BindVertexArray(0);

@@ -10,7 +10,8 @@
 // M_T = [dU dV N_uv] (L' = M_T^T L); they are interpolated and renormalised per
 // pixel, where the normal map's N gives N.L'. Diffuse: albedo / pi x N.L'.
 // Specular: the 3-lobe Lafortune BRDF on the vertex normal (`Vertex`, the
-// paper's 2001 limit) or on the per-pixel normal (`Pixel`). One program per
+// paper's 2001 limit) or on the per-pixel normal (`Pixel`, read from a table
+// of the lobes rebuilt when the BRDF changes: LobeTable.h). One program per
 // shading mode (branches on uniforms are not free on llvmpipe).
 //
 // Textures and vertex buffers are uploaded by setMesh / setNormalMap /
@@ -88,7 +89,10 @@ public:
   // Draws into the framebuffer bound by the caller (Qt's), at its viewport.
   void draw(const PreviewSettings& settings);
 
-  int uploads() const { return uploads_; }  // textures and buffers uploaded so far
+  int uploads() const { return uploads_; }  // mesh, normal-map and albedo uploads so far
+  // How often the pixel lobes' table (LobeTable.h, 1 MiB) was built: once,
+  // then on each BRDF edit; light, camera and other edits reuse it.
+  int lobeTableBuilds() const { return lobeTableBuilds_; }
   // Anisotropic filtering of the normal map (1 = trilinear only, the default:
   // on llvmpipe each extra tap costs a trilinear fetch). Applies to the next setNormalMap.
   void setAnisotropy(int level) { anisotropyLevel_ = level; }
@@ -100,6 +104,7 @@ private:
   Program& program(const PreviewSettings& s);
   void ensureTarget(const PreviewSettings& s);
   void uploadMipmapped(unsigned texture, unsigned internalFormat, const cv::Mat& rgba8);
+  void updateLobeTable(const LafortuneBrdf& brdf);
 
   gl::Functions gl_;
   std::array<std::unique_ptr<Program>, 32> programs_;  // lights x specular x fine x output
@@ -111,6 +116,10 @@ private:
   int targetW_ = 0, targetH_ = 0, targetSamples_ = 0;
   PreviewOutput targetOutput_ = PreviewOutput::Linear;
   int uploads_ = 0;
+  static constexpr int kLobeTableSize = 256;
+  unsigned lobeTex_ = 0;
+  LafortuneBrdf lobeTableBrdf_;
+  int lobeTableBuilds_ = 0;
   bool anisotropy_ = false;
   int anisotropyLevel_ = 1;
 };

@@ -3,6 +3,11 @@
 // SPECULAR_VERTEX or SPECULAR_PIXEL, FINE_STRUCTURE, DISPLAY_OUTPUT, and
 // LIGHT_COUNT (1-4): loops of a fixed count unroll, and only the varyings
 // the lights need are interpolated (interpolation is costly on llvmpipe).
+// The vertex lobes are evaluated analytically; the pixel lobes are read from
+// LobeTable.h's table, and the sRGB conversions are polynomials: on llvmpipe
+// each pow is ~100 instructions per 8 pixels, and at 640x480 this head's
+// ~5-pixel triangles have the fragment shader run on about twice the pixels
+// they cover (whole 4x4 blocks), so per-fragment instructions are the frame.
 namespace skg::shaders {
 
 inline constexpr const char* kLafortune = R"(
@@ -19,6 +24,16 @@ vec3 lafortune(vec3 u, vec3 v, vec3 n) {
     f += mix(vec3(0.0), pow(max(base, vec3(1e-30)), uN[i]), step(vec3(1e-30), base));
   }
   return f;
+}
+)";
+
+// The per-pixel lobes, from the table LobeTable.h describes.
+inline constexpr const char* kLobeTable = R"(
+uniform sampler2D uLobeTable;
+uniform float uLobeTableScale;
+vec3 lafortuneTabulated(vec3 u, vec3 v, vec3 n) {
+  float cosine = dot(u, v), mirror = 2.0 * dot(u, n) * dot(v, n) - cosine;
+  return exp2(texture(uLobeTable, vec2(cosine, mirror) * uLobeTableScale + 0.5).rgb);
 }
 )";
 
@@ -75,7 +90,21 @@ uniform float uExposure;
 uniform int uToneMap;
 out vec4 fragColor;
 vec3 aces(vec3 x) { return clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0); }
-vec3 srgb(vec3 c) { return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c)); }
+// The albedo texture holds sRGB-encoded RGBA8 (PreviewRenderer::setAlbedo):
+// decoded with a degree-4 fit of the power segment (within 0.3 % of the
+// exact decode on every 8-bit value; exact at 0 and 1) and the linear toe.
+vec3 albedoLinear(vec3 e) {
+  vec3 p = 0.000955284 + e * (0.031196612 + e * (0.540962955 + e * (0.571737426 + e * -0.144852278)));
+  return mix(e / 12.92, p, step(vec3(0.04045), e));
+}
+// sRGB encoding without pow: a degree-5 fit in sqrt(c) of the power segment
+// (within 0.09 of an 8-bit level; fitted to minimise the largest error), the
+// exact linear segment below 0.0031308. pow is ~100 instructions a channel on llvmpipe.
+vec3 srgb(vec3 c) {
+  vec3 t = sqrt(c);
+  vec3 p = -0.040107205 + t * (1.517893225 + t * (-1.402347353 + t * (2.030545370 + t * (-1.622506946 + t * 0.516845645))));
+  return mix(c * 12.92, p, step(vec3(0.0031308), c));
+}
 void main() {
 #ifdef FINE_STRUCTURE
   vec3 N = normalize(texture(uNormalMap, vUv).xyz * 2.0 - 1.0);
@@ -83,7 +112,7 @@ void main() {
   vec3 N = vec3(0.0, 0.0, 1.0);
 #endif
   vec3 V = normalize(vV);
-  vec3 albedo = texture(uAlbedo, vUv).rgb;
+  vec3 albedo = albedoLinear(texture(uAlbedo, vUv).rgb);
   vec3 c = vec3(0.0);
   for (int i = 0; i < LIGHT_COUNT; ++i) {
     vec3 L = normalize(vL[i]);
@@ -92,7 +121,7 @@ void main() {
     if (ndl > 0.0) {
       c += albedo * (uDiffuseScale / 3.14159265) * uLightE[i] * ndl;
 #ifdef SPECULAR_PIXEL
-      c += lafortune(L, V, N) * uLightE[i] * ndl;
+      c += lafortuneTabulated(L, V, N) * uLightE[i] * ndl;
 #endif
     }
   }

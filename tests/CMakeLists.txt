@@ -43,6 +43,7 @@ skingraph_test(test_nodes
 skingraph_test(test_preview
   SOURCES
     preview/test_preview.cpp
+    preview/test_lobe_table.cpp
   LIBS skingraph_nodes skingraph_preview_headless)
 
 skingraph_test(test_app

@@ -70,7 +70,7 @@ TEST(Preview, ShaderMatchesTheCpuLafortuneWithinOnePercent) {
   MeshData q = quad();
   for (auto& p : q.positions) p *= 0.02f;
   r.setMesh(q, bakeStandardFrames(q));
-  int checked = 0;
+  int checked = 0, lobesChecked = 0;
   for (float lightElev : {20.0f, 45.0f, 70.0f, 88.0f})
     for (float lightAz : {0.0f, 120.0f, 200.0f})
       for (float camElev : {10.0f, 40.0f, 80.0f}) {
@@ -88,9 +88,19 @@ TEST(Preview, ShaderMatchesTheCpuLafortuneWithinOnePercent) {
         const glm::vec3 got = pixel(img, 32, 32);
         for (int c = 0; c < 3; ++c)
           EXPECT_NEAR(got[c], ref[c], 0.01 * ref[c] + 2e-4) << "light " << lightElev << "/" << lightAz << " camera " << camElev << " channel " << c;
+        // The lobes alone (the shader reads them from LobeTable.h's table), where they are not negligible.
+        s.diffuseScale = 0.0f;
+        const glm::vec3 gotLobes = pixel(r.render(s), 32, 32);
+        const glm::vec3 refLobes = lafortuneRadiance(s.brdf, glm::vec3(1), 0.0f, glm::vec3(2.0f), L, V, glm::vec3(0, 0, 1));
+        for (int c = 0; c < 3; ++c)
+          if (refLobes[c] > 1e-3f) {
+            EXPECT_NEAR(gotLobes[c], refLobes[c], 0.01 * refLobes[c]) << "lobes, light " << lightElev << "/" << lightAz << " camera " << camElev;
+            ++lobesChecked;
+          }
         ++checked;
       }
   EXPECT_EQ(checked, 36);
+  EXPECT_GT(lobesChecked, 50);  // 57 of the 108
 }
 
 TEST(Preview, KnownNormalMapGivesTheAnalyticNdotLImage) {
