@@ -205,11 +205,61 @@ TEST(Preview, LightAndBrdfEditsReuseTheUploadedTextures) {
   const int uploads = r.uploads();
   PreviewSettings s = rawSettings(32, 32);
   r.render(s);
-  s.brdf.lobes[2].n = glm::vec3(10);
+  EXPECT_EQ(r.lobeTableBuilds(), 1);
   s.lights[0].intensity = 3;
   s.camera.azimuthDeg = 80;
   r.render(s);
-  EXPECT_EQ(r.uploads(), uploads);
+  EXPECT_EQ(r.lobeTableBuilds(), 1);  // light and camera edits reuse the pixel lobes' table
+  s.brdf.lobes[2].n = glm::vec3(10);
+  r.render(s);
+  r.render(s);
+  EXPECT_EQ(r.lobeTableBuilds(), 2);  // a BRDF edit rebuilds it, once
+  EXPECT_EQ(r.uploads(), uploads);    // and none of them re-uploads the mesh or the maps
+}
+
+TEST(Preview, DisplayOutputIsSrgbEncodedWithinAnEightBitLevel) {
+  SKG_REQUIRE_GL();
+  PreviewRenderer r(context()->procLoader());
+  const MeshData q = quad();
+  r.setMesh(q, bakeStandardFrames(q));
+  PreviewSettings s = rawSettings(33, 33);
+  s.camera = {0.0f, 0.0f, 3.0f, 15.0f};
+  s.specular = SpecularMode::Vertex;
+  s.lights = {PreviewLight{glm::vec3(0, 0, 1), true, glm::vec3(1), 1.0f}};
+  // Radiances from deep shadow to white: the linear render against the
+  // display render (an 8-bit target encoded by the shader's polynomial).
+  float worst = 0.0f;
+  for (float exposure : {0.002f, 0.01f, 0.05f, 0.2f, 0.6f, 1.0f, 2.0f, 2.9f}) {
+    s.exposure = exposure;
+    s.output = PreviewOutput::Linear;
+    const float linear = std::min(1.0f, pixel(r.render(s), 16, 16).x);
+    s.output = PreviewOutput::Display;
+    const float display = pixel(r.render(s), 16, 16).x;
+    const float exact = linear <= 0.0031308f ? 12.92f * linear : 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f;
+    worst = std::max(worst, std::abs(display - exact) * 255.0f);
+  }
+  EXPECT_LT(worst, 0.6f);  // rounding to 8 bits (0.5) plus the fit's 0.09
+}
+
+TEST(Preview, AlbedoMapIsDecodedToLinearWithinAThirdOfAPercent) {
+  SKG_REQUIRE_GL();
+  PreviewRenderer r(context()->procLoader());
+  const MeshData q = quad();
+  r.setMesh(q, bakeStandardFrames(q));
+  PreviewSettings s = rawSettings(33, 33);
+  s.camera = {0.0f, 0.0f, 3.0f, 15.0f};
+  s.specular = SpecularMode::Vertex;
+  s.brdf.lobes = {};  // diffuse only: radiance = albedo / pi x E x N.L
+  s.lights = {PreviewLight{glm::vec3(0, 0, 1), true, glm::vec3(1), 3.14159265f}};
+  for (float albedo : {0.01f, 0.05f, 0.18f, 0.42f, 0.8f}) {
+    // A uniform albedo map is stored sRGB-encoded in 8 bits: compare with the
+    // value that encoding keeps, decoded exactly.
+    const float encoded = std::round((1.055f * std::pow(albedo, 1.0f / 2.4f) - 0.055f) * 255.0f) / 255.0f;
+    const float kept = std::pow((encoded + 0.055f) / 1.055f, 2.4f);
+    r.setAlbedo(cv::Mat(16, 16, CV_32FC3, cv::Scalar::all(albedo)));
+    const glm::vec3 got = pixel(r.render(s), 16, 16);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], kept, 0.003f * kept + 1e-5f) << "albedo " << albedo;
+  }
 }
 
 TEST(Preview, EglAndOSMesaRenderAlike) {
