@@ -8,6 +8,7 @@
 #include "mesh/DefaultHead.h"
 #include "mesh/TangentBake.h"
 #include "preview/HeadlessContext.h"
+#include "preview/LobeTable.h"
 #include "preview/PreviewRenderer.h"
 #include "synthesis/PatchSynthesis.h"
 #include "capture/VirtualMold.h"
@@ -106,11 +107,19 @@ void BM_BrdfEditToNextFrame(benchmark::State& state) {
   PreviewSettings s = frame(1280, 720);
   float n = 40.0f;
   for (auto _ : state) {
-    s.brdf.lobes[2].n = glm::vec3(n += 0.5f);  // an edit: new uniforms, nothing re-uploaded
+    // An edit: new uniforms and the pixel lobes' table rebuilt; the mesh and maps are not re-uploaded.
+    s.brdf.lobes[2].n = glm::vec3(n += 0.5f);
     scene().renderer->renderFrame(s);
   }
 }
 BENCHMARK(BM_BrdfEditToNextFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The table alone (LobeTable.h), on the CPU's two cores.
+void BM_TabulateLobes256(benchmark::State& state) {
+  const LafortuneBrdf skin = LafortuneBrdf::measuredSkin();
+  for (auto _ : state) benchmark::DoNotOptimize(tabulateLobes(skin, 256));
+}
+BENCHMARK(BM_TabulateLobes256)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
