@@ -54,6 +54,20 @@ PreviewSettings rawSettings(int w, int h) {
   return s;
 }
 
+// The unit quad filling the centre of a 33x33 view head-on, lit head-on by a
+// white directional light: N.L = 1 and vertex lobes at the centre pixel.
+PreviewSettings headOnQuad(PreviewRenderer& r, float lightIntensity) {
+  const MeshData q = quad();
+  r.setMesh(q, bakeStandardFrames(q));
+  PreviewSettings s = rawSettings(33, 33);
+  s.camera = {0.0f, 0.0f, 3.0f, 15.0f};
+  s.specular = SpecularMode::Vertex;
+  s.lights = {PreviewLight{glm::vec3(0, 0, 1), true, glm::vec3(1), lightIntensity}};
+  return s;
+}
+
+float srgbEncode(float linear) { return linear <= 0.0031308f ? 12.92f * linear : 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f; }
+
 glm::vec3 pixel(const cv::Mat& img, int x, int y) {
   const cv::Vec3f v = img.at<cv::Vec3f>(y, x);
   return {v[0], v[1], v[2]};
@@ -220,12 +234,7 @@ TEST(Preview, LightAndBrdfEditsReuseTheUploadedTextures) {
 TEST(Preview, DisplayOutputIsSrgbEncodedWithinAnEightBitLevel) {
   SKG_REQUIRE_GL();
   PreviewRenderer r(context()->procLoader());
-  const MeshData q = quad();
-  r.setMesh(q, bakeStandardFrames(q));
-  PreviewSettings s = rawSettings(33, 33);
-  s.camera = {0.0f, 0.0f, 3.0f, 15.0f};
-  s.specular = SpecularMode::Vertex;
-  s.lights = {PreviewLight{glm::vec3(0, 0, 1), true, glm::vec3(1), 1.0f}};
+  PreviewSettings s = headOnQuad(r, 1.0f);
   // Radiances from deep shadow to white: the linear render against the
   // display render (an 8-bit target encoded by the shader's polynomial).
   float worst = 0.0f;
@@ -235,8 +244,7 @@ TEST(Preview, DisplayOutputIsSrgbEncodedWithinAnEightBitLevel) {
     const float linear = std::min(1.0f, pixel(r.render(s), 16, 16).x);
     s.output = PreviewOutput::Display;
     const float display = pixel(r.render(s), 16, 16).x;
-    const float exact = linear <= 0.0031308f ? 12.92f * linear : 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f;
-    worst = std::max(worst, std::abs(display - exact) * 255.0f);
+    worst = std::max(worst, std::abs(display - srgbEncode(linear)) * 255.0f);
   }
   EXPECT_LT(worst, 0.6f);  // rounding to 8 bits (0.5) plus the fit's 0.09
 }
@@ -244,17 +252,12 @@ TEST(Preview, DisplayOutputIsSrgbEncodedWithinAnEightBitLevel) {
 TEST(Preview, AlbedoMapIsDecodedToLinearWithinAThirdOfAPercent) {
   SKG_REQUIRE_GL();
   PreviewRenderer r(context()->procLoader());
-  const MeshData q = quad();
-  r.setMesh(q, bakeStandardFrames(q));
-  PreviewSettings s = rawSettings(33, 33);
-  s.camera = {0.0f, 0.0f, 3.0f, 15.0f};
-  s.specular = SpecularMode::Vertex;
-  s.brdf.lobes = {};  // diffuse only: radiance = albedo / pi x E x N.L
-  s.lights = {PreviewLight{glm::vec3(0, 0, 1), true, glm::vec3(1), 3.14159265f}};
+  PreviewSettings s = headOnQuad(r, 3.14159265f);
+  s.brdf.lobes = {};  // diffuse only: radiance = albedo / pi x E x N.L = albedo
   for (float albedo : {0.01f, 0.05f, 0.18f, 0.42f, 0.8f}) {
     // A uniform albedo map is stored sRGB-encoded in 8 bits: compare with the
     // value that encoding keeps, decoded exactly.
-    const float encoded = std::round((1.055f * std::pow(albedo, 1.0f / 2.4f) - 0.055f) * 255.0f) / 255.0f;
+    const float encoded = std::round(srgbEncode(albedo) * 255.0f) / 255.0f;
     const float kept = std::pow((encoded + 0.055f) / 1.055f, 2.4f);
     r.setAlbedo(cv::Mat(16, 16, CV_32FC3, cv::Scalar::all(albedo)));
     const glm::vec3 got = pixel(r.render(s), 16, 16);
