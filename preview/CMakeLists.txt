@@ -2,6 +2,7 @@
 # library: entry points are loaded at run time from whichever context the
 # program made current (GLFunctions.h).
 add_library(skingraph_preview STATIC
+  ClusterCulling.cpp
   GLFunctions.cpp
   Lafortune.cpp
   LobeTable.cpp

@@ -93,10 +93,12 @@ void PreviewRenderer::setMesh(const MeshData& m, const TangentFramesData& f) {
     gl_.EnableVertexAttribArray(a);
     gl_.VertexAttribPointer(a, a == 2 ? 2 : 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offsets[a]));
   }
+  // Triangles in an order whose runs are compact patches, for culling them by cluster.
+  const std::vector<glm::uvec3> ordered = spatiallyCoherentOrder(m.positions, m.triangles);
   gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers_[1]);
-  gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.triangles.size() * sizeof(glm::uvec3)), m.triangles.data(),
-                 GL_STATIC_DRAW);
-  indexCount_ = static_cast<int>(m.triangles.size() * 3);
+  gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(ordered.size() * sizeof(glm::uvec3)), ordered.data(), GL_STATIC_DRAW);
+  indexCount_ = static_cast<int>(ordered.size() * 3);
+  clusters_ = buildTriangleClusters(m.positions, ordered);
   gl_.BindVertexArray(0);
   ++uploads_;
 }
@@ -317,7 +319,18 @@ void PreviewRenderer::draw(const PreviewSettings& s) {
     gl_.ActiveTexture(GL_TEXTURE0);
   }
   gl_.BindVertexArray(vao_);
-  gl_.DrawElements(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr);
+  // The model matrix is the identity: the camera is already in object space.
+  const std::vector<glm::ivec2> runs =
+      clusterCulling_ ? visibleTriangleRuns(clusters_, camObj) : std::vector<glm::ivec2>{{0, indexCount_ / 3}};
+  std::vector<GLsizei> counts;
+  std::vector<const void*> offsets;
+  trianglesSubmitted_ = 0;
+  for (const glm::ivec2& r : runs) {
+    counts.push_back(3 * r.y);
+    offsets.push_back(reinterpret_cast<const void*>(std::size_t(r.x) * sizeof(glm::uvec3)));
+    trianglesSubmitted_ += r.y;
+  }
+  if (!runs.empty()) gl_.MultiDrawElements(GL_TRIANGLES, counts.data(), GL_UNSIGNED_INT, offsets.data(), GLsizei(runs.size()));
   gl_.BindVertexArray(0);
 }
 

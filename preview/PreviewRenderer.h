@@ -25,6 +25,7 @@
 #include <glm/glm.hpp>
 #include <opencv2/core.hpp>
 
+#include "ClusterCulling.h"
 #include "GLFunctions.h"
 #include "Lafortune.h"
 #include "graph_runtime/values/MeshValue.h"
@@ -96,6 +97,9 @@ public:
   // Anisotropic filtering of the normal map (1 = trilinear only, the default:
   // on llvmpipe each extra tap costs a trilinear fetch). Applies to the next setNormalMap.
   void setAnisotropy(int level) { anisotropyLevel_ = level; }
+  // Clusters of triangles that face away are not submitted (ClusterCulling.h; on by default).
+  void setClusterCulling(bool on) { clusterCulling_ = on; }
+  int trianglesSubmitted() const { return trianglesSubmitted_; }  // by the last draw
   glm::mat4 viewProjection(const PreviewSettings& s) const;
   glm::vec3 cameraPosition(const PreviewSettings& s) const;
 
@@ -111,6 +115,9 @@ private:
   unsigned vao_ = 0, buffers_[3] = {0, 0, 0};
   unsigned normalTex_ = 0, albedoTex_ = 0, flatTex_ = 0;
   int indexCount_ = 0;
+  std::vector<TriangleCluster> clusters_;
+  bool clusterCulling_ = true;
+  int trianglesSubmitted_ = 0;
   glm::vec3 boundsMin_{0}, boundsMax_{0};
   unsigned fboMsaa_ = 0, fboResolve_ = 0, rbColorMsaa_ = 0, rbDepth_ = 0, rbColor_ = 0;
   int targetW_ = 0, targetH_ = 0, targetSamples_ = 0;

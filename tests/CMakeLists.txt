@@ -44,6 +44,7 @@ skingraph_test(test_preview
   SOURCES
     preview/test_preview.cpp
     preview/test_lobe_table.cpp
+    preview/test_cluster_culling.cpp
   LIBS skingraph_nodes skingraph_preview_headless)
 
 skingraph_test(test_app

@@ -160,6 +160,25 @@ TEST(Preview, FlatNormalMapEqualsNoBumpMapping) {
   EXPECT_LT(cv::norm(flatMap, noBump, cv::NORM_INF), 0.01 * cv::norm(noBump, cv::NORM_INF));
 }
 
+TEST(Preview, ClusterCullingSubmitsFewerTrianglesAndChangesNoPixel) {
+  SKG_REQUIRE_GL();
+  PreviewRenderer r(context()->procLoader());
+  const MeshData head = makeDefaultHead();
+  r.setMesh(head, bakePaperFrames(head));
+  for (float azimuth : {0.0f, 25.0f, 110.0f, 200.0f}) {
+    PreviewSettings s = rawSettings(200, 150);
+    s.camera.azimuthDeg = azimuth;
+    r.setClusterCulling(false);
+    const cv::Mat all = r.render(s);
+    EXPECT_EQ(r.trianglesSubmitted(), int(head.triangles.size()));
+    r.setClusterCulling(true);
+    const cv::Mat culled = r.render(s);
+    EXPECT_LT(r.trianglesSubmitted(), int(0.85 * head.triangles.size())) << "azimuth " << azimuth;
+    EXPECT_EQ(cv::norm(all, culled, cv::NORM_INF), 0.0) << "azimuth " << azimuth;
+    EXPECT_GT(cv::norm(culled, cv::NORM_INF), 0.05) << "the head is in view";
+  }
+}
+
 TEST(Preview, FineStructureChangesTheHeadAndVertexSpecularDiffersOnlyInHighlights) {
   SKG_REQUIRE_GL();
   PreviewRenderer r(context()->procLoader());
