@@ -45,11 +45,26 @@ bool waitFor(const std::function<bool()>& pred, double seconds) {
 }
 
 bool waitCooked(MainWindow& w, double seconds) {
-  const bool cooked = waitFor([&] { return !w.scheduler().busy() && w.preview().hasHead(); }, seconds);
-  // Let the last results reach the preview and draw.
-  const int frames = w.preview().framesDrawn();
-  w.preview().update();
-  waitFor([&] { return w.preview().framesDrawn() > frames; }, 5);
+  // Cooked means the full-resolution results, not the quarter-resolution
+  // proxies the preview shows first (it says "proxy" while it does).
+  const bool cooked = waitFor(
+      [&] { return !w.scheduler().busy() && w.preview().hasHead() && !w.preview().statusText().contains("proxy"); }, seconds);
+  // Let the last results reach the preview and draw, and the lower-priority
+  // stages (thumbnails) finish: settled when nothing is computed or
+  // uploaded for a while. On a loaded machine those stages run late.
+  int computed = -1, uploads = -1;
+  waitFor(
+      [&] {
+        const int frames = w.preview().framesDrawn();
+        w.preview().update();
+        waitFor([&] { return w.preview().framesDrawn() > frames; }, 5);
+        waitFor([] { return false; }, 0.3);
+        const bool still = !w.scheduler().busy() && w.scheduler().computedTotal() == computed && w.preview().uploads() == uploads;
+        computed = w.scheduler().computedTotal();
+        uploads = w.preview().uploads();
+        return still;
+      },
+      seconds);
   return cooked;
 }
 
