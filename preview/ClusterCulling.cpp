@@ -70,8 +70,7 @@ std::vector<TriangleCluster> buildTriangleClusters(const std::vector<glm::vec3>&
       float minCos = 1.0f;
       for (const glm::vec3& nf : normals) minCos = std::min(minCos, glm::dot(nf, c.axis));
       // A small margin for rounding: culling must stay conservative.
-      const float halfAngle = std::acos(std::clamp(minCos, -1.0f, 1.0f)) + 1e-3f;
-      c.sinHalfAngle = halfAngle >= 1.5707963f ? 1.0f : std::sin(halfAngle);
+      c.halfAngle = std::acos(std::clamp(minCos, -1.0f, 1.0f)) + 1e-3f;
     }
     clusters.push_back(c);
   }
@@ -79,14 +78,14 @@ std::vector<TriangleCluster> buildTriangleClusters(const std::vector<glm::vec3>&
 }
 
 bool clusterFacesAway(const TriangleCluster& c, const glm::vec3& eye) {
-  if (c.sinHalfAngle >= 1.0f) return false;
+  if (c.halfAngle >= 1.5707963f) return false;
   const glm::vec3 toCentre = c.centre - eye;
   const float distance = glm::length(toCentre);
   if (distance <= c.radius * 1.001f) return false;
   // cull iff angle(axis, toCentre) <= 90 deg - alpha - beta, i.e. cos(angle) >= sin(alpha + beta)
-  const float alpha = std::asin(c.sinHalfAngle), beta = std::asin(std::min(1.0f, c.radius / distance));
-  if (alpha + beta >= 1.5707963f) return false;
-  return glm::dot(c.axis, toCentre / distance) >= std::sin(alpha + beta);
+  const float beta = std::asin(std::min(1.0f, c.radius / distance));
+  if (c.halfAngle + beta >= 1.5707963f) return false;
+  return glm::dot(c.axis, toCentre / distance) >= std::sin(c.halfAngle + beta);
 }
 
 std::vector<glm::ivec2> visibleTriangleRuns(const std::vector<TriangleCluster>& clusters, const glm::vec3& eye) {

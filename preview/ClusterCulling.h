@@ -29,7 +29,7 @@ struct TriangleCluster {
   glm::vec3 centre{0.0f};
   float radius = 0.0f;
   glm::vec3 axis{0.0f};
-  float sinHalfAngle = 1.0f;  // >= 1: never culled (normals spread over a hemisphere or more)
+  float halfAngle = 1.5707964f;  // radians; >= pi/2: never culled (normals spread over a hemisphere or more)
 };
 
 // The triangles reordered along a Morton (Z-order) curve of their centroids.
