@@ -29,7 +29,9 @@ inline constexpr float kLobeTableFloorLog2 = -40.0f;
 
 struct LobeTable {
   int size = 0;
-  std::vector<float> log2Rgb;  // size * size RGB triples, row-major
+  // size * size texels, row-major, RGBA with A = 0: the GPU texture's layout
+  // (llvmpipe fetches a 16-byte texel in one load, a 12-byte one channel by channel).
+  std::vector<float> log2Rgba;
 };
 
 // Tabulates brdf's lobes (parallel over rows; about 3 ms at 256 on 2 cores).

@@ -174,12 +174,7 @@ void PreviewRenderer::updateLobeTable(const LafortuneBrdf& brdf) {
   gl_.ActiveTexture(GL_TEXTURE2);
   gl_.BindTexture(GL_TEXTURE_2D, lobeTex_);
   gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  // RGBA32F although A is unused: llvmpipe fetches a 16-byte texel in one load,
-  // a 12-byte one channel by channel (5 % of a 640x480 frame's instructions).
-  std::vector<float> rgba(std::size_t(t.size) * t.size * 4, 0.0f);
-  for (std::size_t i = 0; i < std::size_t(t.size) * t.size; ++i)
-    for (int c = 0; c < 3; ++c) rgba[4 * i + c] = t.log2Rgb[3 * i + c];
-  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, t.size, t.size, 0, GL_RGBA, GL_FLOAT, rgba.data());
+  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, t.size, t.size, 0, GL_RGBA, GL_FLOAT, t.log2Rgba.data());
   // Bilinear, no mipmaps; the domain ends at the edge texels' centres.
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
