@@ -1,6 +1,7 @@
 # The graph runtime: values, node types, graphs, files, caches, evaluation.
 # Knows nothing of Qt or GL, so the editor, the cook CLI and tests share it.
 add_library(skingraph_runtime STATIC
+  AtomicFile.cpp
   BinaryIO.cpp
   ComputeContext.cpp
   DiskCache.cpp
@@ -9,15 +10,18 @@ add_library(skingraph_runtime STATIC
   GraphFile.cpp
   GraphFragment.cpp
   Hash.cpp
+  JsonText.cpp
   Memory.cpp
   MemoryCache.cpp
   NodeHash.cpp
   NodeRegistry.cpp
   NodeStatus.cpp
   NodeType.cpp
+  OutputPaths.cpp
   Parameter.cpp
   Preset.cpp
   Proxy.cpp
+  TemporaryRegistry.cpp
   Value.cpp
   values/ImageValue.cpp
   values/LabelMapValue.cpp

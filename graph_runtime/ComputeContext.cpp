@@ -13,9 +13,9 @@ std::filesystem::path resolveAgainst(const std::filesystem::path& base, const st
 ComputeContext::ComputeContext(const std::string& nodeId, const NodeTypeInfo& type, const ParamSet& params,
                                std::vector<ResolvedInput> inputs, const CancelToken* cancel,
                                std::function<void(double)> onProgress, std::filesystem::path baseDir,
-                               std::filesystem::path outputDir)
+                               OutputPolicy outputs)
     : nodeId_(nodeId), type_(type), params_(params), inputs_(std::move(inputs)), outputs_(type.outputs.size()),
-      cancel_(cancel), onProgress_(std::move(onProgress)), baseDir_(std::move(baseDir)), outputDir_(std::move(outputDir)) {}
+      cancel_(cancel), onProgress_(std::move(onProgress)), baseDir_(std::move(baseDir)), outputPolicy_(std::move(outputs)) {}
 
 ValuePtr ComputeContext::inputValue(const std::string& port) const {
   for (const ResolvedInput& in : inputs_)
@@ -51,7 +51,11 @@ void ComputeContext::progress(double fraction) {
 std::filesystem::path ComputeContext::resolveInputPath(const std::string& path) const { return resolveAgainst(baseDir_, path); }
 
 std::filesystem::path ComputeContext::resolveOutputPath(const std::string& path) const {
-  return resolveAgainst(outputDir_.empty() ? std::filesystem::path() : outputDir_, path);
+  try {
+    return resolveSandboxedOutput(outputPolicy_, path);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("output path " + std::string(e.what()));
+  }
 }
 
 }  // namespace skg

@@ -13,6 +13,7 @@
 
 #include "Errors.h"
 #include "NodeType.h"
+#include "OutputPaths.h"
 #include "Parameter.h"
 #include "Value.h"
 
@@ -39,7 +40,7 @@ public:
   ComputeContext(const std::string& nodeId, const NodeTypeInfo& type, const ParamSet& params,
                  std::vector<ResolvedInput> inputs, const CancelToken* cancel,
                  std::function<void(double)> onProgress, std::filesystem::path baseDir,
-                 std::filesystem::path outputDir);
+                 OutputPolicy outputs);
 
   const std::string& nodeId() const { return nodeId_; }
   const NodeTypeInfo& type() const { return type_; }
@@ -73,9 +74,13 @@ public:
   }
 
   // Relative paths in parameters resolve against the graph file's folder
-  // (inputs) or the cook's output folder (outputs).
+  // (inputs) or the cook's output folder (outputs). Output paths must stay
+  // inside the output folder (OutputPaths.h): one that leaves it throws
+  // std::runtime_error, so the node fails rather than writing there.
   std::filesystem::path resolveInputPath(const std::string& path) const;
   std::filesystem::path resolveOutputPath(const std::string& path) const;
+  // Whether files written should record date and host (--stamp); off by default.
+  bool stampOutputs() const { return outputPolicy_.stamp; }
   void recordFileWritten(const std::filesystem::path& path) { filesWritten_.push_back(path.string()); }
   const std::vector<std::string>& filesWritten() const { return filesWritten_; }
   // A measurement for the cook report (skingraph-cook writes it under the node).
@@ -90,7 +95,8 @@ private:
   std::vector<ValuePtr> outputs_;
   const CancelToken* cancel_;
   std::function<void(double)> onProgress_;
-  std::filesystem::path baseDir_, outputDir_;
+  std::filesystem::path baseDir_;
+  OutputPolicy outputPolicy_;
   std::vector<std::string> filesWritten_;
   nlohmann::json report_;
 };

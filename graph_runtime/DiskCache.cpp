@@ -7,6 +7,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "AtomicFile.h"
 #include "BinaryIO.h"
 
 namespace skg {
@@ -99,23 +100,15 @@ void DiskCache::store(const Hash128& key, const CachedResult& result) {
   entry.u64(sum.hi);
   entry.u64(sum.lo);
 
-  const std::filesystem::path path = entryPath(key);
-  std::error_code ec;
-  std::filesystem::create_directories(path.parent_path(), ec);
-  const std::filesystem::path tmp = path.string() + ".tmp" + std::to_string(::getpid()) + "-" +
-                                    std::to_string(reinterpret_cast<std::uintptr_t>(&result));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return;
-    out.write(reinterpret_cast<const char*>(entry.buffer().data()), static_cast<std::streamsize>(entry.buffer().size()));
-    if (!out.flush()) {
-      out.close();
-      std::filesystem::remove(tmp, ec);
-      return;
-    }
+  // Not durable: a torn entry after a power cut fails its checksum and is
+  // recomputed, so the cache need not pay for an fsync per entry.
+  try {
+    writeFileAtomically(entryPath(key),
+                        std::string_view(reinterpret_cast<const char*>(entry.buffer().data()), entry.buffer().size()),
+                        {FileKind::Any, false});
+  } catch (const std::runtime_error&) {
+    // A cache that cannot be written costs only speed.
   }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) std::filesystem::remove(tmp, ec);
 }
 
 }  // namespace skg

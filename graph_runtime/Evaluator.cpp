@@ -214,7 +214,7 @@ private:
       if (board_) board_->setProgress(n.id, f);
     };
     ComputeContext ctx(n.id, *n.type, n.params, std::move(inputs), options_.cancel.get(), onProgress, graph_.baseDir,
-                       options_.outputDir);
+                       OutputPolicy{options_.outputDir, options_.allowOutsideOutput, options_.stampOutputs});
     const auto t0 = Clock::now();
     try {
       n.type->kernel->compute(ctx);

@@ -20,7 +20,9 @@ namespace skg {
 
 struct CookOptions {
   int threads = 0;                       // worker threads; 0 = all cores
-  std::filesystem::path outputDir;       // where relative Write paths go (sinks)
+  std::filesystem::path outputDir;       // where relative Write paths go (sinks); empty: the working folder
+  bool allowOutsideOutput = false;
+  bool stampOutputs = false;             // writers may record date and host (ComputeContext::stampOutputs)       // let Write paths leave outputDir (OutputPaths.h): the user's choice, never a graph's
   std::shared_ptr<CancelToken> cancel;   // optional; cancel() stops the cook promptly
   // Called on a worker thread as each node reaches a final state in this cook.
   std::function<void(const std::string& node, const NodeStatus&)> onNodeDone;

@@ -1,8 +1,5 @@
 #include "GraphFile.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
@@ -141,48 +138,12 @@ Graph loadGraph(const std::filesystem::path& path, const NodeRegistry& registry)
   return g;
 }
 
-void writeFileAtomically(const std::filesystem::path& path, const std::string& contents) {
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  std::string tmpl = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
-  const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) throw GraphError(path.string() + ": cannot create a temporary file beside it (" + errnoText() + ")");
-  auto fail = [&](const std::string& what) {
-    const std::string err = errnoText();
-    ::close(fd);
-    ::unlink(tmpl.c_str());
-    throw GraphError(path.string() + ": " + what + " (" + err + "); the previous file is unchanged");
-  };
-  std::size_t done = 0;
-  while (done < contents.size()) {
-    const ssize_t n = ::write(fd, contents.data() + done, contents.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail("write failed");
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) fail("flush to disk failed");
-  // mkstemp creates 0600; graph files are ordinary documents.
-  ::fchmod(fd, 0644);
-  if (::close(fd) != 0) {
-    ::unlink(tmpl.c_str());
-    throw GraphError(path.string() + ": closing the temporary file failed; the previous file is unchanged");
-  }
-  if (::rename(tmpl.c_str(), path.c_str()) != 0) {
-    const std::string err = errnoText();
-    ::unlink(tmpl.c_str());
-    throw GraphError(path.string() + ": rename failed (" + err + "); the previous file is unchanged");
-  }
-  // Make the rename itself durable.
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
-}
-
 void saveGraph(const Graph& graph, const std::filesystem::path& path) {
-  writeFileAtomically(path, graphToJson(graph).dump(2) + "\n");
+  try {
+    writeFileAtomically(path, graphToJson(graph).dump(2) + "\n", {FileKind::Json});
+  } catch (const std::runtime_error& e) {
+    throw GraphError(e.what());
+  }
 }
 
 }  // namespace skg

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "AtomicFile.h"
 #include "Graph.h"
 
 namespace skg {
@@ -25,9 +26,9 @@ nlohmann::json graphToJson(const Graph& graph);
 
 // Reads, upgrades and validates a graph file; sets graph.baseDir to its folder.
 Graph loadGraph(const std::filesystem::path& path, const NodeRegistry& registry);
-// Writes to a temporary file beside `path`, flushes it to disk, then renames it
-// over `path`: a crash at any point leaves either the old or the new file.
+// Writes through an AtomicFile (AtomicFile.h): a crash at any point leaves
+// either the old or the new file; links, mode and owner are kept. Throws
+// GraphError naming the file.
 void saveGraph(const Graph& graph, const std::filesystem::path& path);
-void writeFileAtomically(const std::filesystem::path& path, const std::string& contents);
 
 }  // namespace skg

@@ -67,6 +67,7 @@
 //
 // docs/architecture.md describes how the modules fit together.
 
+#include "AtomicFile.h"
 #include "ComputeContext.h"
 #include "DiskCache.h"
 #include "Errors.h"
@@ -74,6 +75,8 @@
 #include "Graph.h"
 #include "GraphFile.h"
 #include "Hash.h"
+#include "JsonText.h"
+#include "OutputPaths.h"
 #include "MemoryCache.h"
 #include "NodeRegistry.h"
 #include "Proxy.h"

@@ -60,6 +60,7 @@ NodeTypeInfo makeSaveImageNode() {
     ImageWriteOptions opts;
     opts.bitDepth = bitDepthFromOption(p.getString("bit_depth"));
     opts.colorSpace = colorSpaceFromOption(p.getString("color_space"));
+    opts.stamp = ctx.stampOutputs();
     const ValuePtr value = ctx.inputValue("image");
     cv::Mat pixels;
     if (auto img = std::dynamic_pointer_cast<const ImageValue>(value)) {

@@ -42,7 +42,11 @@ std::string cookUsage() {
          "  --set NODE.PARAM=VALUE  override a parameter (repeatable); the value is parsed by the\n"
          "                          parameter's type: 1.5, true, name, 0.2,0.3, #ff8800 or JSON\n"
          "  --set NAME=VALUE        set a preset's exposed parameter\n"
-         "  --output-dir DIR        folder for relative output paths (created if needed)\n"
+         "  --output-dir DIR        folder the outputs go to (created if needed; default: the working folder);\n"
+         "                          a graph's output paths must stay inside it\n"
+         "  --allow-outside-output  let the graph's output paths be absolute or leave --output-dir with '..'\n"
+         "  --stamp                 record the date and host in written images (default: none, so the\n"
+         "                          same graph and inputs give the same bytes on every run)\n"
          "  --report FILE.json      write a JSON report: per node status, seconds, cache use, files\n"
          "  --threads N             worker threads (default: all cores)\n"
          "  --proxy SCALE           quick look: every output size, patch, margin... scaled by SCALE in (0,1]\n"
@@ -52,7 +56,8 @@ std::string cookUsage() {
          "  --list-presets          list the presets on the search path (presets/, then SKINGRAPH_PRESET_PATH)\n"
          "  --quiet                 no progress lines\n"
          "\n"
-         "exit codes: 0 every sink cooked, 1 a node failed, 2 invalid graph or command line\n";
+         "exit codes: 0 every sink cooked, 1 a node failed or the report could not be written,\n"
+         "            2 invalid graph or command line, 130/143 interrupted (SIGINT/SIGTERM)\n";
 }
 
 CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
@@ -79,6 +84,8 @@ CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
     else if (a == "--list-nodes") cl.listNodes = true;
     else if (a == "--list-presets") cl.listPresets = true;
     else if (a == "--quiet" || a == "-q") cl.quiet = true;
+    else if (a == "--allow-outside-output") cl.allowOutsideOutput = true;
+    else if (a == "--stamp") cl.stamp = true;
     else if (inlineOr("--set", v)) cl.overrides.push_back(parseSet(v));
     else if (inlineOr("--output-dir", v)) cl.outputDir = v;
     else if (inlineOr("--report", v)) cl.reportPath = v;

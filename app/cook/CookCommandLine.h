@@ -25,6 +25,8 @@ struct CookCommandLine {
   bool listPresets = false;
   bool help = false;
   bool quiet = false;
+  bool allowOutsideOutput = false;  // sinks may write outside --output-dir (graph_runtime/OutputPaths.h)
+  bool stamp = false;               // output files record date and host (off: identical bytes every run)
 };
 
 // Throws std::invalid_argument with a message that names the bad argument.

@@ -10,19 +10,31 @@
 #include <tbb/info.h>
 
 #include "CookReport.h"
+#include "CookSignals.h"
+#include "graph_runtime/JsonText.h"
 #include "graph_runtime/Runtime.h"
 
 namespace skg {
 namespace {
 
-void writeReport(const CookCommandLine& cl, const nlohmann::json& report, std::ostream& err) {
-  if (cl.reportPath.empty()) return;
+// False (with the reason on `err`) when the report cannot be written: a
+// pipeline that asked for a report must not take a cook without one as done.
+bool writeReport(const CookCommandLine& cl, nlohmann::json report, std::ostream& err) {
+  if (cl.reportPath.empty()) return true;
   try {
-    if (cl.reportPath.has_parent_path()) std::filesystem::create_directories(cl.reportPath.parent_path());
-    writeFileAtomically(cl.reportPath, report.dump(2) + "\n");
+    escapeInvalidUtf8InPlace(report);  // file names and messages are bytes, JSON is UTF-8
+    writeFileAtomically(cl.reportPath, report.dump(2) + "\n", {FileKind::Json});
+    return true;
   } catch (const std::exception& e) {
     err << "skingraph-cook: cannot write the report: " << e.what() << "\n";
+    return false;
   }
+}
+
+// The report of a cook that never started: what was wrong with the graph or
+// the command line.
+nlohmann::json invalidCookReport(const CookCommandLine& cl, const std::string& message) {
+  return {{"graph", cl.graph.string()}, {"ok", false}, {"exit_code", kCookInvalid}, {"error", message}, {"nodes", nlohmann::json::object()}};
 }
 
 // Every preset on the search path with its exposed parameters; same-named
@@ -66,6 +78,7 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   }
   if (cl.listPresets) return listPresets(registry, out, err);
 
+  const OutputPolicy outputs{cl.outputDir, cl.allowOutsideOutput, cl.stamp};
   std::optional<Graph> loaded;
   std::vector<std::string> sinks;
   std::set<std::string> used;  // the sinks and everything upstream of them
@@ -90,9 +103,11 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
     used = loaded->upstream(sinks);
     std::string problems;
     for (const std::string& p : loaded->validate(used)) problems += "\n  " + p;
+    for (const std::string& p : outputPathProblems(*loaded, used, outputs)) problems += "\n  " + p;
     if (!problems.empty()) throw GraphError(cl.graph.string() + ": the graph cannot be cooked:" + problems);
   } catch (const GraphError& e) {
     err << "skingraph-cook: " << e.what() << "\n";
+    writeReport(cl, invalidCookReport(cl, e.what()), err);
     return kCookInvalid;
   }
   const Graph& graph = *loaded;
@@ -124,6 +139,9 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   CookOptions options;
   options.threads = threads;
   options.outputDir = cl.outputDir;
+  options.allowOutsideOutput = cl.allowOutsideOutput;
+  options.stampOutputs = cl.stamp;
+  options.cancel = std::make_shared<CancelToken>();
   const std::size_t total = used.size();
   std::mutex printMutex;
   std::size_t done = 0;
@@ -140,14 +158,20 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   };
 
   CookResult result;
+  int signal = 0;
   try {
+    const CookSignalGuard signals(options.cancel);
     result = evaluator.cook(graph, sinks, options);
+    signal = signals.received();
   } catch (const GraphError& e) {
     err << "skingraph-cook: " << e.what() << "\n";
+    writeReport(cl, invalidCookReport(cl, e.what()), err);
     return kCookInvalid;
   }
-  const int code = result.ok ? kCookOk : kCookNodeFailed;
-  writeReport(cl, makeCookReport(graph, cl.graph, result, code, threads, cache.stats()), err);
+  int code = signal ? 128 + signal : result.ok ? kCookOk : kCookNodeFailed;
+  if (!writeReport(cl, makeCookReport(graph, cl.graph, result, code, threads, cache.stats()), err) && code == kCookOk)
+    code = kCookNodeFailed;
+  if (signal) err << "skingraph-cook: interrupted by signal " << signal << ": the cook was cancelled\n";
 
   for (const auto& [id, s] : result.nodes)
     if (s.state == NodeState::Error) err << "skingraph-cook: node '" << id << "' (" << graph.node(id).type->name << ") failed: " << s.message << "\n";

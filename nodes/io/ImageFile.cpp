@@ -5,9 +5,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <ctime>
 #include <stdexcept>
 
 #include <OpenImageIO/imageio.h>
+
+#include "graph_runtime/AtomicFile.h"
 
 namespace skg {
 namespace {
@@ -36,6 +39,26 @@ void applyToColour(cv::Mat& image, F f) {
         for (int c = 0; c < colour; ++c) p[x * ch + c] = f(p[x * ch + c]);
     }
   });
+}
+
+// Files carry no time or host unless asked (ImageWriteOptions::stamp), so the
+// same graph and inputs give the same bytes on any machine and run.
+// OpenImageIO's EXR and TIFF writers add the current time when the spec has no
+// "DateTime"; an empty one makes them write none.
+void addProvenance(OIIO::ImageSpec& spec, bool stamp) {
+  spec.attribute("Software", "SkinGraph");
+  if (!stamp) {
+    spec.attribute("DateTime", "");
+    return;
+  }
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y:%m:%d %H:%M:%S", &local);
+  spec.attribute("DateTime", date);
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) == 0) spec.attribute("HostComputer", host);
 }
 
 }  // namespace
@@ -102,11 +125,9 @@ void writeImageFile(const std::filesystem::path& path, const cv::Mat& image, con
     linearToSrgbInPlace(pixels);
   }
 
-  std::error_code ec;
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
-  // Keep the extension on the temporary name: OpenImageIO picks the format from it.
-  const std::filesystem::path tmp = path.parent_path() / ("." + path.stem().string() + ".tmp" + std::to_string(::getpid()) + ext);
-  auto out = OIIO::ImageOutput::create(tmp.string());
+  AtomicFile file(path);  // the extension decides the kind a replaced file must be
+  const std::string tmp = file.temporaryPath().string();  // keeps the extension: OpenImageIO picks the format from it
+  auto out = OIIO::ImageOutput::create(tmp);
   if (!out) throw std::runtime_error(name + ": no writer for this file type (" + OIIO::geterror() + ")");
   const OIIO::TypeDesc type = depth == BitDepth::U8    ? OIIO::TypeDesc::UINT8
                               : depth == BitDepth::U16 ? OIIO::TypeDesc::UINT16
@@ -115,21 +136,16 @@ void writeImageFile(const std::filesystem::path& path, const cv::Mat& image, con
   OIIO::ImageSpec spec(pixels.cols, pixels.rows, pixels.channels(), type);
   if (isFloatFormat(ext)) spec.attribute("compression", "zip");
   spec.attribute("oiio:ColorSpace", srgb ? "sRGB" : "Linear");
-  if (!out->open(tmp.string(), spec)) {
+  addProvenance(spec, options.stamp);
+  if (!out->open(tmp, spec)) {
     const std::string err = out->geterror();
     throw std::runtime_error(name + ": cannot open for writing (" + err + ")");
   }
-  const bool ok = out->write_image(OIIO::TypeDesc::FLOAT, pixels.data) && out->close();
-  if (!ok) {
+  if (!out->write_image(OIIO::TypeDesc::FLOAT, pixels.data) || !out->close()) {
     const std::string err = out->geterror();
-    std::filesystem::remove(tmp, ec);
     throw std::runtime_error(name + ": writing failed (" + err + ")");
   }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(name + ": cannot move the written file into place (" + ec.message() + ")");
-  }
+  file.commit();
 }
 
 }  // namespace skg

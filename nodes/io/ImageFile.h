@@ -30,10 +30,13 @@ struct ImageWriteOptions {
   BitDepth bitDepth = BitDepth::Auto;  // Auto: 8 for JPEG, 16 for PNG/TIFF, half for EXR
   ColorSpace colorSpace = ColorSpace::Auto;  // Auto: sRGB for integer formats, linear for float
   bool isData = false;  // normal maps and label maps: never colour-encoded
+  bool stamp = false;   // record the date and host in the file (off: identical bytes on every run)
 };
 
-// Writes atomically (temporary file beside it, then rename). The format is
-// chosen by the extension. Throws std::runtime_error naming the file.
+// Writes through an AtomicFile (graph_runtime/AtomicFile.h): readers see the
+// old file or the whole new one, links stay links, mode and owner are kept, an
+// existing file of another kind is refused. The format is chosen by the
+// extension. Throws std::runtime_error naming the file.
 void writeImageFile(const std::filesystem::path& path, const cv::Mat& image, const ImageWriteOptions& options);
 BitDepth resolveBitDepth(const std::filesystem::path& path, BitDepth requested, bool isData);
 

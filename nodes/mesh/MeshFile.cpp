@@ -1,6 +1,5 @@
 #include "MeshFile.h"
 
-#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -11,6 +10,8 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <nlohmann/json.hpp>
+
+#include "graph_runtime/AtomicFile.h"
 
 namespace skg {
 namespace {
@@ -140,25 +141,18 @@ void writeGlb(const std::filesystem::path& path, const MeshData& m, const Tangen
   std::string text = doc.dump();
   while (text.size() % 4) text.push_back(' ');
   const std::uint32_t total = 12 + 8 + static_cast<std::uint32_t>(text.size()) + 8 + static_cast<std::uint32_t>(bin.size());
-  const std::filesystem::path tmp = path.string() + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path.string() + ": cannot be written");
-    auto u32 = [&out](std::uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
-    u32(0x46546C67);  // "glTF"
-    u32(2);
-    u32(total);
-    u32(static_cast<std::uint32_t>(text.size()));
-    u32(0x4E4F534A);  // "JSON"
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    u32(static_cast<std::uint32_t>(bin.size()));
-    u32(0x004E4942);  // "BIN\0"
-    out.write(reinterpret_cast<const char*>(bin.data()), static_cast<std::streamsize>(bin.size()));
-    if (!out.flush()) throw std::runtime_error(path.string() + ": writing failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error(path.string() + ": cannot move the written file into place (" + ec.message() + ")");
+  AtomicFile file(path, {FileKind::Glb});
+  auto u32 = [&file](std::uint32_t v) { file.write(std::string_view(reinterpret_cast<const char*>(&v), 4)); };
+  u32(0x46546C67);  // "glTF"
+  u32(2);
+  u32(total);
+  u32(static_cast<std::uint32_t>(text.size()));
+  u32(0x4E4F534A);  // "JSON"
+  file.write(text);
+  u32(static_cast<std::uint32_t>(bin.size()));
+  u32(0x004E4942);  // "BIN\0"
+  file.write(std::string_view(reinterpret_cast<const char*>(bin.data()), bin.size()));
+  file.commit();
 }
 
 }  // namespace skg

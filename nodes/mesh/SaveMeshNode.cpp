@@ -24,7 +24,6 @@ NodeTypeInfo makeSaveMeshNode() {
                                std::to_string(mesh->mesh().positions.size()) + ": bake the frames from this mesh");
     const auto path = ctx.resolveOutputPath(ctx.params().getString("path"));
     if (path.extension() != ".glb") throw std::runtime_error(path.string() + ": SaveMesh writes glTF binaries; use a .glb name");
-    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
     writeGlb(path, mesh->mesh(), frames ? &frames->frames() : nullptr);
     ctx.recordFileWritten(path);
   });

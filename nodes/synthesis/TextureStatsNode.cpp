@@ -33,8 +33,7 @@ NodeTypeInfo makeTextureStatsNode() {
     ctx.setReport(doc);
     if (const std::string& path = ctx.params().getString("path"); !path.empty()) {
       const auto out = ctx.resolveOutputPath(path);
-      if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
-      writeFileAtomically(out, doc.dump(2) + "\n");
+      writeFileAtomically(out, doc.dump(2) + "\n", {FileKind::Json});
       ctx.recordFileWritten(out);
     }
   });

@@ -88,11 +88,12 @@ TEST(EditorFiles, AKillDuringSaveLeavesThePreviousFileIntact) {
     EXPECT_TRUE(g.nodes().size() == small.nodes().size() || g.nodes().size() == big.nodes().size());
     saveDocument(small, path);
   }
-  // No temporary files are left beside it... except what a kill interrupted, which a later save replaces.
-  std::size_t graphs = 0;
+  // Nothing but the graph is left: the temporaries the kills interrupted belong
+  // to dead processes, and the last save removed them.
+  std::vector<std::string> left;
   for (const auto& e : std::filesystem::directory_iterator(dir.path()))
-    if (e.path().extension() == ".json") ++graphs;
-  EXPECT_EQ(graphs, 1u);
+    if (e.path().filename() != "graph.json") left.push_back(e.path().filename().string());
+  EXPECT_TRUE(left.empty()) << left.size() << " left, e.g. " << left.front();
 }
 
 TEST(EditorFiles, AutosaveRecoversTheGraphAfterACrash) {

@@ -1,0 +1,17 @@
+#pragma once
+// The temporary files this process has open (AtomicFile), kept where a signal
+// handler can reach them: a fixed table of fixed-size slots, no allocation, no
+// locks. The normal ways out of a write (commit, exception, cancellation)
+// remove their own temporaries; removeOpenTemporaries() is for the one way
+// that skips destructors, a process that must exit at once from a signal
+// handler (skingraph-cook on a second Ctrl+C).
+
+namespace skg {
+
+void registerTemporary(const char* path);    // a path longer than a slot, or a full table: not registered
+void unregisterTemporary(const char* path);
+// Async-signal-safe: unlinks every registered temporary. Returns how many.
+int removeOpenTemporaries();
+int openTemporaryCount();
+
+}  // namespace skg
