@@ -45,15 +45,13 @@ const std::string& hostTag() {
 
 // The process's umask, read without changing it (umask() would change it for
 // every thread for a moment). Linux reports it in /proc/self/status.
+// Read per new file: the umask can change while the process runs.
 mode_t processUmask() {
-  static const mode_t mask = [] {
-    std::ifstream in("/proc/self/status");
-    std::string line;
-    while (std::getline(in, line))
-      if (line.rfind("Umask:", 0) == 0) return static_cast<mode_t>(std::stoul(line.substr(6), nullptr, 8));
-    return static_cast<mode_t>(022);
-  }();
-  return mask;
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("Umask:", 0) == 0) return static_cast<mode_t>(std::stoul(line.substr(6), nullptr, 8));
+  return static_cast<mode_t>(022);
 }
 
 std::string uniqueSuffix() {

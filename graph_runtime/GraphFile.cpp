@@ -33,18 +33,27 @@ const std::vector<std::function<void(json&)>>& upgraders() {
 
 std::string errnoText() { return std::strerror(errno); }
 
+// A version number exactly as written: an integer (never a float or a string)
+// of at least `lo`. Any integer above `hi` returns hi + 1, "newer than this
+// program", so 4294967298 is never read as 2 by wrapping.
+int exactVersion(const json& v, int lo, int hi, const std::string& what) {
+  if (!v.is_number_integer()) throw GraphError(what + " must be an integer, not " + v.dump());
+  if (v.is_number_unsigned() ? v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi) : v.get<std::int64_t>() > hi) return hi + 1;
+  const std::int64_t x = v.get<std::int64_t>();
+  if (x < lo) throw GraphError(what + " is " + v.dump() + "; versions start at " + std::to_string(lo));
+  return static_cast<int>(x);
+}
+
 }  // namespace
 
 json upgradeGraphDocument(json doc, const std::string& source) {
   if (!doc.is_object()) throw GraphError(source + ": a graph file holds a JSON object");
-  if (doc.value("format", "") != "skingraph")
+  if (!doc.contains("format") || !doc["format"].is_string() || doc["format"].get_ref<const std::string&>() != "skingraph")
     throw GraphError(source + ": not a SkinGraph graph (\"format\" must be \"skingraph\")");
-  if (!doc.contains("version") || !doc["version"].is_number_integer())
-    throw GraphError(source + ": \"version\" must be an integer");
-  const int version = doc["version"].get<int>();
-  if (version < 1) throw GraphError(source + ": invalid format version " + std::to_string(version));
+  if (!doc.contains("version")) throw GraphError(source + ": \"version\" is missing");
+  const int version = exactVersion(doc["version"], 1, kGraphFormatVersion, source + ": \"version\"");
   if (version > kGraphFormatVersion)
-    throw GraphError(source + ": written by a newer SkinGraph (format version " + std::to_string(version) +
+    throw GraphError(source + ": written by a newer SkinGraph (format version " + doc["version"].dump() +
                      "); this program reads versions up to " + std::to_string(kGraphFormatVersion) + ": update SkinGraph");
   if (!doc.contains("nodes") || !doc["nodes"].is_array()) throw GraphError(source + ": \"nodes\" must be an array");
   if (doc.contains("links") && !doc["links"].is_array()) throw GraphError(source + ": \"links\" must be an array");
@@ -71,9 +80,10 @@ Graph graphFromJson(const json& input, const NodeRegistry& registry, const std::
     if (!info) throw GraphError(source + ": node '" + id + "': unknown node type '" + type + "'");
     json params = n.value("params", json::object());
     if (!params.is_object()) throw GraphError(source + ": node '" + id + "': \"params\" must be an object");
-    const int typeVersion = n.value("type_version", 1);
+    const int typeVersion =
+        n.contains("type_version") ? exactVersion(n["type_version"], 1, info->version, source + ": node '" + id + "': \"type_version\"") : 1;
     if (typeVersion > info->version)
-      throw GraphError(source + ": node '" + id + "': written for " + type + " version " + std::to_string(typeVersion) +
+      throw GraphError(source + ": node '" + id + "': written for " + type + " version " + n["type_version"].dump() +
                        ", newer than this program's version " + std::to_string(info->version));
     for (int v = typeVersion; v < info->version; ++v)
       if (info->upgradeParams) info->upgradeParams(params, v);

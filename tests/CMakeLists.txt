@@ -27,7 +27,9 @@ skingraph_test(test_graph_runtime
     graph_runtime/test_caches.cpp
     graph_runtime/test_graph_file.cpp
     graph_runtime/test_preset.cpp
-    graph_runtime/test_proxy.cpp)
+    graph_runtime/test_proxy.cpp
+    graph_runtime/test_atomic_file.cpp
+    graph_runtime/test_output_paths.cpp)
 
 skingraph_test(test_nodes
   SOURCES

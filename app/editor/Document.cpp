@@ -1,7 +1,12 @@
 #include "Document.h"
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 
 #include <QStandardPaths>
 
@@ -27,11 +32,73 @@ fs::path autosavePathFor(const fs::path& document, const std::string& windowTag)
   return autosaveDir() / (stem + "-" + h.finish().hex().substr(0, 12) + ".autosave.json");
 }
 
+namespace {
+
+fs::path ownerLockOf(const fs::path& autosaveFile) { return autosaveFile.string() + ".owner"; }
+
+std::string hostName() {
+  char host[256] = {};
+  return ::gethostname(host, sizeof host - 1) == 0 ? std::string(host) : std::string();
+}
+
+// Field 22 of /proc/PID/stat: when the process started, in clock ticks after
+// boot. With the PID it names one process for the machine's uptime.
+std::string processStartTime(long pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat;
+  std::getline(in, stat);
+  const auto close = stat.rfind(')');  // the command name may hold spaces and ')'
+  if (close == std::string::npos) return {};
+  std::istringstream fields(stat.substr(close + 1));
+  std::string f;
+  for (int i = 3; i <= 22 && fields >> f; ++i)
+    if (i == 22) return f;
+  return {};
+}
+
+void claimAutosave(const fs::path& autosaveFile) {
+  const nlohmann::json owner = {{"host", hostName()}, {"pid", static_cast<long>(::getpid())}, {"start", processStartTime(::getpid())}};
+  writeFileAtomically(ownerLockOf(autosaveFile), owner.dump() + "\n", {FileKind::Json});
+}
+
+}  // namespace
+
+bool autosaveOwnerIsRunning(const fs::path& autosaveFile) {
+  std::ifstream in(ownerLockOf(autosaveFile));
+  if (!in) return false;
+  nlohmann::json owner;
+  try {
+    owner = nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    return false;  // a torn or foreign lock owns nothing
+  }
+  if (!owner.is_object() || !owner.contains("pid") || !owner["pid"].is_number_integer() || !owner.contains("host") ||
+      !owner["host"].is_string())
+    return false;
+  if (owner["host"].get<std::string>() != hostName()) return true;
+  const long pid = owner["pid"].get<long>();
+  if (pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno != EPERM)) return false;
+  const std::string start = owner.contains("start") && owner["start"].is_string() ? owner["start"].get<std::string>() : "";
+  return start.empty() || start == processStartTime(pid);
+}
+
+void releaseAutosave(const fs::path& autosaveFile) {
+  std::error_code ec;
+  fs::remove(ownerLockOf(autosaveFile), ec);
+}
+
+void discardAutosave(const fs::path& autosaveFile) {
+  std::error_code ec;
+  fs::remove(autosaveFile, ec);
+  fs::remove(ownerLockOf(autosaveFile), ec);
+}
+
 void writeAutosave(const Graph& graph, const fs::path& document, const fs::path& autosaveFile) {
   fs::create_directories(autosaveFile.parent_path());
+  claimAutosave(autosaveFile);  // first: the autosave is never there unowned while its window lives
   nlohmann::json doc = graphToJson(graph);
   doc["metadata"]["autosave_of"] = document.empty() ? std::string() : fs::absolute(document).string();
-  writeFileAtomically(autosaveFile, doc.dump(1));
+  writeFileAtomically(autosaveFile, doc.dump(1), {FileKind::Json});
 }
 
 std::vector<Recovery> findRecoveries() {
@@ -40,6 +107,7 @@ std::vector<Recovery> findRecoveries() {
   for (const auto& e : fs::directory_iterator(autosaveDir(), ec)) {
     const std::string name = e.path().filename().string();
     if (!e.is_regular_file() || name.size() < 14 || name.substr(name.size() - 14) != ".autosave.json") continue;
+    if (autosaveOwnerIsRunning(e.path())) continue;  // another window's live work
     Recovery r;
     r.autosaveFile = e.path();
     r.written = e.last_write_time();

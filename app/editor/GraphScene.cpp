@@ -42,6 +42,16 @@ GraphScene::GraphScene(EditorModel& model, CookScheduler& scheduler, QObject* pa
   rebuild();
 }
 
+GraphScene::~GraphScene() {
+  // ~QGraphicsScene removes the items, and removing a selected one emits
+  // selectionChanged; forwarded as nodeSelectionChanged, that call would reach
+  // this object when it is no longer a GraphScene (undefined behaviour that
+  // UBSan reports as a bad downcast). Stop forwarding, then remove the items
+  // while this is still a whole GraphScene.
+  disconnect(this, &QGraphicsScene::selectionChanged, this, &GraphScene::nodeSelectionChanged);
+  clear();
+}
+
 NodeItem* GraphScene::nodeItem(const std::string& id) const {
   auto it = nodes_.find(id);
   return it == nodes_.end() ? nullptr : it->second;

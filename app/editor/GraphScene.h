@@ -26,6 +26,7 @@ class GraphScene : public QGraphicsScene {
   Q_OBJECT
 public:
   GraphScene(EditorModel& model, CookScheduler& scheduler, QObject* parent = nullptr);
+  ~GraphScene() override;
 
   EditorModel& model() { return model_; }
   NodeItem* nodeItem(const std::string& id) const;

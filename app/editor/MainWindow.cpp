@@ -105,11 +105,14 @@ MainWindow::MainWindow(const NodeRegistry& registry, EditorOptions options, QWid
           this, "Recover", QString("SkinGraph found unsaved work from a session that did not close cleanly:\n%1\n\nRecover it?")
                                .arg(r.document.empty() ? QString("an untitled graph") : QString::fromStdString(r.document.string())));
       if (answer == QMessageBox::Yes) recover(r);
-      else fs::remove(r.autosaveFile);
+      else discardAutosave(r.autosaveFile);
     });
 }
 
 MainWindow::~MainWindow() {
+  // An autosave this window leaves (it closed without saving, or the process
+  // is going down) is no longer owned: the next editor may offer it.
+  releaseAutosave(autosaveFile());
   // Views observe the model and scheduler: they go first.
   delete view_;
   delete scene_;
@@ -282,8 +285,7 @@ bool MainWindow::saveTo(const fs::path& path) {
     model_->setPath(path);
     saveDocument(model_->graph(), path);
     model_->markSaved();
-    std::error_code ec;
-    fs::remove(previousAutosave, ec);
+    discardAutosave(previousAutosave);
     removeAutosave();
     addRecent(path);
     showMessage("Saved " + QString::fromStdString(path.string()));
@@ -314,10 +316,7 @@ void MainWindow::autosaveNow() {
   }
 }
 
-void MainWindow::removeAutosave() {
-  std::error_code ec;
-  fs::remove(autosaveFile(), ec);
-}
+void MainWindow::removeAutosave() { discardAutosave(autosaveFile()); }
 
 bool MainWindow::recover(const Recovery& r) {
   try {
@@ -326,8 +325,7 @@ bool MainWindow::recover(const Recovery& r) {
     // The recovered graph is not what is on disk: it shows as modified until saved.
     model_->undoStack().resetClean();
     updateTitle();
-    std::error_code ec;
-    fs::remove(r.autosaveFile, ec);
+    discardAutosave(r.autosaveFile);
     autosaveCurrent_ = false;
     view_->frameAll();
     showMessage("Recovered " + QString::fromStdString(r.autosaveFile.string()));

@@ -1,6 +1,7 @@
 #include "PhotoSetLoader.h"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -46,10 +47,43 @@ std::vector<glm::vec3> readVectors(const fs::path& p) {
   return out;
 }
 
-glm::vec3 vec3From(const json& j, const std::string& where) {
+// Light intensities are relative scales; every photograph is divided by its
+// light's. Outside this range a value is a typo or an overflow (1e39 reads as
+// infinity in float and would silently zero every photograph).
+constexpr double kMinIntensity = 1e-6, kMaxIntensity = 1e6;
+// Light positions and directions, in the mold's units: generous, but finite in float.
+constexpr double kMaxCoordinate = 1e6;
+
+std::string numberText(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+float numberIn(const json& j, double lo, double hi, const std::string& where) {
+  if (!j.is_number()) throw std::runtime_error(where + " must be a number");
+  const double v = j.get<double>();
+  if (!std::isfinite(v) || v < lo || v > hi)
+    throw std::runtime_error(where + " is " + numberText(v) + ", outside " + numberText(lo) + ".." + numberText(hi));
+  return static_cast<float>(v);
+}
+
+glm::vec3 vec3From(const json& j, const std::string& where, double lo = -kMaxCoordinate, double hi = kMaxCoordinate) {
   if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() || !j[2].is_number())
     throw std::runtime_error(where + " must be [x, y, z]");
-  return {j[0].get<float>(), j[1].get<float>(), j[2].get<float>()};
+  return {numberIn(j[0], lo, hi, where + "[0]"), numberIn(j[1], lo, hi, where + "[1]"), numberIn(j[2], lo, hi, where + "[2]")};
+}
+
+void checkIntensity(const glm::vec3& v, const std::string& where) {
+  for (int c = 0; c < 3; ++c)
+    if (!(v[c] >= kMinIntensity && v[c] <= kMaxIntensity))
+      throw std::runtime_error(where + ": the intensity " + numberText(v[c]) + " is outside " + numberText(kMinIntensity) + ".." +
+                               numberText(kMaxIntensity) + " (a relative scale each photograph is divided by)");
+}
+
+const std::string& stringField(const json& doc, const char* key, const std::string& where) {
+  if (!doc[key].is_string()) throw std::runtime_error(where + ": \"" + key + "\" must be a string");
+  return doc[key].get_ref<const std::string&>();
 }
 
 std::vector<RawLight> readLightsJson(const fs::path& file, std::string& colorSpace, fs::path& mask) {
@@ -64,9 +98,9 @@ std::vector<RawLight> readLightsJson(const fs::path& file, std::string& colorSpa
   if (!doc.is_object() || !doc.contains("lights") || !doc["lights"].is_array())
     throw std::runtime_error(file.string() + ": expected {\"lights\": [...]}");
   const fs::path dir = file.parent_path();
-  if (doc.contains("mask")) mask = dir / doc["mask"].get<std::string>();
+  if (doc.contains("mask")) mask = dir / stringField(doc, "mask", file.string());
   if (doc.contains("color_space")) {
-    colorSpace = doc["color_space"].get<std::string>();
+    colorSpace = stringField(doc, "color_space", file.string());
     if (colorSpace != "linear" && colorSpace != "srgb")
       throw std::runtime_error(file.string() + ": \"color_space\" must be \"linear\" or \"srgb\"");
   }
@@ -91,11 +125,10 @@ std::vector<RawLight> readLightsJson(const fs::path& file, std::string& colorSpa
     }
     if (l.contains("intensity")) {
       const json& it = l["intensity"];
-      if (it.is_number()) r.intensity = glm::vec3(it.get<float>());
-      else r.intensity = vec3From(it, where + " \"intensity\"");
+      if (it.is_number()) r.intensity = glm::vec3(numberIn(it, kMinIntensity, kMaxIntensity, where + " \"intensity\""));
+      else r.intensity = vec3From(it, where + " \"intensity\"", kMinIntensity, kMaxIntensity);
     }
-    if (!(r.intensity.x > 0 && r.intensity.y > 0 && r.intensity.z > 0))
-      throw std::runtime_error(where + ": the intensity must be positive");
+    checkIntensity(r.intensity, where);
     lights.push_back(r);
   }
   return lights;
@@ -121,8 +154,7 @@ std::vector<RawLight> readDiligent(const fs::path& dir) {
     if (!(len > 1e-6f)) throw std::runtime_error((dir / "light_directions.txt").string() + ": line " + std::to_string(i + 1) + " is zero");
     r.direction = dirs[i] / len;
     r.intensity = intens[i];
-    if (!(r.intensity.x > 0 && r.intensity.y > 0 && r.intensity.z > 0))
-      throw std::runtime_error((dir / "light_intensities.txt").string() + ": line " + std::to_string(i + 1) + " is not positive");
+    checkIntensity(r.intensity, (dir / "light_intensities.txt").string() + ": line " + std::to_string(i + 1));
     lights.push_back(r);
   }
   return lights;

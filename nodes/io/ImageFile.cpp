@@ -80,9 +80,15 @@ cv::Mat readImageFile(const std::filesystem::path& path, ColorSpace colorSpace, 
   if (spec.width <= 0 || spec.height <= 0) throw std::runtime_error(name + ": the image is empty");
   const int channels = std::min(spec.nchannels, 4);
   cv::Mat image(spec.height, spec.width, CV_32FC(channels));
-  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, image.data)) {
-    const std::string err = in->geterror();
-    throw std::runtime_error(name + ": reading the pixels failed (" + err + ")");
+  // OpenImageIO's JPEG and TIFF readers return success for a truncated file
+  // (the missing rows come back as zeros) and only set the error state, so
+  // both are checked: a damaged input is refused, never cooked with holes.
+  const bool read = in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, image.data);
+  if (!read || in->has_error()) {
+    std::string err = in->geterror();
+    if (const auto nl = err.find('\n'); nl != std::string::npos) err = err.substr(0, nl) + " ...";
+    if (err.size() > 400) err = err.substr(0, 400) + " ...";
+    throw std::runtime_error(name + ": the file is truncated or damaged; not every pixel could be decoded (" + err + ")");
   }
   const bool fileFloat = spec.format.is_floating_point();
   if (info) {

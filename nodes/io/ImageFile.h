@@ -23,7 +23,8 @@ struct ImageReadInfo {
 
 // Reads any format OpenImageIO reads into float32, 1-4 channels. With Auto,
 // integer files are taken as sRGB-encoded and float files as linear. Throws
-// std::runtime_error naming the file (missing, unreadable, non-finite pixels).
+// std::runtime_error naming the file (missing, unreadable, truncated or damaged,
+// non-finite pixels).
 cv::Mat readImageFile(const std::filesystem::path& path, ColorSpace colorSpace, ImageReadInfo* info = nullptr);
 
 struct ImageWriteOptions {
