@@ -72,7 +72,10 @@ fs::path temporaryNameBeside(const fs::path& target) {
 }
 
 bool kindsCompatible(FileKind expected, FileKind existing) {
-  if (expected == FileKind::Any || existing == FileKind::Any) return true;  // Any existing: an empty file
+  if (existing == FileKind::Any) return true;  // an empty file
+  // A writer whose kind has no signature here (a cache entry, a BMP) may
+  // replace only data of no recognised kind: never text, JSON or a known format.
+  if (expected == FileKind::Any) return existing == FileKind::Unknown;
   if (expected == FileKind::Text) return existing == FileKind::Text || existing == FileKind::Json;
   return expected == existing;
 }
@@ -204,7 +207,8 @@ AtomicFile::AtomicFile(const fs::path& destination, AtomicWriteOptions options)
     const FileKind existing = sniffFileKind(firstBytesOf(target_));
     if (!kindsCompatible(options_.kind, existing))
       throw std::runtime_error(name + via + ": already exists and holds " + fileKindName(existing) + ", not " +
-                               fileKindName(options_.kind) + "; SkinGraph does not replace a file of another kind (move it away or choose another path)");
+                               (options_.kind == FileKind::Any ? std::string("what is being written") : fileKindName(options_.kind)) +
+                               "; SkinGraph does not replace a file of another kind (move it away or choose another path)");
     replacing_ = true;
     mode_ = st.st_mode & 07777;
     uid_ = st.st_uid;

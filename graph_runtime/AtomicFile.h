@@ -11,7 +11,8 @@
 //    existing destination must be a regular file of the kind being written
 //    (FileKind, told by its first bytes): a folder, a device, a FIFO or, say,
 //    a text file where a PNG is to go is refused with the reason, never
-//    replaced.
+//    replaced. A writer of a kind with no signature here (FileKind::Any)
+//    replaces only an empty file or data of no recognised kind.
 //  - The temporary file sits beside the final target (same file system, so the
 //    rename is atomic) under a name unique to this write and this process:
 //    ".<name>.tmp-skg-<host>-<pid>-<n>-<random><ext>" — the extension is kept

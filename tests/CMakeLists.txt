@@ -53,6 +53,7 @@ skingraph_test(test_app
   SOURCES
     app/test_cook_cli.cpp
     app/test_presets.cpp
+    app/test_output_safety.cpp
   LIBS skingraph_nodes)
 add_dependencies(test_app skingraph-cook)
 

@@ -131,6 +131,8 @@ void writeImageFile(const std::filesystem::path& path, const cv::Mat& image, con
     linearToSrgbInPlace(pixels);
   }
 
+  // A format OpenImageIO can write, known before anything on disk is touched.
+  if (!OIIO::ImageOutput::create(name)) throw std::runtime_error(name + ": no image format has the extension '" + ext + "' (use .png, .exr, .tif or .jpg)");
   AtomicFile file(path);  // the extension decides the kind a replaced file must be
   const std::string tmp = file.temporaryPath().string();  // keeps the extension: OpenImageIO picks the format from it
   auto out = OIIO::ImageOutput::create(tmp);

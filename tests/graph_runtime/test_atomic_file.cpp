@@ -145,6 +145,11 @@ TEST(AtomicFile, AFileOfAnotherKindIsNeverReplaced) {
   EXPECT_THROW(writeFileAtomically(dir / "folder.png", "x"), std::runtime_error);
   ASSERT_EQ(::mkfifo((dir / "pipe.json").c_str(), 0600), 0);
   EXPECT_THROW(writeFileAtomically(dir / "pipe.json", "{}"), std::runtime_error);
+  // A writer of no known kind replaces neither text nor a known format.
+  std::ofstream(dir / ".profile") << "export A=1\n";
+  EXPECT_THROW(writeFileAtomically(dir / ".profile", std::string("\x01\x02", 2)), std::runtime_error);
+  std::ofstream(dir / "entry.sgc", std::ios::binary) << std::string("\x01\x02\x00", 3);
+  EXPECT_NO_THROW(writeFileAtomically(dir / "entry.sgc", std::string("\x01\x03\x00", 3)));
   // The same kind, or an empty file, is replaced.
   std::ofstream(dir / "empty.png").close();
   EXPECT_NO_THROW(writeFileAtomically(dir / "empty.png", std::string("\x89PNG\r\n\x1a\n", 8)));
@@ -166,6 +171,7 @@ TEST(AtomicFile, KindsAreToldFromTheFirstBytes) {
   EXPECT_EQ(fileKindForExtension("a/B.EXR"), FileKind::OpenExr);
   EXPECT_EQ(fileKindForExtension("x.tiff"), FileKind::Tiff);
   EXPECT_EQ(fileKindForExtension("x.sgc"), FileKind::Any);
+  EXPECT_EQ(fileKindForExtension(".bashrc"), FileKind::Any) << "a dot-file has no extension";
 }
 
 TEST(AtomicFile, TemporariesOfDeadProcessesAndOldOnesAreSweptByTheNextWriteThere) {
