@@ -83,6 +83,35 @@ TEST_F(GraphFileTest, NewerFilesAndNodeVersionsAreRefused) {
   EXPECT_NE(loadError(registry, dir / "node.json").find("Scale version 7"), std::string::npos);
 }
 
+TEST_F(GraphFileTest, VersionsAreExactIntegersNeverWrappedOrConverted) {
+  test::TempDir dir;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      // 2^32 + 2 once read as 2 through an int conversion.
+      {R"({"format":"skingraph","version":4294967298,"nodes":[]})", "newer SkinGraph (format version 4294967298)"},
+      {R"({"format":"skingraph","version":18446744073709551615,"nodes":[]})", "newer SkinGraph"},
+      {R"({"format":"skingraph","version":-4294967294,"nodes":[]})", "versions start at 1"},
+      {R"({"format":"skingraph","version":2.0,"nodes":[]})", "\"version\" must be an integer, not 2.0"},
+      {R"({"format":"skingraph","version":"2","nodes":[]})", "must be an integer"},
+      {R"({"format":"skingraph","version":null,"nodes":[]})", "must be an integer"},
+      {R"({"format":5,"version":2,"nodes":[]})", "not a SkinGraph graph"},
+      {R"({"format":null,"version":2,"nodes":[]})", "not a SkinGraph graph"},
+      {R"({"format":"skingraph","version":2,"nodes":[{"id":"s","type":"Scale","type_version":4294967298}]})",
+       "node 's': written for Scale version 4294967298"},
+      {R"({"format":"skingraph","version":2,"nodes":[{"id":"s","type":"Scale","type_version":"1"}]})",
+       "node 's': \"type_version\" must be an integer"},
+      {R"({"format":"skingraph","version":2,"nodes":[{"id":"s","type":"Scale","type_version":null}]})",
+       "node 's': \"type_version\" must be an integer"},
+      {R"({"format":"skingraph","version":1,"nodes":[{"id":"s","type":"Scale","type_version":"x"}]})",
+       "node 's': \"type_version\" must be an integer"},
+  };
+  for (const auto& [text, expected] : cases) {
+    std::ofstream(dir / "v.json") << text;
+    const std::string why = loadError(registry, dir / "v.json");
+    EXPECT_NE(why.find(expected), std::string::npos) << "for " << text << "\n got: " << why;
+    EXPECT_NE(why.find("v.json"), std::string::npos) << why;
+  }
+}
+
 TEST_F(GraphFileTest, MalformedFilesGetMessagesThatSayWhere) {
   test::TempDir dir;
   const std::vector<std::pair<std::string, std::string>> cases = {

@@ -355,6 +355,25 @@ TEST(PhotoSet, BadInputsGetMessagesNamingTheFileOrLight) {
     const std::string why = loadError(capture("coplanar", imgs, flat));
     EXPECT_NE(why.find("coplanar or repeated"), std::string::npos) << why;
   }
+  // Intensities that overflow float, vanish, or are not numbers: refused, naming the light.
+  for (const json& bad : {json(1e39), json(-1.0), json(1e-39), json({1.0, 1e39, 1.0}), json("bright")}) {
+    json ls = lights;
+    ls[2]["intensity"] = bad;
+    const std::string why = loadError(capture("intensity", imgs, ls));
+    EXPECT_NE(why.find("light 2"), std::string::npos) << bad.dump() << ": " << why;
+    EXPECT_NE(why.find("intensity"), std::string::npos) << bad.dump() << ": " << why;
+  }
+  // A direction that does not fit a float; a mask that is not a file name.
+  {
+    json ls = lights;
+    ls[1]["direction"] = {1e39, 0, 1};
+    EXPECT_NE(loadError(capture("huge", imgs, ls)).find("light 1 \"direction\"[0] is 1e+39"), std::string::npos);
+    const auto p = capture("maskname", imgs, lights);
+    json doc = json::parse(test::readText(p));
+    doc["mask"] = 5;
+    std::ofstream(p) << doc.dump();
+    EXPECT_NE(loadError(p).find("\"mask\" must be a string"), std::string::npos) << loadError(p);
+  }
   // Repeated lights.
   {
     json same = json::array({lights[0], lights[0], lights[0], lights[1]});

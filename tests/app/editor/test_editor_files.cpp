@@ -5,6 +5,8 @@
 #include <csignal>
 #include <fstream>
 #include <random>
+#include <sstream>
+#include <thread>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,6 +17,7 @@
 #include "EditorModel.h"
 #include "EditorTestSupport.h"
 #include "graph_runtime/GraphFile.h"
+#include <nlohmann/json.hpp>
 
 using namespace skg;
 using namespace skg::test;
@@ -124,6 +127,72 @@ TEST(EditorFiles, AutosaveRecoversTheGraphAfterACrash) {
   ASSERT_TRUE(w->saveTo(doc));
   EXPECT_TRUE(w->close());
   EXPECT_TRUE(findRecoveries().empty());
+}
+
+namespace {
+// Field 22 of /proc/PID/stat, as the owner lock records it.
+std::string startTimeOf(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat;
+  std::getline(in, stat);
+  std::istringstream fields(stat.substr(stat.rfind(')') + 1));
+  std::string f;
+  for (int i = 3; i <= 22; ++i) fields >> f;
+  return f;
+}
+std::string hostName() {
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  return host;
+}
+}  // namespace
+
+TEST(EditorFiles, AnAutosaveIsOfferedOnlyOnceTheEditorThatOwnsItIsGone) {
+  AutosaveFolder autosave;
+  TempDir dir;
+  const auto doc = dir / "work.json";
+  std::filesystem::copy_file(smallGraph(), doc);
+  auto w = openWindow(doc);
+  ASSERT_EQ(w->model().setParam("grow", "seed", ParamValue(std::int64_t(5))), "");
+  w->autosaveNow();
+  const auto mine = w->autosaveFile();
+  ASSERT_TRUE(std::filesystem::exists(mine));
+  // A second editor starting now (findRecoveries is what it asks) neither offers nor removes live work.
+  EXPECT_TRUE(findRecoveries().empty());
+  EXPECT_TRUE(std::filesystem::exists(mine));
+
+  // Work owned by another running process: not offered while it runs, offered once it is gone.
+  const pid_t other = fork();
+  if (other == 0) {
+    execl("/bin/sleep", "sleep", "60", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ASSERT_GT(other, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // exec done: its start time is its own
+  const auto theirs = autosaveDir() / "theirs-000000000000.autosave.json";
+  std::filesystem::copy_file(mine, theirs);
+  const nlohmann::json lock = {{"host", hostName()}, {"pid", other}, {"start", startTimeOf(other)}};
+  std::ofstream(theirs.string() + ".owner") << lock.dump();
+  EXPECT_TRUE(autosaveOwnerIsRunning(theirs));
+  EXPECT_TRUE(findRecoveries().empty());
+  kill(other, SIGKILL);
+  waitpid(other, nullptr, 0);
+  EXPECT_FALSE(autosaveOwnerIsRunning(theirs));
+  auto found = findRecoveries();
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].autosaveFile, theirs);
+  // A lock whose PID runs but is another process (a reused PID): the start time tells them apart.
+  const nlohmann::json reused = {{"host", hostName()}, {"pid", static_cast<long>(getpid())}, {"start", "1"}};
+  std::ofstream(theirs.string() + ".owner") << reused.dump();
+  EXPECT_FALSE(autosaveOwnerIsRunning(theirs));
+  discardAutosave(theirs);
+  EXPECT_FALSE(std::filesystem::exists(theirs.string() + ".owner"));
+
+  // This window going away without a clean close (as a crash leaves it) releases its autosave.
+  w.reset();
+  found = findRecoveries();
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].autosaveFile, mine);
 }
 
 TEST(EditorFiles, CommandLineIsParsedWithClearErrors) {
