@@ -27,7 +27,9 @@ fs::path autosaveDir() {
 
 fs::path autosavePathFor(const fs::path& document, const std::string& windowTag) {
   Hasher h;
-  h.append(document.empty() ? "untitled:" + windowTag : fs::absolute(document).lexically_normal().string());
+  // The window is part of the name: two editors on one document keep two
+  // autosaves, and neither's clean close removes the other's live work.
+  h.append(document.empty() ? "untitled:" + windowTag : fs::absolute(document).lexically_normal().string() + "\n" + windowTag);
   const std::string stem = document.empty() ? "untitled" : document.stem().string();
   return autosaveDir() / (stem + "-" + h.finish().hex().substr(0, 12) + ".autosave.json");
 }

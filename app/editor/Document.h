@@ -28,7 +28,7 @@ namespace skg {
 void saveDocument(const Graph& graph, const std::filesystem::path& path);
 
 std::filesystem::path autosaveDir();
-// One autosave file per document (by its path; untitled documents by window).
+// One autosave file per document and window (by the document's path and the window).
 std::filesystem::path autosavePathFor(const std::filesystem::path& document, const std::string& windowTag);
 // Writes the graph plus the document's own path (in metadata.autosave_of).
 void writeAutosave(const Graph& graph, const std::filesystem::path& document, const std::filesystem::path& autosaveFile);

@@ -157,22 +157,27 @@ TEST_F(OutputSafety, OutputPathsThatLeaveTheOutputFolderAreRefusedUnlessTheUserA
 }
 
 TEST_F(OutputSafety, AnExistingFileOfAnotherKindIsNeverReplacedByASink) {
+  // TextureStats writing JSON over an image, SaveImage writing a PNG over text.
+  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + "rest of a picture";
+  std::ofstream(dir / "look.json", std::ios::binary) << png;
   std::ofstream(dir / "notes.png") << "shot notes\n";
-  writeGraph("g.json", R"({"format":"skingraph","version":2,"nodes":[
+  writeGraph("stats.json", R"({"format":"skingraph","version":2,"nodes":[
     {"id":"mold","type":"VirtualMold","params":{"size":32}},
-    {"id":"stats","type":"TextureStats","params":{"path":"notes.png"}},
-    {"id":"save","type":"SaveImage","params":{"path":"notes.png"}}],
-   "links":[{"from":"mold.normals","to":"save.image"},{"from":"mold.normals","to":"stats.exemplar"},{"from":"mold.normals","to":"stats.texture"}]})");
-  // Two writers of one path: refused as a clash first.
-  EXPECT_EQ(cook(d("g.json") + " --output-dir " + d("")).exitCode, 2);
-  writeGraph("g2.json", R"({"format":"skingraph","version":2,"nodes":[
+    {"id":"stats","type":"TextureStats","params":{"path":"look.json"}}],
+   "links":[{"from":"mold.normals","to":"stats.exemplar"},{"from":"mold.normals","to":"stats.texture"}]})");
+  auto r = cook(d("stats.json") + " --output-dir " + d(""));
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_NE(r.output.find("look.json: already exists and holds a PNG image, not JSON"), std::string::npos) << r.output;
+  EXPECT_EQ(bytesOf(dir / "look.json"), png);
+  writeGraph("save.json", R"({"format":"skingraph","version":2,"nodes":[
     {"id":"mold","type":"VirtualMold","params":{"size":32}},
     {"id":"save","type":"SaveImage","params":{"path":"notes.png"}}],
    "links":[{"from":"mold.normals","to":"save.image"}]})");
-  const auto r = cook(d("g2.json") + " --output-dir " + d(""));
+  r = cook(d("save.json") + " --output-dir " + d(""));
   EXPECT_EQ(r.exitCode, 1) << r.output;
-  EXPECT_NE(r.output.find("notes.png"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("notes.png: already exists and holds text, not a PNG image"), std::string::npos) << r.output;
   EXPECT_EQ(test::readText(dir / "notes.png"), "shot notes\n");
+  EXPECT_TRUE(temporariesUnder(dir.path()).empty());
 }
 
 TEST_F(OutputSafety, TruncatedTiffAndJpegInputsAreRefusedWithTheFileNamed) {
