@@ -25,6 +25,13 @@ using namespace skg::test;
 namespace {
 std::filesystem::path smallGraph() { return fixtures() / "editor_small.json"; }
 
+// A copy of the small graph in `dir`, as a document an artist has open.
+std::filesystem::path workingCopy(const TempDir& dir) {
+  const auto doc = dir / "work.json";
+  std::filesystem::copy_file(smallGraph(), doc);
+  return doc;
+}
+
 // Points autosaves at a fresh folder for one test.
 struct AutosaveFolder {
   TempDir dir;
@@ -102,8 +109,7 @@ TEST(EditorFiles, AKillDuringSaveLeavesThePreviousFileIntact) {
 TEST(EditorFiles, AutosaveRecoversTheGraphAfterACrash) {
   AutosaveFolder autosave;
   TempDir dir;
-  const auto doc = dir / "work.json";
-  std::filesystem::copy_file(smallGraph(), doc);
+  const auto doc = workingCopy(dir);
   {
     auto w = openWindow(doc);
     ASSERT_EQ(w->model().setParam("grow", "seed", ParamValue(std::int64_t(77))), "");
@@ -150,8 +156,7 @@ std::string hostName() {
 TEST(EditorFiles, AnAutosaveIsOfferedOnlyOnceTheEditorThatOwnsItIsGone) {
   AutosaveFolder autosave;
   TempDir dir;
-  const auto doc = dir / "work.json";
-  std::filesystem::copy_file(smallGraph(), doc);
+  const auto doc = workingCopy(dir);
   auto w = openWindow(doc);
   ASSERT_EQ(w->model().setParam("grow", "seed", ParamValue(std::int64_t(5))), "");
   w->autosaveNow();
