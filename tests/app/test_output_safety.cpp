@@ -255,6 +255,7 @@ TEST_F(OutputSafety, AKillDuringASaveLeavesNoTemporaryAfterTheNextCook) {
     EXPECT_EQ(bytesOf(dir / "out" / "face.exr"), whole);
   }
   EXPECT_GE(killedMidSave, 3) << "the kills must land during saves for this test to mean anything";
+  std::cout << killedMidSave << " of 5 kills left a temporary; the next cook removed every one\n";
 }
 
 TEST_F(OutputSafety, SigintAndSigtermCancelTheCookWriteTheReportAndLeaveNoTemporary) {
