@@ -40,7 +40,7 @@ skingraph_test(test_nodes
     nodes/test_mesh.cpp
     nodes/test_default_head.cpp
     nodes/test_assembly.cpp
-  LIBS skingraph_nodes assimp::assimp)
+  LIBS skingraph_nodes assimp::assimp OpenImageIO::OpenImageIO)
 
 skingraph_test(test_preview
   SOURCES

@@ -126,6 +126,19 @@ TEST(AtomicFile, AReplacedFileKeepsItsModeAndANewOneFollowsTheUmask) {
   EXPECT_EQ(modeOf(dir / "fresh.json"), 0640u) << "0666 less the umask, not mkstemp's 0600";
 }
 
+TEST(AtomicFile, AReplacedFileKeepsItsOwner) {
+  if (::geteuid() != 0) GTEST_SKIP() << "giving a file to another user needs root";
+  test::TempDir dir;
+  const fs::path shared = dir / "shared.json";
+  writeFileAtomically(shared, "{}\n");
+  ASSERT_EQ(::chown(shared.c_str(), 4321, 8765), 0);
+  writeFileAtomically(shared, "{\"b\": 1}\n");
+  struct stat st {};
+  ASSERT_EQ(::stat(shared.c_str(), &st), 0);
+  EXPECT_EQ(st.st_uid, 4321u);
+  EXPECT_EQ(st.st_gid, 8765u);
+}
+
 TEST(AtomicFile, AFileOfAnotherKindIsNeverReplaced) {
   test::TempDir dir;
   // A text file where a PNG is to go, a PNG where JSON is to go.

@@ -1,6 +1,7 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <OpenImageIO/imageio.h>
 
 #include "BuiltinNodes.h"
 #include "graph_runtime/Runtime.h"
@@ -118,6 +119,50 @@ TEST(ImageFile, BadRequestsAndFilesAreRefusedNamingTheFile) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("NaN"), std::string::npos);
   }
+}
+
+TEST(ImageFile, TruncatedTiffAndJpegFilesAreRefusedAtEveryCutNamingTheFile) {
+  // OpenImageIO returns success for these and fills the missing rows with
+  // zeros; only its error state tells. Three TIFF layouts and a JPEG, each cut
+  // at six points: 24 files, none may load.
+  test::TempDir dir;
+  cv::Mat noise(150, 200, CV_32FC3);
+  cv::randu(noise, 0.0f, 1.0f);
+  struct Layout {
+    std::string name;
+    OIIO::TypeDesc type;
+    std::string compression;
+    int tile;
+  };
+  const std::vector<Layout> layouts{{"strips.tif", OIIO::TypeDesc::UINT16, "none", 0},
+                                    {"zip.tif", OIIO::TypeDesc::UINT16, "zip", 0},
+                                    {"tiled.tif", OIIO::TypeDesc::UINT16, "zip", 64},
+                                    {"photo.jpg", OIIO::TypeDesc::UINT8, "", 0}};
+  int refused = 0;
+  for (const Layout& l : layouts) {
+    const auto full = dir / l.name;
+    auto out = OIIO::ImageOutput::create(full.string());
+    OIIO::ImageSpec spec(noise.cols, noise.rows, 3, l.type);
+    if (!l.compression.empty()) spec.attribute("compression", l.compression);
+    if (l.tile) spec.tile_width = spec.tile_height = l.tile;
+    ASSERT_TRUE(out->open(full.string(), spec) && out->write_image(OIIO::TypeDesc::FLOAT, noise.data) && out->close());
+    ASSERT_NO_THROW(readImageFile(full, ColorSpace::Linear)) << l.name << " whole";
+    const std::string bytes = test::readText(full);
+    for (const int percent : {10, 30, 50, 70, 90, 99}) {
+      const auto cut = dir / ("cut" + std::to_string(percent) + "_" + l.name);
+      std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() * percent / 100);
+      try {
+        readImageFile(cut, ColorSpace::Linear);
+        ADD_FAILURE() << cut.filename() << " loaded";
+      } catch (const std::runtime_error& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find(cut.filename().string()), std::string::npos) << m;
+        EXPECT_TRUE(m.find("truncated or damaged") != std::string::npos || m.find("cannot read") != std::string::npos) << m;
+        ++refused;
+      }
+    }
+  }
+  EXPECT_EQ(refused, 24);
 }
 
 TEST(ImageNodes, LoadAndSaveThroughTheGraph) {
