@@ -121,9 +121,11 @@ void writeGlb(const std::filesystem::path& path, const MeshData& m, const Tangen
   attributes["TEXCOORD_0"] = addAccessor(uv.data(), n * sizeof(glm::vec2), "VEC2", kFloat, n, kArray);
   if (frames) {
     std::vector<glm::vec4> tangent(n);
-    // glTF's bitangent is cross(N, T) * w with V flipped: the handedness
-    // flips with the UV origin.
-    for (unsigned i = 0; i < n; ++i) tangent[i] = glm::vec4(frames->dU[i], -frames->handedness[i]);
+    // glTF's bitangent is w * cross(N, T), and glTF clients (Blender, three.js,
+    // the Khronos viewer) take it to point toward +v of the OpenGL-style UV,
+    // "green up" in the normal map, whatever the file's top-left UV origin:
+    // that is our handedness, sign((N x dU) . dV) with dV = dP/dv_gl.
+    for (unsigned i = 0; i < n; ++i) tangent[i] = glm::vec4(frames->dU[i], frames->handedness[i]);
     attributes["TANGENT"] = addAccessor(tangent.data(), n * sizeof(glm::vec4), "VEC4", kFloat, n, kArray);
     attributes["_DV"] = addAccessor(frames->dV.data(), n * sizeof(glm::vec3), "VEC3", kFloat, n, kArray);
   }

@@ -6,6 +6,9 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstring>
 
 #include "mesh/MeshFile.h"
 #include "mesh/TangentBake.h"
@@ -228,6 +231,47 @@ TEST(LoadMesh, BadFilesGetMessagesNamingTheFile) {
   why = loadError(dir / "junk.glb");
   EXPECT_NE(why.find("junk.glb: cannot read"), std::string::npos) << why;
   EXPECT_NE(loadError(dir / "absent.obj").find("no such file"), std::string::npos);
+}
+
+TEST(SaveMesh, GlbTangentSignMakesTheBitangentPointUpTheTexture) {
+  // glTF: bitangent = w * cross(N, T), toward +v of the OpenGL-style UV (green
+  // up). Checked on the written bytes against dP/dv computed here from each
+  // triangle's positions and UVs, independently of the baker.
+  const Analytic a = sphere();
+  const TangentFramesData f = bakeStandardFrames(a.mesh);
+  test::TempDir dir;
+  writeGlb(dir / "sphere.glb", a.mesh, &f);
+  const std::string glb = test::readText(dir / "sphere.glb");
+  std::uint32_t jsonLength = 0;
+  std::memcpy(&jsonLength, glb.data() + 12, 4);
+  const auto doc = nlohmann::json::parse(glb.substr(20, jsonLength));
+  const std::size_t binStart = 20 + jsonLength + 8;
+  const auto& acc = doc["accessors"][doc["meshes"][0]["primitives"][0]["attributes"]["TANGENT"].get<int>()];
+  const auto& view = doc["bufferViews"][acc["bufferView"].get<int>()];
+  const auto* tangents = reinterpret_cast<const glm::vec4*>(glb.data() + binStart + view["byteOffset"].get<std::size_t>());
+  std::vector<glm::vec3> dPdv(a.mesh.positions.size(), glm::vec3(0.0f));
+  for (const glm::uvec3& t : a.mesh.triangles) {
+    const glm::vec3 e1 = a.mesh.positions[t.y] - a.mesh.positions[t.x], e2 = a.mesh.positions[t.z] - a.mesh.positions[t.x];
+    const glm::vec2 d1 = a.mesh.uvs[t.y] - a.mesh.uvs[t.x], d2 = a.mesh.uvs[t.z] - a.mesh.uvs[t.x];
+    const float det = d1.x * d2.y - d2.x * d1.y;
+    if (std::abs(det) < 1e-12f) continue;
+    const glm::vec3 v = (e2 * d1.x - e1 * d2.x) / det;  // dP/dv
+    for (unsigned c = 0; c < 3; ++c) dPdv[t[c]] += v;
+  }
+  int agree = 0, total = 0;
+  for (std::size_t i = 0; i < dPdv.size(); ++i) {
+    const glm::vec4 T = tangents[i];
+    ASSERT_TRUE(T.w == 1.0f || T.w == -1.0f) << "w is a sign";
+    ASSERT_NEAR(glm::length(glm::vec3(T)), 1.0f, 1e-4f) << "glTF tangents are unit vectors";
+    // The analytic sphere's pole vertices have no normal (dP/du vanishes there).
+    const glm::vec3 N = a.mesh.normals[i];
+    if (!std::isfinite(N.x) || glm::length(dPdv[i]) < 1e-6f) continue;
+    const glm::vec3 bitangent = T.w * glm::cross(N, glm::vec3(T));
+    ++total;
+    agree += glm::dot(bitangent, dPdv[i]) > 0.0f;
+  }
+  ASSERT_GT(total, 100);
+  EXPECT_EQ(agree, total) << "w * cross(N, T) must point along dP/dv on every vertex";
 }
 
 TEST(SaveMesh, GlbRoundTripsThroughAssimp) {
