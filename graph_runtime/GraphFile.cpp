@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "Errors.h"
+#include "JsonText.h"
 
 namespace skg {
 namespace {
@@ -62,7 +63,23 @@ json upgradeGraphDocument(json doc, const std::string& source) {
   return doc;
 }
 
+namespace {
+Graph graphFromCheckedJson(const json& input, const NodeRegistry& registry, const std::string& source);
+}  // namespace
+
 Graph graphFromJson(const json& input, const NodeRegistry& registry, const std::string& source) {
+  // Every field is checked by type on the way in; this is the net under those
+  // checks, so a case they miss is still an error that names the file, never
+  // an uncaught library exception.
+  try {
+    return graphFromCheckedJson(input, registry, source);
+  } catch (const json::exception& e) {
+    throw GraphError(source + ": " + e.what());
+  }
+}
+
+namespace {
+Graph graphFromCheckedJson(const json& input, const NodeRegistry& registry, const std::string& source) {
   const json doc = upgradeGraphDocument(input, source);
   Graph g(registry);
   if (doc.contains("metadata")) {
@@ -89,8 +106,17 @@ Graph graphFromJson(const json& input, const NodeRegistry& registry, const std::
       if (info->upgradeParams) info->upgradeParams(params, v);
     try {
       g.addNode(type, id);
-      for (auto it = params.begin(); it != params.end(); ++it) g.setParamJson(id, it.key(), it.value());
-      if (n.contains("ui")) g.setUi(id, n["ui"]);
+      for (auto it = params.begin(); it != params.end(); ++it) {
+        try {
+          g.setParamJson(id, it.key(), it.value());
+        } catch (const GraphError& e) {
+          throw GraphError(std::string(e.what()) + " (/nodes/" + std::to_string(i) + "/params/" + it.key() + ")");
+        }
+      }
+      if (n.contains("ui")) {
+        if (!n["ui"].is_object()) throw GraphError("node '" + id + "' (/nodes/" + std::to_string(i) + "/ui): \"ui\" must be an object");
+        g.setUi(id, n["ui"]);
+      }
     } catch (const GraphError& e) {
       throw GraphError(source + ": " + e.what());
     }
@@ -99,9 +125,13 @@ Graph graphFromJson(const json& input, const NodeRegistry& registry, const std::
     for (std::size_t i = 0; i < doc["links"].size(); ++i) {
       const json& l = doc["links"][i];
       if (!l.is_object() || !l.contains("from") || !l.contains("to") || !l["from"].is_string() || !l["to"].is_string())
-        throw GraphError(source + ": link " + std::to_string(i) + ": needs string fields \"from\" and \"to\" (NODE.PORT)");
+        throw GraphError(source + ": link " + std::to_string(i) + " (/links/" + std::to_string(i) +
+                         "): needs string fields \"from\" and \"to\" (NODE.PORT)");
+      if (l.contains("key") && !l["key"].is_string())
+        throw GraphError(source + ": link " + std::to_string(i) + " (/links/" + std::to_string(i) + "/key): \"key\" must be a string, not " +
+                         l["key"].dump());
       try {
-        g.connect(l["from"].get<std::string>(), l["to"].get<std::string>(), l.value("key", ""));
+        g.connect(l["from"].get<std::string>(), l["to"].get<std::string>(), l.contains("key") ? l["key"].get<std::string>() : "");
       } catch (const GraphError& e) {
         throw GraphError(source + ": link " + std::to_string(i) + ": " + e.what());
       }
@@ -109,6 +139,7 @@ Graph graphFromJson(const json& input, const NodeRegistry& registry, const std::
   }
   return g;
 }
+}  // namespace
 
 json graphToJson(const Graph& g) {
   json nodes = json::array();
@@ -133,16 +164,19 @@ json graphToJson(const Graph& g) {
 }
 
 Graph loadGraph(const std::filesystem::path& path, const NodeRegistry& registry) {
+  // Only a regular file of bounded size is read: a device (/dev/zero), a FIFO
+  // or a huge file would hang or exhaust the process before any check.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw GraphError(path.string() + ": not a regular file (a folder, device, FIFO or socket); a graph is a .json file");
+  if (!ec && std::filesystem::exists(status) && std::filesystem::file_size(path, ec) > kMaxGraphFileBytes)
+    throw GraphError(path.string() + ": larger than " + std::to_string(kMaxGraphFileBytes >> 20) + " MiB; graph files are small JSON documents");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw GraphError(path.string() + ": cannot open the graph file (" + errnoText() + ")");
   std::stringstream text;
   text << in.rdbuf();
-  json doc;
-  try {
-    doc = json::parse(text.str());
-  } catch (const json::parse_error& e) {
-    throw GraphError(path.string() + ": invalid JSON: " + e.what());
-  }
+  const json doc = parseJsonDocument(text.str(), path.string());
   Graph g = graphFromJson(doc, registry, path.string());
   g.baseDir = std::filesystem::absolute(path).parent_path();
   return g;

@@ -7,6 +7,7 @@
 // version one step at a time (v1 -> v2 -> ...), then each node's parameters are
 // brought to its type's current version by that type's ParamUpgrader.
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -18,6 +19,9 @@
 namespace skg {
 
 inline constexpr int kGraphFormatVersion = 2;
+// A graph file larger than this is refused before it is read (the default
+// full-face graph is 20 KB; a 100,000-node graph about 10 MB).
+inline constexpr std::uintmax_t kMaxGraphFileBytes = 64u << 20;
 
 // Throws GraphError whose message starts with `source` (usually the file path).
 nlohmann::json upgradeGraphDocument(nlohmann::json doc, const std::string& source);

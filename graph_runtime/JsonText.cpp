@@ -1,6 +1,9 @@
 #include "JsonText.h"
 
+#include <algorithm>
 #include <vector>
+
+#include "Errors.h"
 
 namespace skg {
 namespace {
@@ -33,6 +36,42 @@ std::size_t validSequenceAt(std::string_view s, std::size_t i) {
 }
 
 }  // namespace
+
+std::size_t jsonNestingDepth(std::string_view text, std::size_t limit, std::size_t* overAt) {
+  std::size_t depth = 0, deepest = 0;
+  bool inString = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (inString) {
+      if (c == '\\') ++i;
+      else if (c == '"') inString = false;
+      continue;
+    }
+    if (c == '"') inString = true;
+    else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+      if (depth > limit) {
+        if (overAt) *overAt = i;
+        return depth;
+      }
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+nlohmann::json parseJsonDocument(std::string_view text, const std::string& source) {
+  std::size_t at = 0;
+  if (jsonNestingDepth(text, kMaxJsonDepth, &at) > kMaxJsonDepth)
+    throw GraphError(source + ": JSON nested more than " + std::to_string(kMaxJsonDepth) + " levels deep (at byte " +
+                     std::to_string(at) + "); SkinGraph's documents nest a few levels");
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw GraphError(source + ": invalid JSON: " + e.what());
+  }
+}
 
 std::string escapeInvalidUtf8(std::string_view s) {
   std::string out;

@@ -5,6 +5,7 @@
 
 #include "Errors.h"
 #include "Hash.h"
+#include "JsonText.h"
 
 namespace skg {
 namespace {
@@ -16,6 +17,16 @@ std::string formatNumber(double v) {
   s.precision(10);
   s << v;
   return s.str();
+}
+
+// JSON given as text (--set): bounded in depth like every user document, and
+// refused with what was expected rather than parsed half-way.
+json jsonFromText(const std::string& text, const char* expected) {
+  if (jsonNestingDepth(text, kMaxJsonDepth) > kMaxJsonDepth)
+    throw ParamError(std::string("expected ") + expected + ", got JSON nested more than " + std::to_string(kMaxJsonDepth) + " levels deep");
+  json parsed = json::parse(text, nullptr, false);
+  if (parsed.is_discarded()) throw ParamError(std::string("expected ") + expected + ", got '" + text.substr(0, 200) + "'");
+  return parsed;
 }
 
 double requireNumber(const json& v, const char* what) {
@@ -239,13 +250,11 @@ ParamValue paramFromText(const ParamSpec& spec, const std::string& text) {
       [[fallthrough]];
     case ParamType::Vec2:
     case ParamType::Vec3: {
-      if (!text.empty() && text.front() == '[') return paramFromJson(spec, json::parse(text, nullptr, false));
+      if (!text.empty() && text.front() == '[') return paramFromJson(spec, jsonFromText(text, "a list of numbers"));
       return paramFromJson(spec, listFromText(text));
     }
     case ParamType::Points: {
-      json parsed = json::parse(text, nullptr, false);
-      if (parsed.is_discarded()) throw ParamError("expected a JSON list of points, got '" + text + "'");
-      return paramFromJson(spec, parsed);
+      return paramFromJson(spec, jsonFromText(text, "a JSON list of points"));
     }
   }
   throw ParamError("unknown parameter type");

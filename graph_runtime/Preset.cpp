@@ -1,6 +1,7 @@
 #include "Preset.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 
@@ -21,11 +22,22 @@ PresetInfo presetInfo(const Graph& graph, const std::string& source) {
         throw GraphError(where + ": needs \"name\" and a non-empty \"targets\" list of NODE.PARAM");
       ExposedParam p;
       p.name = e["name"].get<std::string>();
-      p.doc = e.value("doc", "");
-      if (e.contains("min")) p.min = e["min"].get<double>();
-      if (e.contains("max")) p.max = e["max"].get<double>();
+      const std::string at = " (/metadata/exposed/" + std::to_string(i);
+      if (e.contains("doc")) {
+        if (!e["doc"].is_string()) throw GraphError(where + at + "/doc): \"doc\" must be a string, not " + e["doc"].dump());
+        p.doc = e["doc"].get<std::string>();
+      }
+      for (const char* bound : {"min", "max"}) {
+        if (!e.contains(bound)) continue;
+        if (!e[bound].is_number() || !std::isfinite(e[bound].get<double>()))
+          throw GraphError(where + at + "/" + bound + "): \"" + bound + "\" must be a finite number, not " + e[bound].dump());
+        (std::string(bound) == "min" ? p.min : p.max) = e[bound].get<double>();
+      }
       std::optional<ParamType> type;
-      for (const auto& t : e["targets"]) {
+      for (std::size_t k = 0; k < e["targets"].size(); ++k) {
+        const auto& t = e["targets"][k];
+        if (!t.is_string())
+          throw GraphError(where + at + "/targets/" + std::to_string(k) + "): a target is a \"NODE.PARAM\" string, not " + t.dump());
         auto [node, param] = splitEndpoint(t.get<std::string>());
         if (!graph.hasNode(node)) throw GraphError(where + " ('" + p.name + "'): no node '" + node + "'");
         const ParamSpec* spec = graph.node(node).type->findParam(param);
@@ -39,8 +51,11 @@ PresetInfo presetInfo(const Graph& graph, const std::string& source) {
   }
   if (md.contains("outputs")) {
     if (!md["outputs"].is_array()) throw GraphError(source + ": metadata.outputs must be an array");
-    for (const auto& o : md["outputs"]) {
-      if (!o.is_object() || !o.contains("name") || !o.contains("from")) throw GraphError(source + ": an output needs \"name\" and \"from\"");
+    for (std::size_t k = 0; k < md["outputs"].size(); ++k) {
+      const auto& o = md["outputs"][k];
+      if (!o.is_object() || !o.contains("name") || !o.contains("from") || !o["name"].is_string() || !o["from"].is_string())
+        throw GraphError(source + ": output " + std::to_string(k) + " (/metadata/outputs/" + std::to_string(k) +
+                         "): needs string fields \"name\" and \"from\" (NODE.PORT)");
       auto [node, port] = splitEndpoint(o["from"].get<std::string>());
       if (!graph.hasNode(node) || !graph.node(node).type->findOutput(port))
         throw GraphError(source + ": output '" + o["name"].get<std::string>() + "': no port '" + node + "." + port + "'");
@@ -49,8 +64,11 @@ PresetInfo presetInfo(const Graph& graph, const std::string& source) {
   }
   if (md.contains("inputs")) {
     if (!md["inputs"].is_array()) throw GraphError(source + ": metadata.inputs must be an array");
-    for (const auto& i : md["inputs"]) {
-      if (!i.is_object() || !i.contains("name") || !i.contains("to")) throw GraphError(source + ": an input needs \"name\" and \"to\"");
+    for (std::size_t k = 0; k < md["inputs"].size(); ++k) {
+      const auto& i = md["inputs"][k];
+      if (!i.is_object() || !i.contains("name") || !i.contains("to") || !i["name"].is_string() || !i["to"].is_string())
+        throw GraphError(source + ": input " + std::to_string(k) + " (/metadata/inputs/" + std::to_string(k) +
+                         "): needs string fields \"name\" and \"to\" (NODE.PORT)");
       auto [node, port] = splitEndpoint(i["to"].get<std::string>());
       if (!graph.hasNode(node) || !graph.node(node).type->findInput(port))
         throw GraphError(source + ": input '" + i["name"].get<std::string>() + "': no port '" + node + "." + port + "'");

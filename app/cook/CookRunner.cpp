@@ -58,8 +58,10 @@ int listPresets(const NodeRegistry& registry, std::ostream& out, std::ostream& e
         out << "): " << e.doc << "\n";
       }
       for (const PresetOutput& o : info.outputs) out << "    output " << o.name << " <- " << o.node << "." << o.port << "\n";
-    } catch (const GraphError& e) {
+    } catch (const std::exception& e) {
+      // One bad file on a shared preset folder must not take the listing down.
       out << "    (cannot be read: " << e.what() << ")\n";
+      err << "skingraph-cook: warning: preset " << p.path.string() << " cannot be read: " << e.what() << "\n";
     }
   }
   return kCookOk;

@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "graph_runtime/JsonText.h"
+
 namespace skg {
 namespace {
 
@@ -87,14 +89,11 @@ const std::string& stringField(const json& doc, const char* key, const std::stri
 }
 
 std::vector<RawLight> readLightsJson(const fs::path& file, std::string& colorSpace, fs::path& mask) {
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   if (!in) throw std::runtime_error(file.string() + ": cannot be read");
-  json doc;
-  try {
-    in >> doc;
-  } catch (const json::exception& e) {
-    throw std::runtime_error(file.string() + ": invalid JSON: " + e.what());
-  }
+  std::stringstream text;
+  text << in.rdbuf();
+  const json doc = parseJsonDocument(text.str(), file.string());
   if (!doc.is_object() || !doc.contains("lights") || !doc["lights"].is_array())
     throw std::runtime_error(file.string() + ": expected {\"lights\": [...]}");
   const fs::path dir = file.parent_path();

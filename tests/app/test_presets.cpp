@@ -1,6 +1,8 @@
 // Every shipped preset cooks headless, through the real skingraph-cook.
 #include <set>
 
+#include <fstream>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -114,6 +116,22 @@ TEST(Presets, SameNamedPresetsOnTheSearchPathAreReportedNotShadowedSilently) {
   EXPECT_NE(r.output.find("studio_cheek"), std::string::npos) << "presets from SKINGRAPH_PRESET_PATH are found";
   EXPECT_NE(r.output.find("also named 'nose': " + (studio / "nose.json").string()), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("warning: two presets named 'nose'"), std::string::npos) << r.output;
+}
+
+TEST(Presets, ABadPresetOnTheSearchPathIsReportedAndTheRestAreListed) {
+  test::TempDir studio;
+  std::filesystem::copy_file(test::presets() / "regions" / "cheek.json", studio / "studio_cheek.json");
+  // Each of these once aborted the whole listing.
+  std::ofstream(studio / "bad_target.json") << R"({"format":"skingraph","version":2,"metadata":{"exposed":[{"name":"a","targets":[5]}]},"nodes":[]})";
+  std::ofstream(studio / "bad_version.json") << R"({"format":"skingraph","version":1e400,"nodes":[]})";
+  std::ofstream(studio / "bad_deep.json") << R"({"format":"skingraph","version":2,"metadata":)" << std::string(10000, '[')
+                                          << std::string(10000, ']') << R"(,"nodes":[]})";
+  const auto r = test::runCommand("SKINGRAPH_PRESET_PATH=" + studio.path().string() + " " + test::cookExecutable().string() + " --list-presets");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("studio_cheek"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("nose"), std::string::npos) << "the shipped presets are still listed";
+  for (const char* bad : {"bad_target.json", "bad_version.json", "bad_deep.json"})
+    EXPECT_NE(r.output.find(std::string("preset ") + (studio / bad).string() + " cannot be read"), std::string::npos) << bad << "\n" << r.output;
 }
 
 TEST(Presets, FullFaceCooksAsAProxyWithEveryResolutionScaled) {

@@ -1,4 +1,5 @@
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -81,6 +82,63 @@ TEST_F(GraphFileTest, NewerFilesAndNodeVersionsAreRefused) {
   EXPECT_NE(why.find("future.json"), std::string::npos) << why;
   std::ofstream(dir / "node.json") << R"({"format":"skingraph","version":2,"nodes":[{"id":"s","type":"Scale","type_version":7}]})";
   EXPECT_NE(loadError(registry, dir / "node.json").find("Scale version 7"), std::string::npos);
+}
+
+TEST_F(GraphFileTest, WrongTypesOverflowsAndDeepNestingAreErrorsThatSayWhereNeverAborts) {
+  test::TempDir dir;
+  const std::string node = R"({"id":"c","type":"Constant"})";
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"format":"skingraph","version":1e400,"nodes":[]})", "number overflow"},
+      {R"({"format":"skingraph","version":2,"nodes":[{"id":"c","type":"Constant","params":{"value":1e400}}]})", "number overflow"},
+      {R"({"format":"skingraph","version":2,"nodes":[{"id":"c","type":"Constant","params":{"value":"high"}}]})",
+       "(/nodes/0/params/value)"},
+      {R"({"format":"skingraph","version":2,"nodes":[)" + node + R"(],"links":[{"from":"c.out","to":"c.out","key":5}]})",
+       "(/links/0/key): \"key\" must be a string, not 5"},
+      {R"({"format":"skingraph","version":2,"nodes":[)" + node + R"(],"links":[{"from":"c.out","to":"c.out","key":null}]})",
+       "(/links/0/key)"},
+      {R"({"format":"skingraph","version":2,"nodes":[{"id":"c","type":"Constant","ui":[1]}]})", "(/nodes/0/ui)"},
+      {R"({"format":"skingraph","version":2,"metadata":{"exposed":[{"name":"a","targets":[5]}]},"nodes":[]})",
+       "(/metadata/exposed/0/targets/0)"},
+      {R"({"format":"skingraph","version":2,"metadata":{"exposed":[{"name":"a","targets":["c.value"],"min":"x"}]},"nodes":[)" + node + "]}",
+       "(/metadata/exposed/0/min)"},
+      {R"({"format":"skingraph","version":2,"metadata":{"exposed":[{"name":"a","targets":["c.value"],"doc":5}]},"nodes":[)" + node + "]}",
+       "(/metadata/exposed/0/doc)"},
+      {R"({"format":"skingraph","version":2,"metadata":{"outputs":[{"name":"a","from":5}]},"nodes":[]})", "(/metadata/outputs/0)"},
+      {R"({"format":"skingraph","version":2,"metadata":{"outputs":[{"name":5,"from":"c.out"}]},"nodes":[]})", "(/metadata/outputs/0)"},
+      {R"({"format":"skingraph","version":2,"metadata":{"inputs":[{"name":"a","to":null}]},"nodes":[]})", "(/metadata/inputs/0)"},
+      {R"({"format":"skingraph","version":2,"nodes":[{"id":"c","type":"Constant","params":{"value":)" + deep + "}}]}",
+       "nested more than 64 levels deep"},
+      {R"({"format":"skingraph","version":2,"metadata":)" + std::string(100000, '{') + std::string(100000, '}') + R"(,"nodes":[]})",
+       "nested more than 64 levels deep"},
+  };
+  for (const auto& [text, expected] : cases) {
+    std::ofstream(dir / "bad.json") << text;
+    std::string why;
+    try {
+      Graph g = loadGraph(dir / "bad.json", registry);
+      presetInfo(g, "bad.json");  // metadata is read by presets
+    } catch (const GraphError& e) {
+      why = e.what();
+    }  // anything else fails the test: an abort before this change
+    EXPECT_NE(why.find(expected), std::string::npos) << "for " << text.substr(0, 160) << "\n got: " << why;
+    EXPECT_NE(why.find("bad.json"), std::string::npos) << why;
+  }
+}
+
+TEST_F(GraphFileTest, OnlyRegularFilesOfBoundedSizeAreReadAsGraphs) {
+  test::TempDir dir;
+  EXPECT_NE(loadError(registry, "/dev/zero").find("not a regular file"), std::string::npos);
+  ASSERT_EQ(::mkfifo((dir / "pipe.json").c_str(), 0600), 0);
+  EXPECT_NE(loadError(registry, dir / "pipe.json").find("not a regular file"), std::string::npos) << "a FIFO is refused, not opened";
+  std::filesystem::create_directories(dir / "folder.json");
+  EXPECT_NE(loadError(registry, dir / "folder.json").find("not a regular file"), std::string::npos);
+  {
+    std::ofstream big(dir / "big.json");
+    big.seekp(static_cast<std::streamoff>(kMaxGraphFileBytes) + 1);
+    big << ' ';
+  }
+  EXPECT_NE(loadError(registry, dir / "big.json").find("larger than 64 MiB"), std::string::npos);
 }
 
 TEST_F(GraphFileTest, VersionsAreExactIntegersNeverWrappedOrConverted) {
