@@ -74,6 +74,10 @@ cv::Mat readImageFile(const std::filesystem::path& path, ColorSpace colorSpace, 
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw std::runtime_error(name + ": no such file");
   if (std::filesystem::is_directory(path, ec)) throw std::runtime_error(name + ": is a folder, not an image");
+  // Links are followed; what they reach must be a regular file: a device
+  // (/dev/zero, /dev/urandom), a FIFO or a socket would hang the reader.
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw std::runtime_error(name + ": not a regular file (a device, FIFO or socket); images are read from files");
   auto in = OIIO::ImageInput::open(name);
   if (!in) throw std::runtime_error(name + ": cannot read the image (" + OIIO::geterror() + ")");
   const OIIO::ImageSpec& spec = in->spec();

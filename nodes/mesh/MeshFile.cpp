@@ -11,6 +11,7 @@
 #include <assimp/scene.h>
 #include <nlohmann/json.hpp>
 
+#include "PlyHeader.h"
 #include "graph_runtime/AtomicFile.h"
 
 namespace skg {
@@ -53,7 +54,11 @@ void appendNode(const aiScene* scene, const aiNode* node, const aiMatrix4x4& par
 MeshData loadMeshFile(const std::filesystem::path& path, const MeshLoadOptions& o) {
   const std::string name = path.string();
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw std::runtime_error(name + ": no such file");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw std::runtime_error(name + (std::filesystem::exists(path, ec) ? ": not a regular file (a folder, device, FIFO or socket)" : ": no such file"));
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".ply") checkPlyHeader(path);  // before Assimp allocates for the declared counts
   Assimp::Importer importer;
   // Meshes of points or lines are skipped below (not removed here: a file of
   // lines only would then read as an empty scene instead of "no triangles").

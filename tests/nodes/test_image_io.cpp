@@ -1,3 +1,5 @@
+#include <sys/stat.h>
+
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -118,6 +120,20 @@ TEST(ImageFile, BadRequestsAndFilesAreRefusedNamingTheFile) {
     FAIL() << "NaN pixels were accepted";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("NaN"), std::string::npos);
+  }
+}
+
+TEST(ImageFile, DevicesFifosAndLinksToThemAreRefusedWithoutBeingOpened) {
+  test::TempDir dir;
+  std::filesystem::create_symlink("/dev/urandom", dir / "noise.png");
+  ASSERT_EQ(::mkfifo((dir / "pipe.exr").c_str(), 0600), 0);
+  for (const std::filesystem::path& p : {std::filesystem::path("/dev/zero"), dir / "noise.png", dir / "pipe.exr"}) {
+    try {
+      readImageFile(p, ColorSpace::Auto);
+      ADD_FAILURE() << p << " was read";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(p.string() + ": not a regular file"), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -233,6 +233,30 @@ TEST(LoadMesh, BadFilesGetMessagesNamingTheFile) {
   EXPECT_NE(loadError(dir / "absent.obj").find("no such file"), std::string::npos);
 }
 
+TEST(LoadMesh, APlyHeaderThatDeclaresMoreThanTheFileHoldsIsRefusedAtOnce) {
+  test::TempDir dir;
+  const std::string header =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  std::ofstream(dir / "huge.ply", std::ios::binary) << header << std::string(4, '\0');
+  const std::string why = loadError(dir / "huge.ply");
+  EXPECT_NE(why.find("huge.ply: the header declares 2000000000 vertex, 1 face"), std::string::npos) << why;
+  EXPECT_NE(why.find("only 4 bytes follow it"), std::string::npos) << why;
+  // A count that does not parse, and a header with no end.
+  std::ofstream(dir / "neg.ply") << "ply\nformat ascii 1.0\nelement vertex -5\nproperty float x\nend_header\n";
+  EXPECT_NE(loadError(dir / "neg.ply").find("no valid count"), std::string::npos);
+  std::ofstream(dir / "open.ply") << "ply\nformat ascii 1.0\nelement vertex 3\n" << std::string(70000, 'x');
+  EXPECT_NE(loadError(dir / "open.ply").find("no end_header"), std::string::npos);
+  // A whole file passes the check and loads.
+  std::ofstream(dir / "quad.ply") << "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                                     "property float s\nproperty float t\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+                                     "0 0 0 0 0\n1 0 0 1 0\n1 1 0 1 1\n0 1 0 0 1\n3 0 1 2\n3 0 2 3\n";
+  const MeshData quad = loadMeshFile(dir / "quad.ply", {});
+  EXPECT_EQ(quad.triangles.size(), 2u);
+  // Devices and FIFOs are refused by name, never opened.
+  EXPECT_NE(loadError("/dev/zero").find("not a regular file"), std::string::npos);
+}
+
 TEST(SaveMesh, GlbTangentSignMakesTheBitangentPointUpTheTexture) {
   // glTF: bitangent = w * cross(N, T), toward +v of the OpenGL-style UV (green
   // up). Checked on the written bytes against dP/dv computed here from each
