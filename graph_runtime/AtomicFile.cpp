@@ -11,8 +11,10 @@
 #include <chrono>
 #include <cstring>
 #include <fstream>
+#include <mutex>
 #include <random>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "TemporaryRegistry.h"
 
@@ -193,6 +195,27 @@ int sweepStaleTemporaries(const fs::path& folder, double maxAgeSeconds) {
   return removed;
 }
 
+namespace {
+
+// A sweep reads the whole folder, so it runs at most once a minute per folder
+// and process: a cook writing 20,000 files into one folder would otherwise
+// scan it 20,000 times. A process's first write into a folder always sweeps
+// it, so the cook or editor session after a killed one cleans up after it.
+void sweepIfDue(const fs::path& folder) {
+  static std::mutex mutex;
+  static std::unordered_map<std::string, std::chrono::steady_clock::time_point> lastSweep;
+  const auto now = std::chrono::steady_clock::now();
+  {
+    std::lock_guard lock(mutex);
+    auto [it, fresh] = lastSweep.try_emplace(folder.string(), now);
+    if (!fresh && now - it->second < std::chrono::minutes(1)) return;
+    it->second = now;
+  }
+  sweepStaleTemporaries(folder);
+}
+
+}  // namespace
+
 AtomicFile::AtomicFile(const fs::path& destination, AtomicWriteOptions options)
     : destination_(destination), options_(options) {
   const std::string name = destination.string();
@@ -221,7 +244,7 @@ AtomicFile::AtomicFile(const fs::path& destination, AtomicWriteOptions options)
   std::error_code ec;
   fs::create_directories(folder, ec);
   if (ec) throw std::runtime_error(name + ": cannot create the folder " + folder.string() + " (" + ec.message() + ")");
-  sweepStaleTemporaries(folder);
+  sweepIfDue(folder);
 
   for (int attempt = 0; attempt < 8 && fd_ < 0; ++attempt) {
     temporary_ = temporaryNameBeside(target_);

@@ -25,9 +25,10 @@
 //    last complete rename wins.
 //  - The destructor removes the temporary if commit() did not happen, so an
 //    exception or a cancelled cook leaves nothing. Temporaries a killed
-//    process left behind are removed by the next write into the same folder:
-//    those whose process is gone (same host, PID not running) and any older
-//    than an hour.
+//    process left behind are removed by the next process that writes into
+//    the same folder (its first write there sweeps it, and again at most once
+//    a minute): those whose process is gone (same host, PID not running) and
+//    any older than an hour.
 //
 // Errors are std::runtime_error whose message starts with the destination's
 // path and carries the system's own reason (errno read at the failing call).
@@ -91,9 +92,10 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view con
 std::filesystem::path followLinks(const std::filesystem::path& destination);
 
 // Removes stale SkinGraph temporaries in `folder` (dead process on this host,
-// or older than `maxAgeSeconds`). Returns how many were removed. Every
-// AtomicFile calls it on its folder (a scan of names; only matches are
-// examined); exposed for tests and tools.
+// or older than `maxAgeSeconds`). Returns how many were removed. AtomicFile
+// calls it on its folder (a scan of names; only matches are examined) on a
+// process's first write there and at most once a minute after; exposed for
+// tests and tools.
 int sweepStaleTemporaries(const std::filesystem::path& folder, double maxAgeSeconds = 3600.0);
 
 // True for names written by AtomicFile (".*.tmp-skg-*").

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <mutex>
 #include <set>
+#include <string_view>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
@@ -44,36 +46,60 @@ struct PlanNode {
 };
 
 // Hashes every node upstream of the targets, depth first, so each node's
-// hash is formed after the hashes of all its inputs.
+// hash is formed after the hashes of all its inputs. The walk keeps its own
+// stack: a graph's depth is the user's (a 100,000-node chain), the thread's
+// stack is not.
 class Planner {
 public:
   Planner(const Graph& g, const std::filesystem::path& outputDir) : graph_(g), outputDir_(outputDir) {}
 
-  int visit(const std::string& id) {
-    if (auto it = index_.find(id); it != index_.end()) return it->second;
-    const GraphNode& n = graph_.node(id);
-    std::vector<PlanInput> inputs;
-    inputs.reserve(n.inputs.size());
-    for (const Link& l : n.inputs) {
-      const int s = visit(l.fromNode);
-      inputs.push_back({&l, s, outputIndex(*plan[s].node->type, l.fromPort)});
+  int visit(const std::string& root) {
+    if (auto it = index_.find(root); it != index_.end()) return it->second;
+    struct Frame {
+      const std::string* id;
+      const GraphNode* node;
+      std::size_t nextInput = 0;
+    };
+    std::vector<Frame> stack{{&root, &graph_.node(root)}};
+    std::unordered_set<std::string_view> open{root};
+    while (!stack.empty()) {
+      Frame& f = stack.back();
+      if (f.nextInput < f.node->inputs.size()) {
+        const std::string& from = f.node->inputs[f.nextInput++].fromNode;
+        if (index_.count(from)) continue;
+        if (!open.insert(from).second) throw GraphError("the graph has a cycle through node '" + from + "'");
+        stack.push_back({&from, &graph_.node(from)});  // f is not used past this point
+        continue;
+      }
+      add(*f.id, *f.node);
+      open.erase(*f.id);
+      stack.pop_back();
     }
-    std::vector<InputHash> hashes;
-    hashes.reserve(inputs.size());
-    for (const PlanInput& in : inputs) hashes.push_back({in.link, plan[in.source].hash});
-    PlanNode p;
-    p.node = &n;
-    p.hash = hashNode(n, hashes, graph_.baseDir, outputDir_);
-    p.inputs = std::move(inputs);
-    const int me = static_cast<int>(plan.size());
-    plan.push_back(std::move(p));
-    index_.emplace(id, me);
-    return me;
+    return index_.at(root);
   }
 
   std::vector<PlanNode> plan;
 
 private:
+  // A node whose inputs are all planned.
+  void add(const std::string& id, const GraphNode& n) {
+    std::vector<PlanInput> inputs;
+    inputs.reserve(n.inputs.size());
+    std::vector<InputHash> hashes;
+    hashes.reserve(n.inputs.size());
+    for (const Link& l : n.inputs) {
+      const int s = index_.at(l.fromNode);
+      inputs.push_back({&l, s, outputIndex(*plan[s].node->type, l.fromPort)});
+      hashes.push_back({&l, plan[s].hash});
+    }
+    PlanNode p;
+    p.node = &n;
+    p.hash = hashNode(n, hashes, graph_.baseDir, outputDir_);
+    p.inputs = std::move(inputs);
+    index_.emplace(id, static_cast<int>(plan.size()));
+    plan.push_back(std::move(p));
+  }
+
   const Graph& graph_;
   const std::filesystem::path& outputDir_;
   std::unordered_map<std::string, int> index_;
@@ -126,7 +152,18 @@ public:
 
 private:
   // Marks what must be computed: a node whose result is cached needs nothing upstream.
-  void need(int i) {
+  // Marks what must compute, from the targets up until a cached result stops
+  // the walk. A worklist rather than recursion: no stack depth per graph depth.
+  void need(int target) {
+    std::vector<int> work{target};
+    while (!work.empty()) {
+      const int i = work.back();
+      work.pop_back();
+      needOne(i, work);
+    }
+  }
+
+  void needOne(int i, std::vector<int>& work) {
     PlanNode& p = (*plan_)[i];
     if (p.needed) return;
     p.needed = true;
@@ -151,7 +188,7 @@ private:
       }
     }
     p.compute = true;
-    for (const PlanInput& in : p.inputs) need(in.source);
+    for (const PlanInput& in : p.inputs) work.push_back(in.source);
   }
 
   void link() {

@@ -140,7 +140,7 @@ std::string Graph::checkConnect(const std::string& fromNode, const std::string& 
   if (std::find(in->accepts.begin(), in->accepts.end(), out->type) == in->accepts.end())
     return "cannot connect '" + fromNode + "." + fromPort + "' (" + std::string(valueTypeName(out->type)) + ") to '" + toNode + "." +
            toPort + "' (" + typeList(in->accepts) + "): the types differ";
-  if (fromNode == toNode || downstream(toNode).count(fromNode))
+  if (fromNode == toNode || (!bulkLinks_ && downstream(toNode).count(fromNode)))
     return "cannot connect '" + fromNode + "." + fromPort + "' to '" + toNode + "." + toPort + "': the link would make a cycle";
   if (in->multi) {
     const std::string k = key.empty() ? fromNode : key;
@@ -281,6 +281,32 @@ std::set<std::string> Graph::downstream(const std::string& id) const {
       if (seen.insert(c).second) stack.push_back(c);
   }
   return seen;
+}
+
+void Graph::endBulkLinks() {
+  bulkLinks_ = false;
+  // Kahn's algorithm: repeatedly take the nodes whose inputs are all taken;
+  // whatever is left lies on a cycle or downstream of one.
+  std::map<std::string, std::size_t> pending;
+  std::map<std::string, std::vector<const std::string*>> consumers;
+  for (const auto& [id, n] : nodes_) {
+    pending[id] += n.inputs.size();
+    for (const Link& l : n.inputs) consumers[l.fromNode].push_back(&id);
+  }
+  std::vector<const std::string*> ready;
+  for (const auto& [id, count] : pending)
+    if (count == 0) ready.push_back(&id);
+  std::size_t taken = 0;
+  while (!ready.empty()) {
+    const std::string* id = ready.back();
+    ready.pop_back();
+    ++taken;
+    for (const std::string* c : consumers[*id])
+      if (--pending[*c] == 0) ready.push_back(c);
+  }
+  if (taken == nodes_.size()) return;
+  for (const auto& [id, count] : pending)
+    if (count > 0) throw GraphError("the links make a cycle through node '" + id + "' (or feed one)");
 }
 
 std::vector<std::string> Graph::sinks() const {

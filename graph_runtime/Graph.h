@@ -72,6 +72,13 @@ public:
   // "node.port" forms, as in graph files.
   void connect(const std::string& from, const std::string& to, std::string key = {});
   void disconnect(const std::string& toNode, const std::string& toPort, const std::string& key = {});
+  // Loading many links at once (graph files): between these two calls connect()
+  // checks each link as usual but skips its cycle walk, which costs a pass
+  // over the whole graph per link (a 20,000-node file took minutes); the end
+  // checks the whole graph once, in O(nodes + links), and throws a GraphError
+  // naming a node on a cycle.
+  void beginBulkLinks() { bulkLinks_ = true; }
+  void endBulkLinks();
   // Why connecting would be refused, or empty when it is allowed (the editor dims ports with this).
   std::string checkConnect(const std::string& fromNode, const std::string& fromPort, const std::string& toNode,
                            const std::string& toPort, const std::string& key = {}) const;
@@ -116,6 +123,7 @@ private:
   const NodeRegistry* registry_;
   std::map<std::string, GraphNode> nodes_;
   std::vector<GraphObserver*> observers_;
+  bool bulkLinks_ = false;
 };
 
 // "node.port" -> {node, port}; throws GraphError when malformed.

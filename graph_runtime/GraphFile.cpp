@@ -122,6 +122,7 @@ Graph graphFromCheckedJson(const json& input, const NodeRegistry& registry, cons
     }
   }
   if (doc.contains("links")) {
+    g.beginBulkLinks();
     for (std::size_t i = 0; i < doc["links"].size(); ++i) {
       const json& l = doc["links"][i];
       if (!l.is_object() || !l.contains("from") || !l.contains("to") || !l["from"].is_string() || !l["to"].is_string())
@@ -135,6 +136,11 @@ Graph graphFromCheckedJson(const json& input, const NodeRegistry& registry, cons
       } catch (const GraphError& e) {
         throw GraphError(source + ": link " + std::to_string(i) + ": " + e.what());
       }
+    }
+    try {
+      g.endBulkLinks();
+    } catch (const GraphError& e) {
+      throw GraphError(source + ": " + e.what());
     }
   }
   return g;

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -139,6 +140,42 @@ TEST_F(GraphFileTest, OnlyRegularFilesOfBoundedSizeAreReadAsGraphs) {
     big << ' ';
   }
   EXPECT_NE(loadError(registry, dir / "big.json").find("larger than 64 MiB"), std::string::npos);
+}
+
+TEST_F(GraphFileTest, AHundredThousandNodeChainLoadsAndCooksWithoutRecursion) {
+  // Loading checks cycles once for the whole file, and planning keeps its own
+  // stack: neither costs per link what the graph costs, nor recurses per node.
+  constexpr int kChain = 100000;
+  nlohmann::json nodes = nlohmann::json::array({{{"id", "c"}, {"type", "Constant"}, {"params", {{"value", 1.0}, {"size", 1}}}}});
+  nlohmann::json links = nlohmann::json::array();
+  std::string prev = "c";
+  for (int i = 0; i < kChain; ++i) {
+    const std::string id = "s" + std::to_string(i);
+    nodes.push_back({{"id", id}, {"type", "Scale"}, {"params", {{"gain", 1.0}}}});
+    links.push_back({{"from", prev + ".out"}, {"to", id + ".in"}});
+    prev = id;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  Graph g = graphFromJson({{"format", "skingraph"}, {"version", 2}, {"nodes", nodes}, {"links", links}}, registry, "chain.json");
+  EXPECT_EQ(g.nodes().size(), static_cast<std::size_t>(kChain + 1));
+  MemoryCache cache(64 << 20);
+  Evaluator evaluator(cache);
+  const CookResult r = evaluator.cook(g, {prev});
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(r.computed, kChain + 1);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 120.0) << "linear, not quadratic";
+}
+
+TEST_F(GraphFileTest, ACycleInAFileIsRefusedNamingANodeOnIt) {
+  test::TempDir dir;
+  std::ofstream(dir / "cycle.json") << R"({"format":"skingraph","version":2,"nodes":[
+    {"id":"c","type":"Constant"},{"id":"a","type":"Add"},{"id":"b","type":"Scale"}],
+    "links":[{"from":"c.out","to":"a.a"},{"from":"b.out","to":"a.b"},{"from":"a.out","to":"b.in"}]})";
+  const std::string why = loadError(registry, dir / "cycle.json");
+  EXPECT_NE(why.find("cycle.json: the links make a cycle through node '"), std::string::npos) << why;
+  std::ofstream(dir / "self.json") << R"({"format":"skingraph","version":2,"nodes":[{"id":"b","type":"Scale"}],
+    "links":[{"from":"b.out","to":"b.in"}]})";
+  EXPECT_NE(loadError(registry, dir / "self.json").find("cycle"), std::string::npos);
 }
 
 TEST_F(GraphFileTest, VersionsAreExactIntegersNeverWrappedOrConverted) {

@@ -98,8 +98,15 @@ TEST(EditorFiles, AKillDuringSaveLeavesThePreviousFileIntact) {
     EXPECT_TRUE(g.nodes().size() == small.nodes().size() || g.nodes().size() == big.nodes().size());
     saveDocument(small, path);
   }
-  // Nothing but the graph is left: the temporaries the kills interrupted belong
-  // to dead processes, and the last save removed them.
+  // The next editor session's save removes what the killed ones left (their
+  // processes are gone); nothing but the graph remains.
+  const pid_t next = fork();
+  ASSERT_GE(next, 0);
+  if (next == 0) {
+    saveDocument(small, path);
+    _exit(0);
+  }
+  waitpid(next, nullptr, 0);
   std::vector<std::string> left;
   for (const auto& e : std::filesystem::directory_iterator(dir.path()))
     if (e.path().filename() != "graph.json") left.push_back(e.path().filename().string());
