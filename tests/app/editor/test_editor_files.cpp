@@ -7,6 +7,7 @@
 #include <random>
 #include <sstream>
 #include <thread>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -111,6 +112,28 @@ TEST(EditorFiles, AKillDuringSaveLeavesThePreviousFileIntact) {
   for (const auto& e : std::filesystem::directory_iterator(dir.path()))
     if (e.path().filename() != "graph.json") left.push_back(e.path().filename().string());
   EXPECT_TRUE(left.empty()) << left.size() << " left, e.g. " << left.front();
+}
+
+TEST(EditorFiles, SavingThroughALinkKeepsTheLinkAndTheGraphKeepsItsMode) {
+  AutosaveFolder autosave;
+  TempDir dir;
+  std::filesystem::create_directories(dir / "shared_library");
+  const auto real = dir / "shared_library" / "look.json";
+  std::filesystem::copy_file(smallGraph(), real);
+  ASSERT_EQ(::chmod(real.c_str(), 0600), 0);
+  std::filesystem::create_symlink(real, dir / "look.json");
+  auto w = openWindow(dir / "look.json");
+  ASSERT_EQ(w->model().setParam("render", "exposure", ParamValue(3.0)), "");
+  ASSERT_TRUE(w->saveTo(dir / "look.json"));
+  EXPECT_TRUE(std::filesystem::is_symlink(dir / "look.json")) << "the link stays a link";
+  EXPECT_DOUBLE_EQ(loadGraph(real, editorRegistry()).node("render").params.getFloat("exposure"), 3.0) << "its target is saved";
+  struct stat st {};
+  ASSERT_EQ(::stat(real.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 0600u) << "a private graph stays private";
+  std::vector<std::string> left;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "shared_library"))
+    if (e.path().filename() != "look.json") left.push_back(e.path().filename().string());
+  EXPECT_TRUE(left.empty()) << "no temporary left beside the target";
 }
 
 TEST(EditorFiles, AutosaveRecoversTheGraphAfterACrash) {
