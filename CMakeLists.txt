@@ -16,11 +16,19 @@ endif()
 
 option(SKINGRAPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SKINGRAPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# libFuzzer targets (tests/fuzz/): configure a separate build with clang and
+# this on; scripts/fuzz.sh does it.
+option(SKINGRAPH_FUZZ "Build the libFuzzer targets (clang; everything instrumented)" OFF)
 
 # Our own code is built with warnings as errors-in-spirit: -Wall -Wextra, and
 # third-party headers are included as SYSTEM so their warnings do not count.
 add_library(skingraph_warnings INTERFACE)
-target_compile_options(skingraph_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local)
+target_compile_options(skingraph_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(skingraph_warnings INTERFACE -Wshadow=local)
+else()
+  target_compile_options(skingraph_warnings INTERFACE -Wshadow-uncaptured-local)
+endif()
 # Our code never reads errno after maths calls nor traps on floating-point
 # exceptions; without these GCC keeps branches around every sqrt and compare,
 # which stops per-pixel loops from vectorising. (Results are unchanged:
@@ -54,4 +62,7 @@ if(SKINGRAPH_BUILD_TESTS)
 endif()
 if(SKINGRAPH_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(SKINGRAPH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -189,8 +189,17 @@ Graph loadGraph(const std::filesystem::path& path, const NodeRegistry& registry)
 }
 
 void saveGraph(const Graph& graph, const std::filesystem::path& path) {
+  std::string text;
   try {
-    writeFileAtomically(path, graphToJson(graph).dump(2) + "\n", {FileKind::Json});
+    text = graphToJson(graph).dump(2) + "\n";
+  } catch (const json::exception& e) {
+    // A parameter set from the command line may hold any bytes (a Latin-1 file
+    // name); a graph file is UTF-8 JSON and cannot say them.
+    throw GraphError(path.string() + ": cannot be saved: a parameter holds text that is not valid UTF-8 (" + e.what() +
+                     "); the previous file is unchanged");
+  }
+  try {
+    writeFileAtomically(path, text, {FileKind::Json});
   } catch (const std::runtime_error& e) {
     throw GraphError(e.what());
   }

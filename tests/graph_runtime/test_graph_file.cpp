@@ -127,6 +127,24 @@ TEST_F(GraphFileTest, WrongTypesOverflowsAndDeepNestingAreErrorsThatSayWhereNeve
   }
 }
 
+TEST_F(GraphFileTest, AParameterHoldingBytesThatAreNotUtf8FailsTheSaveCleanly) {
+  // Found by fuzz_param_text: --set accepts any bytes for text and paths (file
+  // names are bytes), and the save then threw a library exception.
+  test::TempDir dir;
+  Graph g(registry);
+  g.addNode("Sink", "out");
+  g.setParamText("out", "path", "caf\xe9.txt");
+  std::ofstream(dir / "g.json") << R"({"format":"skingraph","version":2,"nodes":[]})";
+  try {
+    saveGraph(g, dir / "g.json");
+    FAIL() << "saved bytes that JSON cannot hold";
+  } catch (const GraphError& e) {
+    EXPECT_NE(std::string(e.what()).find("g.json: cannot be saved: a parameter holds text that is not valid UTF-8"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(test::readText(dir / "g.json"), R"({"format":"skingraph","version":2,"nodes":[]})") << "the previous file is unchanged";
+}
+
 TEST_F(GraphFileTest, OnlyRegularFilesOfBoundedSizeAreReadAsGraphs) {
   test::TempDir dir;
   EXPECT_NE(loadError(registry, "/dev/zero").find("not a regular file"), std::string::npos);
