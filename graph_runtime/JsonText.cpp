@@ -92,6 +92,14 @@ std::string escapeInvalidUtf8(std::string_view s) {
   return out;
 }
 
+std::string jsonForMessage(const nlohmann::json& value, std::size_t maxChars) {
+  nlohmann::json copy = value;
+  escapeInvalidUtf8InPlace(copy);
+  std::string text = copy.dump();
+  if (text.size() > maxChars) text = text.substr(0, maxChars) + "...";
+  return text;
+}
+
 void escapeInvalidUtf8InPlace(nlohmann::json& doc) {
   std::vector<nlohmann::json*> stack{&doc};
   while (!stack.empty()) {

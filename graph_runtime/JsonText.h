@@ -29,6 +29,11 @@ std::size_t jsonNestingDepth(std::string_view text, std::size_t limit, std::size
 nlohmann::json parseJsonDocument(std::string_view text, const std::string& source);
 
 std::string escapeInvalidUtf8(std::string_view bytes);
+// A value as it appears in an error message: invalid UTF-8 escaped (a value
+// from --set may hold any bytes, and a message must never throw), at most
+// `maxChars` characters.
+std::string jsonForMessage(const nlohmann::json& value, std::size_t maxChars = 200);
+
 // Every string and object key in `doc`, escaped in place (iteratively: no
 // recursion on the document's depth).
 void escapeInvalidUtf8InPlace(nlohmann::json& doc);

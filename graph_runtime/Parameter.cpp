@@ -30,7 +30,7 @@ json jsonFromText(const std::string& text, const char* expected) {
 }
 
 double requireNumber(const json& v, const char* what) {
-  if (!v.is_number()) throw ParamError(std::string("expected ") + what + ", got " + v.dump());
+  if (!v.is_number()) throw ParamError(std::string("expected ") + what + ", got " + jsonForMessage(v));
   const double d = v.get<double>();
   if (!std::isfinite(d)) throw ParamError(std::string("expected a finite ") + what);
   return d;
@@ -39,7 +39,7 @@ double requireNumber(const json& v, const char* what) {
 template <int N>
 glm::vec<N, double> vecFromJson(const json& v, const char* what) {
   if (!v.is_array() || v.size() != N)
-    throw ParamError(std::string("expected ") + what + " as an array of " + std::to_string(N) + " numbers, got " + v.dump());
+    throw ParamError(std::string("expected ") + what + " as an array of " + std::to_string(N) + " numbers, got " + jsonForMessage(v));
   glm::vec<N, double> out;
   for (int i = 0; i < N; ++i) out[i] = requireNumber(v[i], "a number");
   return out;
@@ -151,11 +151,11 @@ ParamSpec ParamSpec::points(std::string name, std::vector<NamedPoint> def, std::
 ParamValue paramFromJson(const ParamSpec& spec, const json& v) {
   switch (spec.type) {
     case ParamType::Bool:
-      if (!v.is_boolean()) throw ParamError("expected true or false, got " + v.dump());
+      if (!v.is_boolean()) throw ParamError("expected true or false, got " + jsonForMessage(v));
       return v.get<bool>();
     case ParamType::Int: {
       const double d = requireNumber(v, "an integer");
-      if (d != std::floor(d)) throw ParamError("expected an integer, got " + v.dump());
+      if (d != std::floor(d)) throw ParamError("expected an integer, got " + jsonForMessage(v));
       checkRange(spec, d);
       return static_cast<std::int64_t>(d);
     }
@@ -165,40 +165,40 @@ ParamValue paramFromJson(const ParamSpec& spec, const json& v) {
       return d;
     }
     case ParamType::Enum: {
-      if (!v.is_string()) throw ParamError("expected one of " + joinOptions(spec.options) + ", got " + v.dump());
+      if (!v.is_string()) throw ParamError("expected one of " + joinOptions(spec.options) + ", got " + jsonForMessage(v));
       const std::string s = v.get<std::string>();
       for (const auto& o : spec.options)
         if (o == s) return s;
       throw ParamError("'" + s + "' is not one of " + joinOptions(spec.options));
     }
     case ParamType::String:
-      if (!v.is_string()) throw ParamError("expected a string, got " + v.dump());
+      if (!v.is_string()) throw ParamError("expected a string, got " + jsonForMessage(v));
       return v.get<std::string>();
     case ParamType::FilePath: {
-      if (!v.is_string()) throw ParamError("expected a file path string, got " + v.dump());
+      if (!v.is_string()) throw ParamError("expected a file path string, got " + jsonForMessage(v));
       std::string s = v.get<std::string>();
       if (s.empty() && !spec.optionalPath) throw ParamError("a file path is required");
       return s;
     }
     case ParamType::Color: {
       if (!v.is_array() || (v.size() != 3 && v.size() != 4))
-        throw ParamError("expected a colour as [r, g, b] or [r, g, b, a], got " + v.dump());
+        throw ParamError("expected a colour as [r, g, b] or [r, g, b, a], got " + jsonForMessage(v));
       glm::dvec4 c(1.0);
       for (std::size_t i = 0; i < v.size(); ++i) c[static_cast<int>(i)] = requireNumber(v[i], "a number");
       for (int i = 0; i < 4; ++i)
-        if (c[i] < 0.0) throw ParamError("colour components must not be negative, got " + v.dump());
+        if (c[i] < 0.0) throw ParamError("colour components must not be negative, got " + jsonForMessage(v));
       return c;
     }
     case ParamType::Vec2: return vecFromJson<2>(v, "a 2-D vector");
     case ParamType::Vec3: return vecFromJson<3>(v, "a 3-D vector");
     case ParamType::Points: {
-      if (!v.is_array()) throw ParamError("expected a list of points [{\"name\", \"uv\": [u, v]}], got " + v.dump());
+      if (!v.is_array()) throw ParamError("expected a list of points [{\"name\", \"uv\": [u, v]}], got " + jsonForMessage(v));
       std::vector<NamedPoint> pts;
       for (std::size_t i = 0; i < v.size(); ++i) {
         const json& p = v[i];
         const std::string where = "point " + std::to_string(i) + ": ";
         if (!p.is_object() || !p.contains("name") || !p.contains("uv") || !p["name"].is_string())
-          throw ParamError(where + "expected {\"name\": \"...\", \"uv\": [u, v]}, got " + p.dump());
+          throw ParamError(where + "expected {\"name\": \"...\", \"uv\": [u, v]}, got " + jsonForMessage(p));
         NamedPoint np;
         np.name = p["name"].get<std::string>();
         if (np.name.empty()) throw ParamError(where + "the name is empty");

@@ -113,7 +113,7 @@ private:
   gl::Functions gl_;
   std::array<std::unique_ptr<Program>, 32> programs_;  // lights x specular x fine x output
   unsigned vao_ = 0, buffers_[3] = {0, 0, 0};
-  unsigned normalTex_ = 0, albedoTex_ = 0, flatTex_ = 0;
+  unsigned normalTex_ = 0, albedoTex_ = 0;
   int indexCount_ = 0;
   std::vector<TriangleCluster> clusters_;
   bool clusterCulling_ = true;

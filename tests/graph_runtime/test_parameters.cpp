@@ -101,3 +101,23 @@ TEST(Parameters, HashDistinguishesTypesWithEqualBits) {
   hashParam(b, ParamValue(true));
   EXPECT_NE(a.finish(), b.finish());
 }
+
+TEST(Parameters, BytesThatAreNotUtf8AreRefusedWithAMessageThatNeverThrows) {
+  // Found by fuzz_param_text: the error message dumped the offending value as
+  // JSON, and the dump itself threw on invalid UTF-8, ending in terminate.
+  const ParamSpec vec = ParamSpec::vec3("v", {0, 0, 0}, "");
+  const ParamSpec points = ParamSpec::points("p", {}, "");
+  const ParamSpec flag = ParamSpec::boolean("b", false, "");
+  for (const auto& [spec, text] : std::vector<std::pair<const ParamSpec*, std::string>>{
+           {&vec, "\xe5,1,2"}, {&vec, "[\"\xff\", 1, 2]"}, {&points, "[{\"name\": 5, \"uv\": \"\xe5\"}]"}, {&flag, "\xff\xfe"}}) {
+    try {
+      paramFromText(*spec, text);
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const ParamError& e) {
+      EXPECT_FALSE(std::string(e.what()).empty());
+    }
+  }
+  // Text and paths may hold any bytes (file names are bytes); they are kept as given.
+  const ParamSpec path = ParamSpec::file("path", "x", FileRole::Read, "");
+  EXPECT_EQ(std::get<std::string>(paramFromText(path, "caf\xe9.png")), "caf\xe9.png");
+}
