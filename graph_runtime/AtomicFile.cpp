@@ -25,12 +25,6 @@ namespace {
 
 constexpr std::string_view kTempMarker = ".tmp-skg-";
 
-std::string lowerExtension(const fs::path& p) {
-  std::string e = p.extension().string();
-  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return e;
-}
-
 // The host part of temporary names: letters and digits only, so that the name
 // parses back unambiguously ("-" separates its fields).
 const std::string& hostTag() {
@@ -99,6 +93,12 @@ std::string firstBytesOf(const fs::path& path) {
 }
 
 }  // namespace
+
+std::string lowerExtension(const fs::path& p) {
+  std::string e = p.extension().string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
 
 FileKind fileKindForExtension(const fs::path& path) {
   const std::string e = lowerExtension(path);

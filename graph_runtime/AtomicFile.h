@@ -44,6 +44,9 @@ namespace skg {
 enum class FileKind { Any, Png, Jpeg, Tiff, OpenExr, Hdr, Json, Glb, Text, Unknown };
 
 FileKind fileKindForExtension(const std::filesystem::path& path);
+// The extension with its dot, lower-cased ("x.EXR" -> ".exr"): how file kinds
+// and formats are told from names.
+std::string lowerExtension(const std::filesystem::path& path);
 FileKind sniffFileKind(std::string_view firstBytes);
 const char* fileKindName(FileKind kind);
 

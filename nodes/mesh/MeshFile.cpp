@@ -56,9 +56,7 @@ MeshData loadMeshFile(const std::filesystem::path& path, const MeshLoadOptions& 
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw std::runtime_error(name + (std::filesystem::exists(path, ec) ? ": not a regular file (a folder, device, FIFO or socket)" : ": no such file"));
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".ply") checkPlyHeader(path);  // before Assimp allocates for the declared counts
+  if (lowerExtension(path) == ".ply") checkPlyHeader(path);  // before Assimp allocates for the declared counts
   Assimp::Importer importer;
   // Meshes of points or lines are skipped below (not removed here: a file of
   // lines only would then read as an empty scene instead of "no triangles").
