@@ -204,9 +204,15 @@ namespace {
 void sweepIfDue(const fs::path& folder) {
   static std::mutex mutex;
   static std::unordered_map<std::string, std::chrono::steady_clock::time_point> lastSweep;
+  static pid_t owner = 0;
   const auto now = std::chrono::steady_clock::now();
   {
     std::lock_guard lock(mutex);
+    // A forked child inherits the map, but not the sweeps: it is a new process.
+    if (owner != ::getpid()) {
+      lastSweep.clear();
+      owner = ::getpid();
+    }
     auto [it, fresh] = lastSweep.try_emplace(folder.string(), now);
     if (!fresh && now - it->second < std::chrono::minutes(1)) return;
     it->second = now;

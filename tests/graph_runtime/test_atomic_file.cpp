@@ -205,6 +205,25 @@ TEST(AtomicFile, TemporariesOfDeadProcessesAndOldOnesAreSweptByTheNextWriteThere
   EXPECT_TRUE(fs::exists(dir / "unrelated.tmp")) << "only SkinGraph's own temporaries are touched";
 }
 
+TEST(AtomicFile, AForkedChildSweepsOnItsFirstWriteThoughItsParentJustDid) {
+  // The once-a-minute throttle is per process; a forked child inherits the
+  // parent's memory but is the next process to write there.
+  test::TempDir dir;
+  writeFileAtomically(dir / "a.txt", "parent\n");  // the parent's sweep of this folder
+  const fs::path stale = dir / (".a.tmp-skg-" + hostTagForTest() + "-" + std::to_string(deadPid()) + "-0-00000000.txt");
+  std::ofstream(stale) << "left by a killed writer";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    writeFileAtomically(dir / "a.txt", "child\n");
+    _exit(0);
+  }
+  int status = 0;
+  waitpid(child, &status, 0);
+  EXPECT_EQ(test::readText(dir / "a.txt"), "child\n");
+  EXPECT_FALSE(fs::exists(stale));
+}
+
 TEST(AtomicFile, ErrorsNameTheFileAndCarryTheSystemsReason) {
   test::TempDir dir;
   std::ofstream(dir / "plain") << "a file, not a folder";
