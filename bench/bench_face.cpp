@@ -40,7 +40,7 @@ void BM_FullFaceGraph(benchmark::State& state) {
     MemoryCache cache(8ull << 30);
     Evaluator ev(cache);
     CookOptions opts;
-    opts.outputDir = out;
+    opts.outputs.root = out;
     if (!ev.cook(g, g.sinks(), opts).ok) state.SkipWithError("the default graph did not cook");
   }
   std::filesystem::remove_all(out);

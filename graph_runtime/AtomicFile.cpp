@@ -261,19 +261,19 @@ AtomicFile::AtomicFile(const fs::path& destination, AtomicWriteOptions options)
   registerTemporary(temporary_.c_str());
 }
 
-AtomicFile::~AtomicFile() {
+AtomicFile::~AtomicFile() { discard(); }
+
+void AtomicFile::discard() {
   if (committed_) return;
+  committed_ = true;  // nothing left to do after this
   if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
   ::unlink(temporary_.c_str());
   unregisterTemporary(temporary_.c_str());
 }
 
 void AtomicFile::fail(const std::string& what, int error) {
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
-  ::unlink(temporary_.c_str());
-  unregisterTemporary(temporary_.c_str());
-  committed_ = true;  // nothing left for the destructor to do
+  discard();
   throw std::runtime_error(destination_.string() + ": " + what + " (" + std::strerror(error) + "); the previous file is unchanged");
 }
 

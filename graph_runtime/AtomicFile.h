@@ -77,6 +77,7 @@ public:
   void commit();
 
 private:
+  void discard();  // closes and removes the temporary unless committed
   [[noreturn]] void fail(const std::string& what, int error);
 
   std::filesystem::path destination_, target_, temporary_;

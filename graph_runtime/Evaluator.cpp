@@ -117,7 +117,7 @@ std::string missingRequiredInput(const GraphNode& n) {
 class CookRun {
 public:
   CookRun(const Graph& g, const CookOptions& o, MemoryCache& cache, DiskCache* disk, StatusBoard* board)
-      : graph_(g), options_(o), cache_(cache), disk_(disk), board_(board), planner_(g, o.outputDir) {}
+      : graph_(g), options_(o), cache_(cache), disk_(disk), board_(board), planner_(g, o.outputs.root) {}
 
   CookResult run(const std::vector<std::string>& targets) {
     const auto t0 = Clock::now();
@@ -251,7 +251,7 @@ private:
       if (board_) board_->setProgress(n.id, f);
     };
     ComputeContext ctx(n.id, *n.type, n.params, std::move(inputs), options_.cancel.get(), onProgress, graph_.baseDir,
-                       OutputPolicy{options_.outputDir, options_.allowOutsideOutput, options_.stampOutputs});
+                       options_.outputs);
     const auto t0 = Clock::now();
     try {
       n.type->kernel->compute(ctx);

@@ -20,9 +20,10 @@ namespace skg {
 
 struct CookOptions {
   int threads = 0;                       // worker threads; 0 = all cores
-  std::filesystem::path outputDir;       // where relative Write paths go (sinks); empty: the working folder
-  bool allowOutsideOutput = false;
-  bool stampOutputs = false;             // writers may record date and host (ComputeContext::stampOutputs)       // let Write paths leave outputDir (OutputPaths.h): the user's choice, never a graph's
+  // Where sinks write (OutputPaths.h): relative Write paths go into
+  // outputs.root (empty: the working folder) and may not leave it unless
+  // outputs.allowOutside, the user's choice, never a graph's.
+  OutputPolicy outputs;
   std::shared_ptr<CancelToken> cancel;   // optional; cancel() stops the cook promptly
   // Called on a worker thread as each node reaches a final state in this cook.
   std::function<void(const std::string& node, const NodeStatus&)> onNodeDone;

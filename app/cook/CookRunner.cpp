@@ -140,9 +140,7 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   Evaluator evaluator(cache, disk.get());
   CookOptions options;
   options.threads = threads;
-  options.outputDir = cl.outputDir;
-  options.allowOutsideOutput = cl.allowOutsideOutput;
-  options.stampOutputs = cl.stamp;
+  options.outputs = outputs;
   options.cancel = std::make_shared<CancelToken>();
   const std::size_t total = used.size();
   std::mutex printMutex;

@@ -65,12 +65,13 @@ void linearToSrgbInPlace(cv::Mat& image) {
 
 cv::Mat readImageFile(const std::filesystem::path& path, ColorSpace colorSpace, ImageReadInfo* info) {
   const std::string name = path.string();
+  // One status (links followed): what it reaches must be a regular file; a
+  // device (/dev/zero, /dev/urandom), a FIFO or a socket would hang the reader.
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw std::runtime_error(name + ": no such file");
-  if (std::filesystem::is_directory(path, ec)) throw std::runtime_error(name + ": is a folder, not an image");
-  // Links are followed; what they reach must be a regular file: a device
-  // (/dev/zero, /dev/urandom), a FIFO or a socket would hang the reader.
-  if (!std::filesystem::is_regular_file(path, ec))
+  const auto status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) throw std::runtime_error(name + ": no such file");
+  if (std::filesystem::is_directory(status)) throw std::runtime_error(name + ": is a folder, not an image");
+  if (!std::filesystem::is_regular_file(status))
     throw std::runtime_error(name + ": not a regular file (a device, FIFO or socket); images are read from files");
   auto in = OIIO::ImageInput::open(name);
   if (!in) throw std::runtime_error(name + ": cannot read the image (" + OIIO::geterror() + ")");
@@ -129,12 +130,12 @@ void writeImageFile(const std::filesystem::path& path, const cv::Mat& image, con
     linearToSrgbInPlace(pixels);
   }
 
-  // A format OpenImageIO can write, known before anything on disk is touched.
-  if (!OIIO::ImageOutput::create(name)) throw std::runtime_error(name + ": no image format has the extension '" + ext + "' (use .png, .exr, .tif or .jpg)");
+  // The writer is chosen by the extension before anything on disk is touched;
+  // the temporary keeps that extension.
+  auto out = OIIO::ImageOutput::create(name);
+  if (!out) throw std::runtime_error(name + ": no image format has the extension '" + ext + "' (use .png, .exr, .tif or .jpg)");
   AtomicFile file(path);  // the extension decides the kind a replaced file must be
-  const std::string tmp = file.temporaryPath().string();  // keeps the extension: OpenImageIO picks the format from it
-  auto out = OIIO::ImageOutput::create(tmp);
-  if (!out) throw std::runtime_error(name + ": no writer for this file type (" + OIIO::geterror() + ")");
+  const std::string tmp = file.temporaryPath().string();
   const OIIO::TypeDesc type = depth == BitDepth::U8    ? OIIO::TypeDesc::UINT8
                               : depth == BitDepth::U16 ? OIIO::TypeDesc::UINT16
                               : depth == BitDepth::Half ? OIIO::TypeDesc::HALF

@@ -261,7 +261,7 @@ TEST_F(EvaluatorTest, SinksAlwaysRun) {
   g.connect("c.out", "write.in");
   const auto dir = std::filesystem::temp_directory_path() / ("skg-sink-" + std::to_string(::getpid()));
   CookOptions opts;
-  opts.outputDir = dir;
+  opts.outputs.root = dir;
   std::filesystem::create_directories(dir);
   evaluator.cook(g, {"write"}, opts);
   std::filesystem::remove(dir / "sink.txt");

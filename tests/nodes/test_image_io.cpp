@@ -198,7 +198,7 @@ TEST(ImageNodes, LoadAndSaveThroughTheGraph) {
   MemoryCache mem(1 << 20);
   Evaluator ev(mem);
   CookOptions opts;
-  opts.outputDir = dir.path();
+  opts.outputs.root = dir.path();
   const CookResult r = ev.cook(g, {"png"}, opts);
   ASSERT_TRUE(r.ok) << r.nodes.at("png").message << r.nodes.at("load").message;
   ASSERT_EQ(r.nodes.at("png").filesWritten.size(), 1u);
