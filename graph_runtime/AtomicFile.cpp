@@ -29,11 +29,11 @@ constexpr std::string_view kTempMarker = ".tmp-skg-";
 // parses back unambiguously ("-" separates its fields).
 const std::string& hostTag() {
   static const std::string tag = [] {
-    std::array<char, 256> buf{};
-    if (::gethostname(buf.data(), buf.size() - 1) != 0) return std::string("host");
     std::string s;
-    for (const char* p = buf.data(); *p && s.size() < 32; ++p)
-      s.push_back(std::isalnum(static_cast<unsigned char>(*p)) ? *p : '_');
+    for (const char c : hostName()) {
+      if (s.size() == 32) break;
+      s.push_back(std::isalnum(static_cast<unsigned char>(c)) ? c : '_');
+    }
     return s.empty() ? std::string("host") : s;
   }();
   return tag;
@@ -149,6 +149,11 @@ const char* fileKindName(FileKind kind) {
     case FileKind::Unknown: return "binary data of an unknown kind";
   }
   return "?";
+}
+
+std::string hostName() {
+  std::array<char, 256> buf{};
+  return ::gethostname(buf.data(), buf.size() - 1) == 0 ? std::string(buf.data()) : std::string();
 }
 
 bool isSkinGraphTemporaryName(std::string_view name) {

@@ -102,6 +102,10 @@ std::filesystem::path followLinks(const std::filesystem::path& destination);
 // tests and tools.
 int sweepStaleTemporaries(const std::filesystem::path& folder, double maxAgeSeconds = 3600.0);
 
+// This machine's name (gethostname), as temporaries, owner locks and stamped
+// files record it; empty when the system does not say.
+std::string hostName();
+
 // True for names written by AtomicFile (".*.tmp-skg-*").
 bool isSkinGraphTemporaryName(std::string_view filename);
 

@@ -38,11 +38,6 @@ namespace {
 
 fs::path ownerLockOf(const fs::path& autosaveFile) { return autosaveFile.string() + ".owner"; }
 
-std::string hostName() {
-  char host[256] = {};
-  return ::gethostname(host, sizeof host - 1) == 0 ? std::string(host) : std::string();
-}
-
 // Field 22 of /proc/PID/stat: when the process started, in clock ticks after
 // boot. With the PID it names one process for the machine's uptime.
 std::string processStartTime(long pid) {

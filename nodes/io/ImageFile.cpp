@@ -51,8 +51,7 @@ void addProvenance(OIIO::ImageSpec& spec, bool stamp) {
   char date[32];
   std::strftime(date, sizeof date, "%Y:%m:%d %H:%M:%S", &local);
   spec.attribute("DateTime", date);
-  char host[256] = {};
-  if (::gethostname(host, sizeof host - 1) == 0) spec.attribute("HostComputer", host);
+  if (const std::string host = hostName(); !host.empty()) spec.attribute("HostComputer", host);
 }
 
 }  // namespace

@@ -176,11 +176,6 @@ std::string startTimeOf(pid_t pid) {
   for (int i = 3; i <= 22; ++i) fields >> f;
   return f;
 }
-std::string hostName() {
-  char host[256] = {};
-  gethostname(host, sizeof host - 1);
-  return host;
-}
 }  // namespace
 
 TEST(EditorFiles, AnAutosaveIsOfferedOnlyOnceTheEditorThatOwnsItIsGone) {
