@@ -2,6 +2,7 @@
 # plain data (cv::Mat, glm), and a thin NodeTypeInfo adaptor over it.
 add_library(skingraph_nodes STATIC
   BuiltinNodes.cpp
+  ProcessResources.cpp
   LoadImageNode.cpp
   LoadNormalMapNode.cpp
   SaveImageNode.cpp
@@ -12,7 +13,7 @@ add_library(skingraph_nodes STATIC
 target_include_directories(skingraph_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(skingraph_nodes
   PUBLIC skingraph_runtime opencv_core opencv_imgproc
-  PRIVATE OpenImageIO::OpenImageIO skingraph_warnings)
+  PRIVATE OpenImageIO::OpenImageIO OpenEXR::IlmThread skingraph_warnings)
 target_sources(skingraph_nodes PRIVATE
   capture/LightRig.cpp
   capture/PhotoSetLoader.cpp

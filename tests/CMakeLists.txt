@@ -47,7 +47,7 @@ skingraph_test(test_preview
     preview/test_preview.cpp
     preview/test_lobe_table.cpp
     preview/test_cluster_culling.cpp
-  LIBS skingraph_nodes skingraph_preview_headless)
+  LIBS skingraph_nodes skingraph_preview_headless OpenEXR::IlmThread)
 
 skingraph_test(test_app
   SOURCES

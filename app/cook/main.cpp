@@ -1,8 +1,11 @@
 // skingraph-cook: cooks a SkinGraph graph headless (no display, no Qt).
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "BuiltinNodes.h"
 #include "CookRunner.h"
+#include "ProcessResources.h"
 #include "graph_runtime/Memory.h"
 
 int main(int argc, char** argv) {
@@ -17,5 +20,19 @@ int main(int argc, char** argv) {
   }
   skg::NodeRegistry registry;
   skg::registerBuiltinNodes(registry);
-  return skg::runCook(cl, registry, std::cout, std::cerr);
+  const int code = skg::runCook(cl, registry, std::cout, std::cerr);
+  skg::releaseProcessResources();
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+#if defined(__SANITIZE_ADDRESS__)
+  return code;  // LeakSanitizer checks from an exit handler
+#else
+  // Every file and the report are written (atomically) and the streams
+  // flushed: what is left is the static teardown of third-party libraries
+  // (TBB's market, OpenImageIO's pool, Mesa, LLVM), which cannot change the
+  // result and, racing their own threads, can only turn exit code 0 into an
+  // abort. A pipeline reads the exit code, so the cook ends here.
+  std::_Exit(code);
+#endif
 }

@@ -10,23 +10,12 @@
 #include "GraphScene.h"
 #include "GraphView.h"
 #include "MainWindow.h"
+#include "ProcessResources.h"
 
-int main(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  skg::EditorCommandLine cl;
-  try {
-    cl = skg::parseEditorCommandLine(args);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "skingraph: " << e.what() << "\n\n" << skg::editorUsage();
-    return 2;
-  }
-  if (cl.help) {
-    std::cout << skg::editorUsage();
-    return 0;
-  }
-  skg::prepareEditorProcess();
-  QApplication app(argc, argv);
-  QApplication::setApplicationName("SkinGraph");
+namespace {
+
+// The window, its model and its cook threads live only in here.
+int runEditor(QApplication& app, const skg::EditorCommandLine& cl) {
   skg::NodeRegistry registry;
   skg::registerBuiltinNodes(registry);
   skg::EditorOptions options;
@@ -56,4 +45,29 @@ int main(int argc, char** argv) {
     return skg::saveWindowScreenshot(window, cl.screenshot) ? 0 : 1;
   }
   return app.exec();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  skg::EditorCommandLine cl;
+  try {
+    cl = skg::parseEditorCommandLine(args);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "skingraph: " << e.what() << "\n\n" << skg::editorUsage();
+    return 2;
+  }
+  if (cl.help) {
+    std::cout << skg::editorUsage();
+    return 0;
+  }
+  skg::prepareEditorProcess();
+  QApplication app(argc, argv);
+  QApplication::setApplicationName("SkinGraph");
+  const int code = runEditor(app, cl);
+  // The window and its cook threads are gone: stop the GL session and
+  // OpenEXR's workers before static teardown (nodes/ProcessResources.h).
+  skg::releaseProcessResources();
+  return code;
 }

@@ -19,15 +19,10 @@ RenderSession& RenderSession::instance() {
 cv::Mat RenderSession::render(const Inputs& in, const PreviewSettings& s, GLBackend backend) {
   std::lock_guard lock(mutex_);
   if (!context_ || backend != backend_) {
-    renderer_.reset();
-    context_.reset();
+    releaseLocked();
     context_ = createHeadlessContext(backend);
     backend_ = backend;
     renderer_ = std::make_unique<PreviewRenderer>(context_->procLoader());
-    mesh_.reset();
-    frames_.reset();
-    normals_.reset();
-    albedo_.reset();
   }
   context_->makeCurrent();
   if (!same(mesh_, in.mesh) || !same(frames_, in.frames)) {
@@ -52,6 +47,32 @@ cv::Mat RenderSession::render(const Inputs& in, const PreviewSettings& s, GLBack
   cv::Mat out = renderer_->render(s);
   context_->doneCurrent();
   return out;
+}
+
+void RenderSession::release() {
+  std::lock_guard lock(mutex_);
+  releaseLocked();
+}
+
+void RenderSession::releaseLocked() {
+  // The renderer's GL objects are deleted with their own context current:
+  // deleting them with none current does nothing, and with another current
+  // (the editor's) would delete that context's objects of the same names.
+  if (context_ && renderer_) {
+    try {
+      context_->makeCurrent();
+      renderer_.reset();
+      context_->doneCurrent();
+    } catch (const std::exception&) {
+      // The context is gone already; destroying it below frees its objects.
+    }
+  }
+  renderer_.reset();
+  context_.reset();
+  mesh_.reset();
+  frames_.reset();
+  normals_.reset();
+  albedo_.reset();
 }
 
 int RenderSession::uploads() {

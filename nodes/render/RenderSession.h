@@ -30,10 +30,15 @@ public:
   };
   // Thread-safe: computes are serialised on the one context.
   cv::Mat render(const Inputs& inputs, const PreviewSettings& settings, GLBackend backend);
+  // Deletes the renderer's GL objects and destroys the context, on the
+  // calling thread; the next render makes a new one. Programs call it (via
+  // releaseProcessResources) before they exit, while Mesa is still whole.
+  void release();
   int uploads();  // for tests: how many uploads the renderer has made
   std::string description();
 
 private:
+  void releaseLocked();
   std::mutex mutex_;
   GLBackend backend_ = GLBackend::Auto;
   std::unique_ptr<HeadlessContext> context_;

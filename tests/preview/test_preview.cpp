@@ -2,7 +2,12 @@
 // Lafortune BRDF, and golden-image properties on quads and the default head.
 #include <gtest/gtest.h>
 
+#include <OpenEXR/IlmThreadPool.h>
+
+#include "ProcessResources.h"
+#include "io/ImageFile.h"
 #include "mesh/DefaultHead.h"
+#include "render/RenderSession.h"
 #include "mesh/MeshFile.h"
 #include "support/TestPaths.h"
 #include "mesh/TangentBake.h"
@@ -320,4 +325,38 @@ TEST(Preview, RealHeadWithAFlatMapMatchesNoMap) {
   const cv::Mat none = r.render(s);
   EXPECT_GT(cv::norm(none, cv::NORM_INF), 0.05) << "the head is in view and lit";
   EXPECT_LT(cv::norm(flat, none, cv::NORM_INF), 0.01 * cv::norm(none, cv::NORM_INF));
+}
+
+// What skingraph-cook calls before it exits (nodes/ProcessResources.h): it
+// must really stop the GL session and OpenEXR's workers, and leave both able
+// to start again for a program that goes on.
+TEST(ProcessResources, ReleaseStopsTheRenderSessionAndTheExrPoolAndBothStartAgain) {
+  SKG_REQUIRE_GL();
+  const MeshData q = quad();
+  cv::Mat tilted(16, 16, CV_32FC3, cv::Scalar(0.3, 0.0, std::sqrt(1.0 - 0.09)));
+  const RenderSession::Inputs in{std::make_shared<MeshValue>(q), std::make_shared<TangentFramesValue>(bakeStandardFrames(q)),
+                                 std::make_shared<NormalMapValue>(tilted), nullptr};
+  PreviewSettings s = rawSettings(33, 33);
+  s.camera = {0.0f, 0.0f, 3.0f, 15.0f};
+  RenderSession& session = RenderSession::instance();
+  const cv::Mat before = session.render(in, s, GLBackend::Auto);
+  EXPECT_GT(session.uploads(), 0);
+
+  test::TempDir dir;
+  writeImageFile(dir / "a.exr", before, {});
+  EXPECT_GT(IlmThread::ThreadPool::globalThreadPool().numThreads(), 0) << "OpenImageIO starts OpenEXR's workers";
+
+  releaseProcessResources();
+  EXPECT_EQ(session.uploads(), 0) << "the renderer is gone";
+  EXPECT_EQ(session.description(), "no context yet");
+  EXPECT_EQ(IlmThread::ThreadPool::globalThreadPool().numThreads(), 0) << "OpenEXR's workers are joined";
+  releaseProcessResources();  // idempotent
+
+  const cv::Mat after = session.render(in, s, GLBackend::Auto);
+  EXPECT_GT(session.uploads(), 0) << "a new context and renderer, uploaded again";
+  EXPECT_EQ(cv::norm(before, after, cv::NORM_INF), 0.0) << "the same image from the new context";
+  writeImageFile(dir / "b.exr", after, {});
+  EXPECT_EQ(cv::norm(readImageFile(dir / "b.exr", ColorSpace::Linear), readImageFile(dir / "a.exr", ColorSpace::Linear), cv::NORM_INF),
+            0.0);
+  session.release();
 }

@@ -5,6 +5,7 @@
 #include <QApplication>
 
 #include "EditorApp.h"
+#include "ProcessResources.h"
 
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
@@ -12,5 +13,7 @@ int main(int argc, char** argv) {
   if (testing::GTEST_FLAG(list_tests)) return RUN_ALL_TESTS();
   skg::prepareEditorProcess();
   QApplication app(argc, argv);
-  return RUN_ALL_TESTS();
+  const int code = RUN_ALL_TESTS();
+  skg::releaseProcessResources();  // as the editor does before it exits
+  return code;
 }
