@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(skingraph_test_support STATIC support/TestNodes.cpp support/TestPaths.cpp)
+add_library(skingraph_test_support STATIC support/TestNodes.cpp support/TestPaths.cpp support/KillTrials.cpp)
 target_include_directories(skingraph_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(skingraph_test_support PUBLIC skingraph_runtime GTest::gtest PRIVATE skingraph_warnings)
 target_compile_definitions(skingraph_test_support PRIVATE
@@ -40,6 +40,7 @@ skingraph_test(test_nodes
     nodes/test_mesh.cpp
     nodes/test_default_head.cpp
     nodes/test_assembly.cpp
+    nodes/test_kill_during_write.cpp
   LIBS skingraph_nodes assimp::assimp OpenImageIO::OpenImageIO)
 
 skingraph_test(test_preview

@@ -18,6 +18,7 @@
 #include "EditorModel.h"
 #include "EditorTestSupport.h"
 #include "graph_runtime/GraphFile.h"
+#include "support/KillTrials.h"
 #include <nlohmann/json.hpp>
 
 using namespace skg;
@@ -74,31 +75,33 @@ TEST(EditorFiles, SaveWritesTheGraphAndClearsTheModifiedMark) {
   EXPECT_TRUE(text.contains("writable.json")) << text.toStdString();
 }
 
+namespace {
+// A graph large enough that each save takes long enough to be killed in it.
+Graph bigGraph() {
+  Graph big(editorRegistry());
+  for (int i = 0; i < 3000; ++i) big.addNode("Flatten", "flat" + std::to_string(i));
+  return big;
+}
+}  // namespace
+
 TEST(EditorFiles, AKillDuringSaveLeavesThePreviousFileIntact) {
   TempDir dir;
   const auto path = dir / "graph.json";
-  // A large graph makes each save long enough to be killed in the middle.
-  Graph big(editorRegistry());
-  for (int i = 0; i < 3000; ++i) big.addNode("Flatten", "flat" + std::to_string(i));
-  Graph small = loadGraph(smallGraph(), editorRegistry());
+  const Graph big = bigGraph();
+  const Graph small = loadGraph(smallGraph(), editorRegistry());
   saveDocument(small, path);
-  std::mt19937 rng(7);
-  for (int attempt = 0; attempt < 12; ++attempt) {
-    const pid_t child = fork();
-    ASSERT_GE(child, 0);
-    if (child == 0) {
-      for (;;) saveDocument(big, path);  // the editor's save path, until killed
-    }
-    usleep(2000 + rng() % 60000);
-    kill(child, SIGKILL);
-    int status = 0;
-    waitpid(child, &status, 0);
-    // Whatever the moment, the file is a whole graph: the old one or the new one.
-    Graph g(editorRegistry());
-    ASSERT_NO_THROW(g = loadGraph(path, editorRegistry())) << "attempt " << attempt;
-    EXPECT_TRUE(g.nodes().size() == small.nodes().size() || g.nodes().size() == big.nodes().size());
-    saveDocument(small, path);
-  }
+  const KillTrialCounts counts = runKillTrials(
+      20, dir.path(), [&]() -> std::function<void()> { return [&] { saveDocument(big, path); }; },  // the editor's save path
+      [&](int trial) {
+        // Whatever the moment, the file is a whole graph: the old one or the new one.
+        Graph g(editorRegistry());
+        ASSERT_NO_THROW(g = loadGraph(path, editorRegistry())) << "trial " << trial;
+        EXPECT_TRUE(g.nodes().size() == small.nodes().size() || g.nodes().size() == big.nodes().size());
+        saveDocument(small, path);
+      });
+  EXPECT_GE(counts.killedMidWrite, 5) << "the kills must land in saves for this test to mean anything";
+  EXPECT_EQ(counts.leftAfterSweep, 0);
+  std::cout << counts.killedMidWrite << " of " << counts.trials << " kills landed mid-save\n";
   // The next editor session's save removes what the killed ones left (their
   // processes are gone); nothing but the graph remains.
   const pid_t next = fork();
@@ -112,6 +115,33 @@ TEST(EditorFiles, AKillDuringSaveLeavesThePreviousFileIntact) {
   for (const auto& e : std::filesystem::directory_iterator(dir.path()))
     if (e.path().filename() != "graph.json") left.push_back(e.path().filename().string());
   EXPECT_TRUE(left.empty()) << left.size() << " left, e.g. " << left.front();
+}
+
+TEST(EditorFiles, AKillDuringAutosaveLeavesARecoverableGraph) {
+  AutosaveFolder autosave;
+  TempDir dir;
+  const auto doc = workingCopy(dir);
+  const auto file = autosavePathFor(doc, "w1");
+  const Graph big = bigGraph();
+  const Graph small = loadGraph(smallGraph(), editorRegistry());
+  writeAutosave(small, doc, file);
+  releaseAutosave(file);
+  const KillTrialCounts counts = runKillTrials(
+      20, file.parent_path(), [&]() -> std::function<void()> { return [&] { writeAutosave(big, doc, file); }; },
+      [&](int trial) {
+        // The editor that autosaved is gone: its autosave is offered, whole.
+        const auto found = findRecoveries();
+        ASSERT_EQ(found.size(), 1u) << "trial " << trial;
+        EXPECT_EQ(std::filesystem::absolute(found[0].document), std::filesystem::absolute(doc));
+        Graph g(editorRegistry());
+        ASSERT_NO_THROW(g = loadGraph(file, editorRegistry())) << "trial " << trial;
+        EXPECT_TRUE(g.nodes().size() == small.nodes().size() || g.nodes().size() == big.nodes().size());
+        writeAutosave(small, doc, file);
+        releaseAutosave(file);
+      });
+  EXPECT_GE(counts.killedMidWrite, 5) << "the kills must land in autosaves for this test to mean anything";
+  EXPECT_EQ(counts.leftAfterSweep, 0);
+  std::cout << counts.killedMidWrite << " of " << counts.trials << " kills landed mid-autosave\n";
 }
 
 TEST(EditorFiles, SavingThroughALinkKeepsTheLinkAndTheGraphKeepsItsMode) {
