@@ -326,3 +326,71 @@ TEST_F(OutputSafety, TwoCooksOfTheDefaultGraphGiveIdenticalBytes) {
   EXPECT_LE(capDateLength(plain), 0) << "no date unless asked";
   EXPECT_EQ(plain.find("HostComputer"), std::string::npos);
 }
+
+namespace {
+std::string cachedGraph() {
+  return R"({"format":"skingraph","version":2,"nodes":[
+    {"id":"mold","type":"VirtualMold","params":{"size":256,"seed":5}},
+    {"id":"flat","type":"Flatten","params":{}},
+    {"id":"grow","type":"Synthesize","params":{"width":128,"height":128}},
+    {"id":"save_exr","type":"SaveImage","params":{"path":"flat.exr","bit_depth":"float"}},
+    {"id":"save_png","type":"SaveImage","params":{"path":"grown.png"}}],
+   "links":[{"from":"mold.normals","to":"flat.normals"},{"from":"flat.normals","to":"grow.exemplar"},
+            {"from":"flat.normals","to":"save_exr.image"},{"from":"grow.normals","to":"save_png.image"}]})";
+}
+
+// Damages every entry of a cache folder a different way: flipped bytes,
+// truncation, garbage.
+int damageCacheEntries(const fs::path& cache) {
+  int n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(cache)) {
+    if (!e.is_regular_file()) continue;
+    const fs::path p = e.path();
+    std::string bytes = bytesOf(p);
+    if (n % 3 == 0) bytes[bytes.size() / 2] ^= 0x5a;
+    if (n % 3 == 1) bytes.resize(bytes.size() / 3);
+    if (n % 3 == 2) bytes.assign(bytes.size(), 'x');
+    std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes;
+    ++n;
+  }
+  return n;
+}
+}  // namespace
+
+TEST_F(OutputSafety, FiveCooksSharingOneCacheFolderNeverCorruptAnEntryOrAnOutput) {
+  writeGraph("g.json", cachedGraph());
+  ASSERT_EQ(cook(d("g.json") + " --quiet --output-dir " + d("ref")).exitCode, 0);
+  const std::string refExr = bytesOf(dir / "ref" / "flat.exr"), refPng = bytesOf(dir / "ref" / "grown.png");
+  ASSERT_FALSE(refExr.empty());
+  ASSERT_FALSE(refPng.empty());
+  constexpr int kRounds = 10, kCooks = 5, kDamagedRound = 5;
+  int recomputedAfterDamage = 0;
+  for (int round = 0; round < kRounds; ++round) {
+    if (round == kDamagedRound) {
+      EXPECT_EQ(damageCacheEntries(dir / "cache"), 3) << "mold, flat and grow";
+    }
+    std::vector<std::unique_ptr<BackgroundCook>> cooks;
+    for (int i = 0; i < kCooks; ++i) {
+      const std::string tag = std::to_string(round) + "_" + std::to_string(i);
+      cooks.push_back(std::make_unique<BackgroundCook>(
+          std::vector<std::string>{(dir / "g.json").string(), "--quiet", "--threads", "1", "--cache-dir", (dir / "cache").string(),
+                                   "--output-dir", (dir / ("out" + tag)).string(), "--report", (dir / ("r" + tag + ".json")).string()},
+          dir / ("log" + tag + ".txt")));
+    }
+    for (int i = 0; i < kCooks; ++i) {
+      const std::string tag = std::to_string(round) + "_" + std::to_string(i);
+      ASSERT_EQ(cooks[i]->wait(), 0) << "round " << round << " cook " << i << ": " << test::readText(dir / ("log" + tag + ".txt"));
+      EXPECT_EQ(bytesOf(dir / ("out" + tag) / "flat.exr"), refExr) << "round " << round << " cook " << i;
+      EXPECT_EQ(bytesOf(dir / ("out" + tag) / "grown.png"), refPng) << "round " << round << " cook " << i;
+      const json report = json::parse(test::readText(dir / ("r" + tag + ".json")));
+      // Once a round has stored the entries, every cook after it takes flat and
+      // grow from the cache (mold is then not needed); damaged ones are recomputed.
+      if (round > 0 && round != kDamagedRound) {
+        EXPECT_EQ(report["cached"], 2) << "round " << round << " cook " << i;
+      }
+      if (round == kDamagedRound) recomputedAfterDamage += report["computed"].get<int>() - 2;  // beyond the two sinks
+    }
+  }
+  EXPECT_GE(recomputedAfterDamage, 2) << "the damaged entries were detected and recomputed, not trusted";
+  EXPECT_TRUE(temporariesUnder(dir / "cache").empty());
+}
