@@ -6,6 +6,10 @@
 //   bench_synthesis --benchmark_filter=Patch4096
 #include <sys/resource.h>
 
+#include <chrono>
+
+#include <opencv2/imgproc.hpp>
+
 #include "BenchMain.h"
 
 #include "capture/VirtualMold.h"
@@ -58,6 +62,27 @@ void BM_WeiLevoyTsvq1024(benchmark::State& state) {
   state.counters["peak_rss_MiB"] = peakRssMiB();
 }
 BENCHMARK(BM_WeiLevoyTsvq1024)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
+// Calibrates SynthesizeNode's kSecondsPerDistanceTerm (the cost estimate
+// behind --max-seconds): seconds per term that estimateWeiLevoyWork counts,
+// from a 128^2 exemplar. Arg 0: exhaustive to 64^2; 1: TSVQ to 512^2.
+void BM_WeiLevoyCostCalibration(benchmark::State& state) {
+  const bool tsvq = state.range(0) == 1;
+  WeiLevoyOptions o;
+  o.width = o.height = tsvq ? 512 : 64;
+  o.search = tsvq ? NeighborhoodSearch::Tsvq : NeighborhoodSearch::Exhaustive;
+  cv::Mat ex;
+  cv::resize(exemplar(), ex, cv::Size(128, 128), 0, 0, cv::INTER_AREA);
+  const double terms = estimateWeiLevoyWork(ex.size(), o).distanceTerms;
+  double seconds = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(synthesizeWeiLevoy(ex, {}, o));
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  state.counters["ns_per_term"] = 1e9 * seconds / (terms * double(state.iterations()));
+}
+BENCHMARK(BM_WeiLevoyCostCalibration)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 

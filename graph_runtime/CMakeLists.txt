@@ -19,6 +19,7 @@ add_library(skingraph_runtime STATIC
   NodeType.cpp
   OutputPaths.cpp
   Parameter.cpp
+  CostLimits.cpp
   Preset.cpp
   Proxy.cpp
   TemporaryRegistry.cpp

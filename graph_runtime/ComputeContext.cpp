@@ -17,6 +17,11 @@ ComputeContext::ComputeContext(const std::string& nodeId, const NodeTypeInfo& ty
     : nodeId_(nodeId), type_(type), params_(params), inputs_(std::move(inputs)), outputs_(type.outputs.size()),
       cancel_(cancel), onProgress_(std::move(onProgress)), baseDir_(std::move(baseDir)), outputPolicy_(std::move(outputs)) {}
 
+void ComputeContext::checkCost(const CostEstimate& estimate) const {
+  const std::string problem = costProblem(estimate, limits_);
+  if (!problem.empty()) throw ResourceLimitError(problem);
+}
+
 ValuePtr ComputeContext::inputValue(const std::string& port) const {
   for (const ResolvedInput& in : inputs_)
     if (in.port == port) return in.value;

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "CostLimits.h"
 #include "Errors.h"
 #include "NodeType.h"
 #include "OutputPaths.h"
@@ -83,6 +84,12 @@ public:
   bool stampOutputs() const { return outputPolicy_.stamp; }
   void recordFileWritten(const std::filesystem::path& path) { filesWritten_.push_back(path.string()); }
   const std::vector<std::string>& filesWritten() const { return filesWritten_; }
+  // Long or large computations call this before they start (CostLimits.h):
+  // beyond the cook's limits it throws ResourceLimitError with the estimate,
+  // the limit and what lowers the cost, and the node fails without starting.
+  void checkCost(const CostEstimate& estimate) const;
+  void setLimits(const CostLimits& limits) { limits_ = limits; }
+  const CostLimits& limits() const { return limits_; }
   // A measurement for the cook report (skingraph-cook writes it under the node).
   void setReport(nlohmann::json report) { report_ = std::move(report); }
   const nlohmann::json& report() const { return report_; }
@@ -97,6 +104,7 @@ private:
   std::function<void(double)> onProgress_;
   std::filesystem::path baseDir_;
   OutputPolicy outputPolicy_;
+  CostLimits limits_;
   std::vector<std::string> filesWritten_;
   nlohmann::json report_;
 };

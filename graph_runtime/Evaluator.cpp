@@ -252,6 +252,7 @@ private:
     };
     ComputeContext ctx(n.id, *n.type, n.params, std::move(inputs), options_.cancel.get(), onProgress, graph_.baseDir,
                        options_.outputs);
+    ctx.setLimits(options_.limits);
     const auto t0 = Clock::now();
     try {
       n.type->kernel->compute(ctx);

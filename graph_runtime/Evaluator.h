@@ -25,6 +25,7 @@ struct CookOptions {
   // outputs.allowOutside, the user's choice, never a graph's.
   OutputPolicy outputs;
   std::shared_ptr<CancelToken> cancel;   // optional; cancel() stops the cook promptly
+  CostLimits limits;                     // per node (CostLimits.h): estimates beyond them fail the node
   // Called on a worker thread as each node reaches a final state in this cook.
   std::function<void(const std::string& node, const NodeStatus&)> onNodeDone;
 };

@@ -58,6 +58,10 @@ json upgradeGraphDocument(json doc, const std::string& source) {
                      "); this program reads versions up to " + std::to_string(kGraphFormatVersion) + ": update SkinGraph");
   if (!doc.contains("nodes") || !doc["nodes"].is_array()) throw GraphError(source + ": \"nodes\" must be an array");
   if (doc.contains("links") && !doc["links"].is_array()) throw GraphError(source + ": \"links\" must be an array");
+  if (doc["nodes"].size() > kMaxGraphNodes)
+    throw GraphError(source + ": " + std::to_string(doc["nodes"].size()) + " nodes, over the limit of " + std::to_string(kMaxGraphNodes));
+  if (doc.contains("links") && doc["links"].size() > kMaxGraphLinks)
+    throw GraphError(source + ": " + std::to_string(doc["links"].size()) + " links, over the limit of " + std::to_string(kMaxGraphLinks));
   for (int v = version; v < kGraphFormatVersion; ++v) upgraders()[v - 1](doc);
   doc["version"] = kGraphFormatVersion;
   return doc;

@@ -22,6 +22,10 @@ inline constexpr int kGraphFormatVersion = 2;
 // A graph file larger than this is refused before it is read (the default
 // full-face graph is 20 KB; a 100,000-node graph about 10 MB).
 inline constexpr std::uintmax_t kMaxGraphFileBytes = 64u << 20;
+// Graph size limits, checked before any node is built: a 200,000-node chain
+// plans and cooks in seconds (docs/reliability.md); beyond is not a look-dev graph.
+inline constexpr std::size_t kMaxGraphNodes = 200000;
+inline constexpr std::size_t kMaxGraphLinks = 1000000;
 
 // Throws GraphError whose message starts with `source` (usually the file path).
 nlohmann::json upgradeGraphDocument(nlohmann::json doc, const std::string& source);

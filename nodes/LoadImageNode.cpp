@@ -53,7 +53,7 @@ NodeTypeInfo makeLoadImageNode() {
   };
   t.kernel = std::make_shared<FunctionKernel>([](ComputeContext& ctx) {
     const auto path = ctx.resolveInputPath(ctx.params().getString("path"));
-    cv::Mat image = readImageFile(path, colorSpaceFromOption(ctx.params().getString("color_space")));
+    cv::Mat image = readImageFile(path, colorSpaceFromOption(ctx.params().getString("color_space")), nullptr, ctx.limits().maxBytes);
     ctx.setOutput("image", std::make_shared<ImageValue>(convertChannels(image, ctx.params().getString("channels"))));
   });
   return t;

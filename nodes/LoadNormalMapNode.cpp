@@ -22,7 +22,7 @@ NodeTypeInfo makeLoadNormalMapNode() {
   t.kernel = std::make_shared<FunctionKernel>([](ComputeContext& ctx) {
     const auto path = ctx.resolveInputPath(ctx.params().getString("path"));
     ImageReadInfo info;
-    const cv::Mat pixels = readImageFile(path, ColorSpace::Linear, &info);
+    const cv::Mat pixels = readImageFile(path, ColorSpace::Linear, &info, ctx.limits().maxBytes);
     if (pixels.channels() < 3)
       throw std::runtime_error(path.string() + ": a normal map needs 3 channels, the file has " + std::to_string(pixels.channels()));
     const std::string enc = ctx.params().getString("encoding");

@@ -29,7 +29,8 @@ skingraph_test(test_graph_runtime
     graph_runtime/test_preset.cpp
     graph_runtime/test_proxy.cpp
     graph_runtime/test_atomic_file.cpp
-    graph_runtime/test_output_paths.cpp)
+    graph_runtime/test_output_paths.cpp
+    graph_runtime/test_cost_limits.cpp)
 
 skingraph_test(test_nodes
   SOURCES

@@ -52,6 +52,8 @@ std::string cookUsage() {
          "  --proxy SCALE           quick look: every output size, patch, margin... scaled by SCALE in (0,1]\n"
          "  --cache-mb N            in-memory result cache budget in MiB (default 4096)\n"
          "  --cache-dir DIR         on-disk result cache, reused across runs\n"
+         "  --max-seconds S         refuse a node whose estimated computation exceeds S seconds (default 3600)\n"
+         "  --max-memory-gb G       refuse a node whose estimated memory exceeds G GiB (default 3/4 of RAM)\n"
          "  --list-nodes            print every node type as JSON and exit\n"
          "  --list-presets          list the presets on the search path (presets/, then SKINGRAPH_PRESET_PATH)\n"
          "  --quiet                 no progress lines\n"
@@ -59,6 +61,19 @@ std::string cookUsage() {
          "exit codes: 0 every sink cooked, 1 a node failed or the report could not be written,\n"
          "            2 invalid graph or command line, 130/143 interrupted (SIGINT/SIGTERM)\n";
 }
+
+namespace {
+
+// A number in (0, max]; the message names the flag and the text.
+double parsePositive(const std::string& flag, const std::string& text, double max) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end || !(v > 0.0 && v <= max))
+    throw std::invalid_argument(flag + ": '" + text + "' is not a number in (0, " + std::to_string(static_cast<long long>(max)) + "]");
+  return v;
+}
+
+}  // namespace
 
 CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
   CookCommandLine cl;
@@ -96,6 +111,10 @@ CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
       cl.proxy = std::strtod(v.c_str(), &end);
       if (v.empty() || *end || !(cl.proxy > 0.0 && cl.proxy <= 1.0))
         throw std::invalid_argument("--proxy: '" + v + "' is not a scale in (0, 1] (e.g. 0.25)");
+    } else if (inlineOr("--max-seconds", v)) {
+      cl.limits.maxSeconds = parsePositive("--max-seconds", v, 1e9);
+    } else if (inlineOr("--max-memory-gb", v)) {
+      cl.limits.maxBytes = parsePositive("--max-memory-gb", v, 1e6) * double(1ull << 30);
     } else if (inlineOr("--cache-mb", v)) cl.cacheMB = static_cast<std::size_t>(parseCount("--cache-mb", v, 0, 1 << 24));
     else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option '" + a + "'");
     else if (cl.graph.empty()) cl.graph = a;

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "graph_runtime/CostLimits.h"
+
 namespace skg {
 
 struct ParamOverride {
@@ -21,6 +23,7 @@ struct CookCommandLine {
   int threads = 0;
   double proxy = 1.0;  // --proxy: every resolution parameter scaled (graph_runtime/Proxy.h)
   std::size_t cacheMB = 4096;
+  CostLimits limits;  // --max-seconds, --max-memory-gb (graph_runtime/CostLimits.h)
   bool listNodes = false;
   bool listPresets = false;
   bool help = false;

@@ -141,6 +141,7 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   CookOptions options;
   options.threads = threads;
   options.outputs = outputs;
+  options.limits = cl.limits;
   options.cancel = std::make_shared<CancelToken>();
   const std::size_t total = used.size();
   std::mutex printMutex;

@@ -32,6 +32,12 @@ NodeTypeInfo makeCurveSplineNode() {
     const auto labels = ctx.input<LabelMapValue>("labels");
     const cv::Size size(static_cast<int>(p.getInt("width")), static_cast<int>(p.getInt("height")));
     const auto entries = ctx.multiInput("regions");
+    // Per pixel: the resized and curved labels, and per region its mask and
+    // the Laplacian pyramids (4/3 of the image) of its map and mask.
+    const double regions = double(labels->names().size());
+    ctx.checkCost({0.0, double(size.area()) * (24.0 + regions * 34.0),
+                   "CurveSpline at " + sizeText(size.width, size.height) + " with " + std::to_string(labels->names().size()) + " regions",
+                   "lower width and height (or cook a --proxy)"});
     std::vector<cv::Mat> images, masks;
     cv::Mat resized;
     cv::resize(labels->labels(), resized, size, 0, 0, cv::INTER_NEAREST);

@@ -64,6 +64,8 @@ NodeTypeInfo makeRegionSelectNode() {
       throw std::runtime_error("parameter 'region': no region '" + name + "' (the labels have: " + known + ")");
     }
     const cv::Size size(static_cast<int>(ctx.params().getInt("width")), static_cast<int>(ctx.params().getInt("height")));
+    ctx.checkCost({0.0, double(size.area()) * 14.0, "RegionSelect at " + sizeText(size.width, size.height),
+                   "lower width and height (or cook a --proxy)"});
     cv::Mat resized;
     cv::resize(labels->labels(), resized, size, 0, 0, cv::INTER_NEAREST);
     cv::Mat mask;

@@ -11,9 +11,14 @@
 #include <OpenImageIO/imageio.h>
 
 #include "graph_runtime/AtomicFile.h"
+#include "graph_runtime/CostLimits.h"
 
 namespace skg {
 namespace {
+
+// OpenCV's matrices index rows and columns with int; 2^16 a side is also four
+// times the largest map any node makes.
+constexpr int kMaxImageSide = 65536;
 
 bool isFloatFormat(const std::string& ext) { return ext == ".exr" || ext == ".hdr" || ext == ".pfm"; }
 
@@ -62,7 +67,7 @@ void linearToSrgbInPlace(cv::Mat& image) {
   applyToColour(image, [](float v) { return linearToSrgb(std::clamp(v, 0.0f, 1.0f)); });
 }
 
-cv::Mat readImageFile(const std::filesystem::path& path, ColorSpace colorSpace, ImageReadInfo* info) {
+cv::Mat readImageFile(const std::filesystem::path& path, ColorSpace colorSpace, ImageReadInfo* info, double maxBytes) {
   const std::string name = path.string();
   // One status (links followed): what it reaches must be a regular file; a
   // device (/dev/zero, /dev/urandom), a FIFO or a socket would hang the reader.
@@ -76,7 +81,15 @@ cv::Mat readImageFile(const std::filesystem::path& path, ColorSpace colorSpace, 
   if (!in) throw std::runtime_error(name + ": cannot read the image (" + OIIO::geterror() + ")");
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0) throw std::runtime_error(name + ": the image is empty");
+  if (spec.nchannels <= 0) throw std::runtime_error(name + ": the image declares no channels");
   const int channels = std::min(spec.nchannels, 4);
+  // A few hundred bytes of header can declare gigapixels: refuse before allocating.
+  const double bytes = double(spec.width) * double(spec.height) * channels * sizeof(float);
+  const double limit = maxBytes > 0 ? maxBytes : defaultMaxBytes();
+  if (bytes > limit || spec.width > kMaxImageSide || spec.height > kMaxImageSide)
+    throw std::runtime_error(name + ": declares " + sizeText(spec.width, spec.height) + " pixels x " + std::to_string(channels) +
+                             " channels (" + formatBytes(bytes) + " as float), over the limit of " + formatBytes(limit) + " and " +
+                             std::to_string(kMaxImageSide) + " pixels a side (--max-memory-gb); not read");
   cv::Mat image(spec.height, spec.width, CV_32FC(channels));
   // OpenImageIO's JPEG and TIFF readers return success for a truncated file
   // (the missing rows come back as zeros) and only set the error state, so

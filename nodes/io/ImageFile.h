@@ -24,8 +24,10 @@ struct ImageReadInfo {
 // Reads any format OpenImageIO reads into float32, 1-4 channels. With Auto,
 // integer files are taken as sRGB-encoded and float files as linear. Throws
 // std::runtime_error naming the file (missing, unreadable, truncated or damaged,
-// non-finite pixels).
-cv::Mat readImageFile(const std::filesystem::path& path, ColorSpace colorSpace, ImageReadInfo* info = nullptr);
+// non-finite pixels, or a declared size whose float32 pixels would exceed
+// `maxBytes`: checked from the header, before anything is allocated; 0 means
+// graph_runtime/CostLimits.h's defaultMaxBytes()).
+cv::Mat readImageFile(const std::filesystem::path& path, ColorSpace colorSpace, ImageReadInfo* info = nullptr, double maxBytes = 0.0);
 
 struct ImageWriteOptions {
   BitDepth bitDepth = BitDepth::Auto;  // Auto: 8 for JPEG, 16 for PNG/TIFF, half for EXR

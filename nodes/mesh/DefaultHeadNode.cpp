@@ -27,6 +27,8 @@ NodeTypeInfo makeDefaultHeadNode() {
     ctx.setOutput("mesh", std::make_shared<MeshValue>(makeDefaultHead(o)));
     ctx.checkCancelled();
     const int w = static_cast<int>(p.getInt("albedo_width"));
+    ctx.checkCost({0.0, double(w) * double(std::max(1, w / 2)) * 16.0 * 2.0, "DefaultHead albedo at " + sizeText(w, std::max(1, w / 2)),
+                   "lower albedo_width"});
     ctx.setOutput("albedo", std::make_shared<ImageValue>(makeHeadAlbedo(w, std::max(1, w / 2), static_cast<std::uint64_t>(p.getInt("seed")))));
   });
   return t;

@@ -82,6 +82,11 @@ NodeTypeInfo makeLafortuneViewNode() {
   t.kernel = std::make_shared<FunctionKernel>([](ComputeContext& ctx) {
     const ParamSet& p = ctx.params();
     const PreviewSettings s = previewSettingsFromParams(p);
+    // Multisampled colour and depth on the GL side, then the resolved image read back.
+    const double pixels = double(s.width) * double(s.height);
+    ctx.checkCost({0.0, pixels * (double(s.samples) * 20.0 + 12.0 * 3.0),
+                   "LafortuneView at " + sizeText(s.width, s.height) + " with " + std::to_string(s.samples) + " samples",
+                   "lower width, height or samples"});
     RenderSession::Inputs in{ctx.input<MeshValue>("mesh"), ctx.input<TangentFramesValue>("frames"),
                              ctx.optionalInput<NormalMapValue>("normals"), ctx.optionalInput<ImageValue>("albedo")};
     if (in.albedo && in.albedo->image().channels() < 3) throw std::runtime_error("input 'albedo' must be RGB or RGBA");

@@ -12,6 +12,10 @@
 namespace skg {
 namespace {
 
+// Seconds per Wei-Levoy distance term (estimateWeiLevoyWork), measured on the
+// benchmark machine (bench/, 2 cores; the search runs on one).
+constexpr double kSecondsPerDistanceTerm = 0.4e-9;  // 0.34-0.45 ns from 64-512 px outputs, both searches
+
 // The exemplar resampled by `scale` (area filter, renormalised; the mask by
 // nearest texel): coarser texels, the same structures.
 std::pair<cv::Mat, cv::Mat> resampledExemplar(const NormalMapValue& e, double scale) {
@@ -83,6 +87,11 @@ NodeTypeInfo makeSynthesizeNode() {
       o.tileable = p.getBool("tileable");
       o.coverage = coverage;
       o.progress = progress;
+      const WeiLevoyWork work = estimateWeiLevoyWork(exemplarNormals.size(), o);
+      ctx.checkCost({work.distanceTerms * kSecondsPerDistanceTerm, work.bytes,
+                     "Wei-Levoy synthesis (search=" + p.getString("search") + ", " + std::to_string(width) + " x " + std::to_string(height) +
+                         " from a " + std::to_string(exemplarNormals.cols) + " x " + std::to_string(exemplarNormals.rows) + " exemplar)",
+                     "lower width and height, shrink the exemplar (exemplar_scale), or use search=tsvq or method=patch"});
       out = synthesizeWeiLevoy(exemplarNormals, exemplarMask, o);
     } else {
       PatchSynthesisOptions o;
@@ -95,6 +104,9 @@ NodeTypeInfo makeSynthesizeNode() {
       const glm::dvec2 sp = p.getVec2("seed_point");
       o.seedPoint = cv::Point2d(sp.x, sp.y);
       o.progress = progress;
+      // The output, its source map and seam costs, and the coverage mask.
+      ctx.checkCost({0.0, double(width) * double(height) * 44.0, "patch synthesis at " + sizeText(width, height),
+                     "lower width and height (or cook a --proxy)"});
       const int side = std::min(exemplarNormals.cols, exemplarNormals.rows);
       if (o.patch > side)
         throw std::runtime_error("parameter 'patch' (" + std::to_string(o.patch) + ") is larger than the exemplar (" + std::to_string(side) + " px)");

@@ -216,17 +216,53 @@ std::vector<cv::Mat> gaussianPyramid(const cv::Mat& img, int levels) {
   return p;
 }
 
+int pyramidLevels(cv::Size exemplar, const WeiLevoyOptions& o) {
+  if (o.levels > 0) return o.levels;
+  int levels = 1;
+  while (levels < 5 && (std::min(exemplar.width, exemplar.height) >> levels) >= 16 && (std::min(o.width, o.height) >> levels) >= 8) ++levels;
+  return levels;
+}
+
+// Output pyramid sizes follow the requested size.
+std::vector<cv::Size> outputPyramidSizes(const WeiLevoyOptions& o, int levels) {
+  std::vector<cv::Size> sizes{cv::Size(o.width, o.height)};
+  for (int l = 1; l < levels; ++l) sizes.push_back(cv::Size((sizes.back().width + 1) / 2, (sizes.back().height + 1) / 2));
+  return sizes;
+}
+
 }  // namespace
+
+WeiLevoyWork estimateWeiLevoyWork(cv::Size exemplar, const WeiLevoyOptions& o) {
+  WeiLevoyWork w;
+  w.levels = pyramidLevels(exemplar, o);
+  const std::vector<cv::Size> sizes = outputPyramidSizes(o, w.levels);
+  cv::Size ex = exemplar;
+  double outputBytes = 0, candidateBytes = 0;
+  for (int l = 0; l < w.levels; ++l) {
+    const Offsets off = makeOffsets(o.neighborhood, l + 1 < w.levels);
+    const double dims = 3.0 * double(off.current.size() + off.coarse.size());
+    const double candidates = double(ex.area()), pixels = double(sizes[l].area());
+    if (o.search == NeighborhoodSearch::Exhaustive) {
+      w.distanceTerms += pixels * candidates * dims;
+    } else {
+      // Building: a few passes over the candidates per tree level; querying:
+      // the leaves searched plus two centroids per level of the descent.
+      const double depth = std::max(1.0, std::log2(std::max(1.0, candidates / 8.0)));
+      w.distanceTerms += 12.0 * candidates * dims * depth + pixels * kTsvqLeaves * (8.0 + 2.0 * depth) * dims;
+    }
+    candidateBytes = std::max(candidateBytes, candidates * dims * 4.0 * (o.search == NeighborhoodSearch::Tsvq ? 1.5 : 1.0));
+    outputBytes += pixels * 12.0;
+    ex = cv::Size((ex.width + 1) / 2, (ex.height + 1) / 2);
+  }
+  w.bytes = candidateBytes + 2.0 * outputBytes + double(exemplar.area()) * 12.0 * 2.0;
+  return w;
+}
 
 cv::Mat synthesizeWeiLevoy(const cv::Mat& exemplar, const cv::Mat& mask, const WeiLevoyOptions& o) {
   if (exemplar.type() != CV_32FC3) throw std::invalid_argument("the exemplar must be a float32 xyz normal map");
   if (o.neighborhood < 3 || o.neighborhood % 2 == 0) throw std::invalid_argument("the neighbourhood must be odd and at least 3");
   if (o.width < 1 || o.height < 1) throw std::invalid_argument("the output size must be positive");
-  int levels = o.levels;
-  if (levels <= 0) {
-    levels = 1;
-    while (levels < 5 && (std::min(exemplar.cols, exemplar.rows) >> levels) >= 16 && (std::min(o.width, o.height) >> levels) >= 8) ++levels;
-  }
+  const int levels = pyramidLevels(exemplar.size(), o);
   const std::vector<cv::Mat> ex = gaussianPyramid(exemplar, levels);
   std::vector<cv::Mat> exMask;
   if (!mask.empty()) {
@@ -238,9 +274,7 @@ cv::Mat synthesizeWeiLevoy(const cv::Mat& exemplar, const cv::Mat& mask, const W
       exMask.push_back(m);
     }
   }
-  // Output pyramid sizes follow the requested size.
-  std::vector<cv::Size> sizes{cv::Size(o.width, o.height)};
-  for (int l = 1; l < levels; ++l) sizes.push_back(cv::Size((sizes.back().width + 1) / 2, (sizes.back().height + 1) / 2));
+  const std::vector<cv::Size> sizes = outputPyramidSizes(o, levels);
   cv::RNG rng(o.seed);
   std::vector<cv::Mat> out(levels);
   double work = 0, done = 0;

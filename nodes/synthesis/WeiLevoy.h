@@ -36,6 +36,16 @@ struct WeiLevoyOptions {
 // pixels are never chosen). Returns CV_32FC3 unit normals.
 cv::Mat synthesizeWeiLevoy(const cv::Mat& exemplar, const cv::Mat& mask, const WeiLevoyOptions& options);
 
+// What synthesizeWeiLevoy will do for an exemplar of this size, without doing
+// it (graph_runtime/CostLimits.h): the neighbourhood distance terms it will
+// evaluate (one float subtract-multiply-add each) and its peak working memory.
+struct WeiLevoyWork {
+  double distanceTerms = 0.0;
+  double bytes = 0.0;
+  int levels = 0;
+};
+WeiLevoyWork estimateWeiLevoyWork(cv::Size exemplar, const WeiLevoyOptions& options);
+
 // Mean over the output's finest level of the squared distance between each
 // pixel's neighbourhood and its best exemplar match (exhaustive): how well a
 // result satisfies the Wei-Levoy objective, to compare searches.

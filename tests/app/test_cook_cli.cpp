@@ -129,3 +129,36 @@ TEST_F(CookCli, TextureStatsFiguresGoIntoTheReport) {
   EXPECT_LT(stats["hist_l1"].get<double>(), 0.1);
   EXPECT_EQ(json::parse(test::readText(dir / "out" / "stats.json")), stats);
 }
+
+TEST_F(CookCli, ComputationsOverTheTimeOrMemoryLimitAreRefusedWithTheEstimateBeforeTheyStart) {
+  // Wei-Levoy's exhaustive search at 512 x 512 from a 128 x 128 exemplar:
+  // about 3 minutes on the benchmark machine, so over a 30 s limit.
+  writeGraph("exhaustive.json", R"({"format":"skingraph","version":2,"nodes":[
+    {"id":"mold","type":"VirtualMold","params":{"size":128}},
+    {"id":"grow","type":"Synthesize","params":{"method":"wei_levoy","search":"exhaustive","width":512,"height":512}},
+    {"id":"save","type":"SaveImage","params":{"path":"grown.exr"}}],
+   "links":[{"from":"mold.normals","to":"grow.exemplar"},{"from":"grow.normals","to":"save.image"}]})");
+  auto r = cook(d("exhaustive.json") + " --max-seconds 30 --output-dir " + d("out") + " --report " + d("report.json"));
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  const std::string message = report()["nodes"]["grow"]["error"];
+  for (const char* part : {"Wei-Levoy", "512 x 512", "128 x 128", "would take about", "--max-seconds", "search=tsvq"})
+    EXPECT_NE(message.find(part), std::string::npos) << part << " in: " << message;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "grown.exr"));
+
+  // A 16384-wide albedo (16384 x 8192 RGBA float, twice over) is 4 GiB: over 1 GiB.
+  writeGraph("albedo.json", R"({"format":"skingraph","version":2,"nodes":[
+    {"id":"head","type":"DefaultHead","params":{"albedo_width":16384}},
+    {"id":"save","type":"SaveImage","params":{"path":"albedo.exr"}}],
+   "links":[{"from":"head.albedo","to":"save.image"}]})");
+  r = cook(d("albedo.json") + " --max-memory-gb 1 --output-dir " + d("out") + " --report " + d("report.json"));
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  const std::string memory = report()["nodes"]["head"]["error"];
+  for (const char* part : {"16384 x 8192", "4.0 GiB", "1.0 GiB", "--max-memory-gb", "albedo_width"})
+    EXPECT_NE(memory.find(part), std::string::npos) << part << " in: " << memory;
+
+  for (const char* bad : {"--max-seconds 0", "--max-seconds -5", "--max-seconds soon", "--max-memory-gb 0", "--max-memory-gb=lots"}) {
+    r = cook(d("albedo.json") + " " + bad);
+    EXPECT_EQ(r.exitCode, 2) << bad;
+    EXPECT_NE(r.output.find(std::string(bad).substr(0, std::string(bad).find_first_of(" ="))), std::string::npos) << r.output;
+  }
+}

@@ -173,7 +173,6 @@ TEST_F(GraphFileTest, AHundredThousandNodeChainLoadsAndCooksWithoutRecursion) {
     links.push_back({{"from", prev + ".out"}, {"to", id + ".in"}});
     prev = id;
   }
-  const auto t0 = std::chrono::steady_clock::now();
   Graph g = graphFromJson({{"format", "skingraph"}, {"version", 2}, {"nodes", nodes}, {"links", links}}, registry, "chain.json");
   EXPECT_EQ(g.nodes().size(), static_cast<std::size_t>(kChain + 1));
   MemoryCache cache(64 << 20);
@@ -181,7 +180,27 @@ TEST_F(GraphFileTest, AHundredThousandNodeChainLoadsAndCooksWithoutRecursion) {
   const CookResult r = evaluator.cook(g, {prev});
   ASSERT_TRUE(r.ok);
   EXPECT_EQ(r.computed, kChain + 1);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 120.0) << "linear, not quadratic";
+  // A quadratic load or plan would run into ctest's time limit; its speed is
+  // bench/'s business (docs/reliability.md gives the measured seconds).
+}
+
+TEST_F(GraphFileTest, GraphsOverTheNodeOrLinkLimitAreRefusedBeforeAnyNodeIsBuilt) {
+  nlohmann::json nodes = nlohmann::json::array();
+  for (std::size_t i = 0; i <= kMaxGraphNodes; ++i) nodes.push_back({{"id", "n"}, {"type", "NoSuchType"}});
+  try {
+    graphFromJson({{"format", "skingraph"}, {"version", 2}, {"nodes", nodes}}, registry, "huge.json");
+    FAIL() << "a graph over the node limit loaded";
+  } catch (const GraphError& e) {
+    EXPECT_NE(std::string(e.what()).find("huge.json: 200001 nodes, over the limit of 200000"), std::string::npos) << e.what();
+  }
+  nlohmann::json links = nlohmann::json::array();
+  for (std::size_t i = 0; i <= kMaxGraphLinks; ++i) links.push_back(nullptr);
+  try {
+    graphFromJson({{"format", "skingraph"}, {"version", 2}, {"nodes", nlohmann::json::array()}, {"links", links}}, registry, "dense.json");
+    FAIL() << "a graph over the link limit loaded";
+  } catch (const GraphError& e) {
+    EXPECT_NE(std::string(e.what()).find("dense.json: 1000001 links, over the limit of 1000000"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(GraphFileTest, ACycleInAFileIsRefusedNamingANodeOnIt) {

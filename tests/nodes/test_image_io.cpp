@@ -181,6 +181,51 @@ TEST(ImageFile, TruncatedTiffAndJpegFilesAreRefusedAtEveryCutNamingTheFile) {
   EXPECT_EQ(refused, 24);
 }
 
+namespace {
+
+std::uint32_t crc32Of(const unsigned char* data, std::size_t n) {
+  std::uint32_t c = 0xffffffffu;
+  for (std::size_t i = 0; i < n; ++i) {
+    c ^= data[i];
+    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xedb88320u & (0u - (c & 1u)));
+  }
+  return ~c;
+}
+
+void putBigEndian(std::string& s, std::size_t at, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) s[at + i] = static_cast<char>((v >> (24 - 8 * i)) & 0xff);
+}
+
+}  // namespace
+
+TEST(ImageFile, AHeaderDeclaringMoreThanTheMemoryLimitIsRefusedBeforeAllocating) {
+  test::TempDir dir;
+  writeImageFile(dir / "small.png", cv::Mat(4, 4, CV_32FC3, cv::Scalar(0.5, 0.5, 1)), {});
+  std::string png;
+  {
+    std::ifstream in(dir / "small.png", std::ios::binary);
+    png.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  // IHDR follows the 8-byte signature: length, "IHDR", width, height, ..., CRC.
+  ASSERT_EQ(png.substr(12, 4), "IHDR");
+  putBigEndian(png, 16, 200000);
+  putBigEndian(png, 20, 150000);
+  putBigEndian(png, 29, crc32Of(reinterpret_cast<const unsigned char*>(png.data()) + 12, 17));
+  std::ofstream(dir / "huge.png", std::ios::binary) << png;
+  try {
+    readImageFile(dir / "huge.png", ColorSpace::Linear);
+    FAIL() << "a 200000 x 150000 header was read";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    for (const char* part : {"huge.png", "200000 x 150000", "GiB", "--max-memory-gb"})
+      EXPECT_NE(m.find(part), std::string::npos) << part << " in: " << m;
+  }
+  // The budget is the caller's (--max-memory-gb): 4 x 4 x 3 floats fit 1 MiB, not 100 bytes.
+  const cv::Mat fits = readImageFile(dir / "small.png", ColorSpace::Linear, nullptr, 1 << 20);
+  EXPECT_EQ(fits.cols, 4);
+  EXPECT_THROW(readImageFile(dir / "small.png", ColorSpace::Linear, nullptr, 100), std::runtime_error);
+}
+
 TEST(ImageNodes, LoadAndSaveThroughTheGraph) {
   NodeRegistry registry;
   registerBuiltinNodes(registry);

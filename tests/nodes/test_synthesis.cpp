@@ -324,3 +324,23 @@ TEST(SynthesizeNode, ExemplarScaleGrowsTheSameSkinAtCoarserTexels) {
   EXPECT_NEAR(lo, 1.0, 1e-3);
   EXPECT_NEAR(hi, 1.0, 1e-3);
 }
+
+TEST(WeiLevoy, TheCostEstimateScalesAsTheSearchDoes) {
+  WeiLevoyOptions o;
+  o.width = o.height = 256;
+  o.levels = 1;  // one level: the count is exact, pixels x candidates x dimensions
+  o.neighborhood = 5;
+  o.search = NeighborhoodSearch::Exhaustive;
+  const WeiLevoyWork one = estimateWeiLevoyWork(cv::Size(64, 64), o);
+  EXPECT_DOUBLE_EQ(one.distanceTerms, 256.0 * 256 * 64 * 64 * 3 * 12) << "12 causal samples in a 5 x 5 window";
+  o.width = o.height = 512;
+  EXPECT_DOUBLE_EQ(estimateWeiLevoyWork(cv::Size(64, 64), o).distanceTerms, 4 * one.distanceTerms) << "linear in output pixels";
+  EXPECT_DOUBLE_EQ(estimateWeiLevoyWork(cv::Size(128, 128), o).distanceTerms, 16 * one.distanceTerms) << "and in exemplar pixels";
+  o.levels = 0;
+  const WeiLevoyWork exhaustive = estimateWeiLevoyWork(cv::Size(128, 128), o);
+  EXPECT_EQ(exhaustive.levels, 4) << "down to a 16-pixel exemplar level";
+  o.search = NeighborhoodSearch::Tsvq;
+  const WeiLevoyWork tsvq = estimateWeiLevoyWork(cv::Size(128, 128), o);
+  EXPECT_LT(tsvq.distanceTerms * 50, exhaustive.distanceTerms) << "the tree visits a few leaves, not every candidate";
+  EXPECT_GT(tsvq.bytes, 512.0 * 512 * 12) << "at least the output";
+}
