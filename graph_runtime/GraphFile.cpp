@@ -1,10 +1,10 @@
 #include "GraphFile.h"
 
-
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 
 #include "Errors.h"
@@ -92,20 +92,27 @@ Graph graphFromCheckedJson(const json& input, const NodeRegistry& registry, cons
   }
   for (std::size_t i = 0; i < doc["nodes"].size(); ++i) {
     const json& n = doc["nodes"][i];
-    const std::string where = source + ": node " + std::to_string(i);
-    if (!n.is_object() || !n.contains("id") || !n["id"].is_string() || !n.contains("type") || !n["type"].is_string())
-      throw GraphError(where + ": needs string fields \"id\" and \"type\"");
+    const std::string at = "/nodes/" + std::to_string(i);
+    auto valueText = [&](const char* field) { return n.contains(field) ? jsonForMessage(n[field]) : std::string("missing"); };
+    if (!n.is_object())
+      throw GraphError(source + ": node " + std::to_string(i) + " (" + at + ") must be an object with string fields \"id\" and \"type\", not " +
+                       jsonForMessage(n));
+    if (!n.contains("id") || !n["id"].is_string())
+      throw GraphError(source + ": node " + std::to_string(i) + " (" + at + "/id): \"id\" must be a string, not " + valueText("id"));
     const std::string id = n["id"].get<std::string>();
+    if (!n.contains("type") || !n["type"].is_string())
+      throw GraphError(source + ": node '" + id + "' (" + at + "/type): \"type\" must be a string, not " + valueText("type"));
     const std::string type = n["type"].get<std::string>();
     const NodeTypeInfo* info = registry.find(type);
-    if (!info) throw GraphError(source + ": node '" + id + "': unknown node type '" + type + "'");
+    if (!info) throw GraphError(source + ": node '" + id + "' (" + at + "/type): unknown node type '" + type + "'");
     json params = n.value("params", json::object());
-    if (!params.is_object()) throw GraphError(source + ": node '" + id + "': \"params\" must be an object");
-    const int typeVersion =
-        n.contains("type_version") ? exactVersion(n["type_version"], 1, info->version, source + ": node '" + id + "': \"type_version\"") : 1;
+    if (!params.is_object())
+      throw GraphError(source + ": node '" + id + "' (" + at + "/params): \"params\" must be an object, not " + jsonForMessage(params));
+    const std::string versionAt = source + ": node '" + id + "' (" + at + "/type_version)";
+    const int typeVersion = n.contains("type_version") ? exactVersion(n["type_version"], 1, info->version, versionAt + ": \"type_version\"") : 1;
     if (typeVersion > info->version)
-      throw GraphError(source + ": node '" + id + "': written for " + type + " version " + n["type_version"].dump() +
-                       ", newer than this program's version " + std::to_string(info->version));
+      throw GraphError(versionAt + ": written for " + type + " version " + n["type_version"].dump() + ", newer than this program's version " +
+                       std::to_string(info->version));
     for (int v = typeVersion; v < info->version; ++v)
       if (info->upgradeParams) info->upgradeParams(params, v);
     try {
@@ -127,6 +134,8 @@ Graph graphFromCheckedJson(const json& input, const NodeRegistry& registry, cons
   }
   if (doc.contains("links")) {
     g.beginBulkLinks();
+    // A file that links one input twice is ambiguous: refused, never "last wins".
+    std::map<std::string, std::size_t> linkInto;
     for (std::size_t i = 0; i < doc["links"].size(); ++i) {
       const json& l = doc["links"][i];
       if (!l.is_object() || !l.contains("from") || !l.contains("to") || !l["from"].is_string() || !l["to"].is_string())
@@ -135,10 +144,14 @@ Graph graphFromCheckedJson(const json& input, const NodeRegistry& registry, cons
       if (l.contains("key") && !l["key"].is_string())
         throw GraphError(source + ": link " + std::to_string(i) + " (/links/" + std::to_string(i) + "/key): \"key\" must be a string, not " +
                          l["key"].dump());
+      const std::string to = l["to"].get<std::string>(), key = l.contains("key") ? l["key"].get<std::string>() : "";
+      if (const auto [it, fresh] = linkInto.emplace(to + (key.empty() ? "" : "[" + key + "]"), i); !fresh)
+        throw GraphError(source + ": link " + std::to_string(i) + " (/links/" + std::to_string(i) + "): input '" + to +
+                         (key.empty() ? "" : "' key '" + key) + "' is already linked by link " + std::to_string(it->second));
       try {
-        g.connect(l["from"].get<std::string>(), l["to"].get<std::string>(), l.contains("key") ? l["key"].get<std::string>() : "");
+        g.connect(l["from"].get<std::string>(), to, key);
       } catch (const GraphError& e) {
-        throw GraphError(source + ": link " + std::to_string(i) + ": " + e.what());
+        throw GraphError(source + ": link " + std::to_string(i) + " (/links/" + std::to_string(i) + "): " + e.what());
       }
     }
     try {

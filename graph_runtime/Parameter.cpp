@@ -25,7 +25,7 @@ json jsonFromText(const std::string& text, const char* expected) {
   if (jsonNestingDepth(text, kMaxJsonDepth) > kMaxJsonDepth)
     throw ParamError(std::string("expected ") + expected + ", got JSON nested more than " + std::to_string(kMaxJsonDepth) + " levels deep");
   json parsed = json::parse(text, nullptr, false);
-  if (parsed.is_discarded()) throw ParamError(std::string("expected ") + expected + ", got '" + text.substr(0, 200) + "'");
+  if (parsed.is_discarded()) throw ParamError(std::string("expected ") + expected + ", got '" + text.substr(0, 80) + (text.size() > 80 ? "...'" : "'"));
   return parsed;
 }
 
@@ -86,6 +86,13 @@ ParamSpec makeSpec(std::string name, ParamType type, ParamValue def, std::string
   s.defaultValue = std::move(def);
   s.doc = std::move(doc);
   return s;
+}
+
+
+// Text echoed in messages: a 100 kB value is not repeated back whole.
+std::string quoted(const std::string& text) {
+  if (text.size() <= 80) return "'" + text + "'";
+  return "'" + text.substr(0, 80) + "...' (" + std::to_string(text.size()) + " characters)";
 }
 
 }  // namespace
@@ -222,12 +229,12 @@ ParamValue paramFromText(const ParamSpec& spec, const std::string& text) {
     case ParamType::Bool: {
       if (text == "true" || text == "1" || text == "on" || text == "yes") return true;
       if (text == "false" || text == "0" || text == "off" || text == "no") return false;
-      throw ParamError("expected true or false, got '" + text + "'");
+      throw ParamError("expected true or false, got " + quoted(text));
     }
     case ParamType::Int:
     case ParamType::Float: {
       const json parsed = listFromText(text);
-      if (!parsed.is_array() || parsed.size() != 1) throw ParamError("expected a number, got '" + text + "'");
+      if (!parsed.is_array() || parsed.size() != 1) throw ParamError("expected a number, got " + quoted(text));
       return paramFromJson(spec, parsed[0]);
     }
     case ParamType::Enum:
@@ -240,7 +247,7 @@ ParamValue paramFromText(const ParamSpec& spec, const std::string& text) {
           const std::string byte = text.substr(1 + 2 * i, 2);
           char* end = nullptr;
           const long b = std::strtol(byte.c_str(), &end, 16);
-          if (end != byte.c_str() + 2) throw ParamError("expected a colour #rrggbb, got '" + text + "'");
+          if (end != byte.c_str() + 2) throw ParamError("expected a colour #rrggbb, got " + quoted(text));
           // Hex colours are sRGB-encoded by convention; parameters are linear.
           const double s = b / 255.0;
           c[i] = s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);

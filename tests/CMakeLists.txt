@@ -56,6 +56,10 @@ skingraph_test(test_app
     app/test_cook_cli.cpp
     app/test_presets.cpp
     app/test_output_safety.cpp
+    app/test_bad_input_corpus.cpp
+    app/BadInputCorpusRunner.cpp
+    app/BadInputCorpusGraphs.cpp
+    app/BadInputCorpusFiles.cpp
   LIBS skingraph_nodes)
 add_dependencies(test_app skingraph-cook)
 

@@ -97,7 +97,11 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
         continue;
       }
       if (!loaded->hasNode(o.node)) throw GraphError("--set " + o.node + "." + o.param + ": no node '" + o.node + "' in the graph");
-      loaded->setParamText(o.node, o.param, o.text);
+      try {
+        loaded->setParamText(o.node, o.param, o.text);
+      } catch (const GraphError& e) {
+        throw GraphError("--set " + o.node + "." + o.param + ": " + e.what());
+      }
     }
     if (cl.proxy < 1.0) loaded.emplace(proxyGraph(*loaded, cl.proxy));
     sinks = loaded->sinks();

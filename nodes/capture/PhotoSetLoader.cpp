@@ -108,6 +108,7 @@ std::vector<RawLight> readLightsJson(const fs::path& file, std::string& colorSpa
     const json& l = doc["lights"][i];
     const std::string where = file.string() + ": light " + std::to_string(i);
     if (!l.is_object() || !l.contains("image") || !l["image"].is_string()) throw std::runtime_error(where + " needs \"image\"");
+    if (l["image"].get<std::string>().empty()) throw std::runtime_error(where + ": \"image\" is empty");
     RawLight r;
     r.image = dir / l["image"].get<std::string>();
     if (l.contains("position")) {

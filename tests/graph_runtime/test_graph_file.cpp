@@ -228,13 +228,13 @@ TEST_F(GraphFileTest, VersionsAreExactIntegersNeverWrappedOrConverted) {
       {R"({"format":5,"version":2,"nodes":[]})", "not a SkinGraph graph"},
       {R"({"format":null,"version":2,"nodes":[]})", "not a SkinGraph graph"},
       {R"({"format":"skingraph","version":2,"nodes":[{"id":"s","type":"Scale","type_version":4294967298}]})",
-       "node 's': written for Scale version 4294967298"},
+       "node 's' (/nodes/0/type_version): written for Scale version 4294967298"},
       {R"({"format":"skingraph","version":2,"nodes":[{"id":"s","type":"Scale","type_version":"1"}]})",
-       "node 's': \"type_version\" must be an integer"},
+       "node 's' (/nodes/0/type_version): \"type_version\" must be an integer"},
       {R"({"format":"skingraph","version":2,"nodes":[{"id":"s","type":"Scale","type_version":null}]})",
-       "node 's': \"type_version\" must be an integer"},
+       "node 's' (/nodes/0/type_version): \"type_version\" must be an integer"},
       {R"({"format":"skingraph","version":1,"nodes":[{"id":"s","type":"Scale","type_version":"x"}]})",
-       "node 's': \"type_version\" must be an integer"},
+       "node 's' (/nodes/0/type_version): \"type_version\" must be an integer"},
   };
   for (const auto& [text, expected] : cases) {
     std::ofstream(dir / "v.json") << text;
@@ -249,11 +249,11 @@ TEST_F(GraphFileTest, MalformedFilesGetMessagesThatSayWhere) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"{not json", "invalid JSON"},
       {R"({"format":"other","version":1,"nodes":[]})", "not a SkinGraph graph"},
-      {R"({"format":"skingraph","version":2,"nodes":[{"id":"x","type":"Nope"}]})", "node 'x': unknown node type 'Nope'"},
+      {R"({"format":"skingraph","version":2,"nodes":[{"id":"x","type":"Nope"}]})", "node 'x' (/nodes/0/type): unknown node type 'Nope'"},
       {R"({"format":"skingraph","version":2,"nodes":[{"id":"c","type":"Constant","params":{"value":"high"}}]})",
        "node 'c' parameter 'value'"},
       {R"({"format":"skingraph","version":2,"nodes":[{"id":"c","type":"Constant"}],"links":[{"from":"c.out","to":"d.in"}]})",
-       "link 0: no node 'd'"},
+       "link 0 (/links/0): no node 'd'"},
       {R"({"format":"skingraph","version":2,"nodes":[{"id":"c","type":"Constant"}],"links":[{"from":"cout","to":"d.in"}]})",
        "expected NODE.PORT"},
   };
