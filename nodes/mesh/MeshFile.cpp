@@ -49,6 +49,26 @@ void appendNode(const aiScene* scene, const aiNode* node, const aiMatrix4x4& par
   for (unsigned c = 0; c < node->mNumChildren; ++c) appendNode(scene, node->mChildren[c], xf, uvSet, out, anyUv, skippedFaces);
 }
 
+// What the post-processing steps rely on: vertex arrays present and every
+// face index inside its mesh's vertices.
+void checkImportedMeshes(const aiScene& scene, const std::string& name) {
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    const aiMesh* mesh = scene.mMeshes[m];
+    if (!mesh || (mesh->mNumVertices > 0 && !mesh->mVertices))
+      throw std::runtime_error(name + ": mesh " + std::to_string(m) + " has no vertex positions");
+    if (mesh->mNumFaces > 0 && !mesh->mFaces) throw std::runtime_error(name + ": mesh " + std::to_string(m) + " has no face list");
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices == 0 || !face.mIndices)
+        throw std::runtime_error(name + ": mesh " + std::to_string(m) + " face " + std::to_string(f) + " has no vertices");
+      for (unsigned k = 0; k < face.mNumIndices; ++k)
+        if (face.mIndices[k] >= mesh->mNumVertices)
+          throw std::runtime_error(name + ": mesh " + std::to_string(m) + " face " + std::to_string(f) + " uses vertex " +
+                                   std::to_string(face.mIndices[k]) + " of " + std::to_string(mesh->mNumVertices));
+    }
+  }
+}
+
 }  // namespace
 
 MeshData loadMeshFile(const std::filesystem::path& path, const MeshLoadOptions& o) {
@@ -60,8 +80,14 @@ MeshData loadMeshFile(const std::filesystem::path& path, const MeshLoadOptions& 
   Assimp::Importer importer;
   // Meshes of points or lines are skipped below (not removed here: a file of
   // lines only would then read as an empty scene instead of "no triangles").
-  const aiScene* scene = importer.ReadFile(name, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
-                                                     aiProcess_SortByPType | aiProcess_ValidateDataStructure);
+  // Import and validate first, post-process after: Assimp 5.2's steps assume
+  // well-formed data and abort the process on what a damaged file gives them
+  // (a PLY whose face indices run past its vertices, found by fuzz_mesh_file).
+  const aiScene* scene = importer.ReadFile(name, aiProcess_ValidateDataStructure);
+  if (!scene || !scene->mRootNode) throw std::runtime_error(name + ": cannot read the mesh (" + importer.GetErrorString() + ")");
+  checkImportedMeshes(*scene, name);
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
+                                       aiProcess_SortByPType | aiProcess_ValidateDataStructure);
   if (!scene || !scene->mRootNode) throw std::runtime_error(name + ": cannot read the mesh (" + importer.GetErrorString() + ")");
   MeshData out;
   bool anyUv = false;

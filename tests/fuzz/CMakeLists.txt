@@ -9,3 +9,6 @@ endfunction()
 
 skingraph_fuzzer(fuzz_graph_file)
 skingraph_fuzzer(fuzz_param_text)
+skingraph_fuzzer(fuzz_photo_set)
+skingraph_fuzzer(fuzz_mesh_file)
+skingraph_fuzzer(fuzz_image_file)

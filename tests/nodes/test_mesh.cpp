@@ -319,3 +319,19 @@ TEST(SaveMesh, GlbRoundTripsThroughAssimp) {
   const MeshData back = loadMeshFile(dir / "sphere.glb", {});
   EXPECT_EQ(back.triangles.size(), a.mesh.triangles.size());
 }
+
+TEST(LoadMesh, ADamagedPlyIsRefusedBeforeAssimpsPostProcessingCanAbort) {
+  // Found by fuzz_mesh_file (tests/fuzz/regressions/mesh-ply-faces-past-vertices):
+  // an unknown property line leaves the vertices without z, and the faces'
+  // indices run past them; Assimp 5.2's post-processing aborted the process.
+  test::TempDir dir;
+  std::ofstream(dir / "damaged.ply", std::ios::binary)
+      << "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperTy float z\nproperty float s\n"
+         "p\xff\xff\xff\xff\xff\xffrop.rty float t\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n"
+         "0 0 0 0 0\n1 0 0  0 1 1\n0 1 0 0 1\n3 0 1 2\x0e" "300 2 3\n";
+  const std::string why = loadError(dir / "damaged.ply");
+  EXPECT_NE(why.find("damaged.ply"), std::string::npos) << why;
+  // The same check on a whole file passes: the quad still loads.
+  std::ofstream(dir / "quad.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n";
+  EXPECT_EQ(loadMeshFile(dir / "quad.obj", {}).triangles.size(), 2u);
+}
