@@ -49,6 +49,13 @@ void appendNode(const aiScene* scene, const aiNode* node, const aiMatrix4x4& par
   for (unsigned c = 0; c < node->mNumChildren; ++c) appendNode(scene, node->mChildren[c], xf, uvSet, out, anyUv, skippedFaces);
 }
 
+bool startsWithPlyMagic(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[3] = {};
+  in.read(magic, 3);
+  return in.gcount() == 3 && (magic[0] == 'p' || magic[0] == 'P') && (magic[1] == 'l' || magic[1] == 'L') && (magic[2] == 'y' || magic[2] == 'Y');
+}
+
 // What the post-processing steps rely on: vertex arrays present and every
 // face index inside its mesh's vertices.
 void checkImportedMeshes(const aiScene& scene, const std::string& name) {
@@ -76,7 +83,11 @@ MeshData loadMeshFile(const std::filesystem::path& path, const MeshLoadOptions& 
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw std::runtime_error(name + (std::filesystem::exists(path, ec) ? ": not a regular file (a folder, device, FIFO or socket)" : ": no such file"));
-  if (lowerExtension(path) == ".ply") checkPlyHeader(path);  // before Assimp allocates for the declared counts
+  // Before Assimp allocates for the declared counts. By content, not name:
+  // Assimp falls back to sniffing when a file's extension does not match it,
+  // and its PLY reader looped for minutes on a damaged header in a ".glb"
+  // (found by fuzz_mesh_file).
+  if (lowerExtension(path) == ".ply" || startsWithPlyMagic(path)) checkPlyHeader(path);
   Assimp::Importer importer;
   // Meshes of points or lines are skipped below (not removed here: a file of
   // lines only would then read as an empty scene instead of "no triangles").

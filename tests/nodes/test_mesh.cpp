@@ -335,3 +335,16 @@ TEST(LoadMesh, ADamagedPlyIsRefusedBeforeAssimpsPostProcessingCanAbort) {
   std::ofstream(dir / "quad.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n";
   EXPECT_EQ(loadMeshFile(dir / "quad.obj", {}).triangles.size(), 2u);
 }
+
+TEST(LoadMesh, APlyHeaderIsCheckedWhateverTheFileIsNamed) {
+  // Assimp sniffs a file's content when its extension's importer declines it;
+  // a damaged PLY named .glb kept its PLY reader busy for minutes
+  // (tests/fuzz/regressions/mesh-ply-content-named-glb-hang).
+  test::TempDir dir;
+  std::ofstream(dir / "renamed.glb", std::ios::binary)
+      << "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\nproperty float x\nproperty float y\nproperty float z\n"
+         "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      << std::string(4, '\0');
+  const std::string why = loadError(dir / "renamed.glb");
+  EXPECT_NE(why.find("renamed.glb: the header declares 2000000000 vertex"), std::string::npos) << why;
+}
