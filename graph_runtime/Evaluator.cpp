@@ -12,6 +12,7 @@
 
 #include "Errors.h"
 #include "NodeHash.h"
+#include "ThreadHandoff.h"
 
 namespace skg {
 namespace {
@@ -214,8 +215,9 @@ private:
       std::vector<int> ready;
       for (int i = 0; i < static_cast<int>(plan_->size()); ++i)
         if ((*plan_)[i].compute && (*plan_)[i].pending == 0) ready.push_back(i);
-      for (int i : ready) group_.run([this, i] { runNode(i); });
+      for (int i : ready) spawn(i);
       group_.wait();
+      handoffAcquire(&group_);  // every task's writes, for the results read after the cook
     });
   }
 
@@ -297,7 +299,17 @@ private:
         if (--src.consumersLeft == 0 && !src.target) src.result.reset();
       }
     }
-    for (int c : ready) group_.run([this, c] { runNode(c); });
+    for (int c : ready) spawn(c);
+  }
+
+  // Runs node i on a TBB task (ThreadHandoff.h states the ordering TBB gives).
+  void spawn(int i) {
+    handoffRelease(&(*plan_)[i]);
+    group_.run([this, i] {
+      handoffAcquire(&(*plan_)[i]);
+      runNode(i);
+      handoffRelease(&group_);
+    });
   }
 
   void finalize(PlanNode& p, NodeState state, ResultSource source, std::string message) {

@@ -13,6 +13,8 @@ PACKAGES=(
   libosmesa6-dev libegl-dev libegl-mesa0 libgl-dev libgles-dev mesa-common-dev libgbm-dev
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev libqt6openglwidgets6
   xvfb xauth
+  # the sanitizer, ThreadSanitizer and libFuzzer builds (scripts/sanitize.sh, tsan.sh, fuzz.sh)
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# AddressSanitizer + UndefinedBehaviorSanitizer run of the test suite (all but
+# the editor's GUI tests: scripts/sanitize-editor.sh runs those), in
+# build-sanitize/ (CMake preset `sanitize`, clang, -fno-sanitize-recover), with
+# leak detection on. Any ASan or UBSan report fails its test; leaks wholly in
+# third-party libraries are suppressed by tests/sanitizers/lsan.supp, each
+# entry with its reason, never one with a SkinGraph frame.
+#   scripts/sanitize.sh          every non-GUI test
+#   scripts/sanitize.sh --quick  the bounded subset CI runs: everything except
+#                                the long soaks (the bad-input corpus's
+#                                hundreds of processes, 50-round races, the
+#                                synthesis quality sweeps)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+quick=0
+[ "${1:-}" = "--quick" ] && quick=1
+bash scripts/install-deps.sh
+[ -f build-sanitize/build.ninja ] || cmake --preset sanitize >/dev/null
+cmake --build build-sanitize --parallel "$(nproc)" --target test_graph_runtime test_nodes test_app skingraph-cook
+export ASAN_OPTIONS="detect_leaks=1:fast_unwind_on_malloc=0:halt_on_error=1:detect_stack_use_after_return=0"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+export LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0"
+exclude='^(EditorFiles|EditorWindow)\.'
+if [ $quick = 1 ]; then
+  exclude='^(EditorFiles|EditorWindow|BadInputCorpus)\.|ParallelCooksOfOnePath|FiveCooksSharing|PatchSynthesis\.Faithful|EveryRegionPreset|AHundredThousandNode|TwoCooksOfTheDefaultGraph|AKillDuringASave'
+fi
+cd build-sanitize
+ctest --output-on-failure --parallel "$(nproc)" -E "$exclude" --timeout 900

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# ThreadSanitizer run of the runtime's tests (evaluator, caches, cancellation,
+# atomic writes, concurrent cooks of one graph) in build-tsan/ (CMake preset
+# `tsan`, clang). Fails on any report; tests/sanitizers/tsan.supp holds the
+# third-party suppressions, each with its reason. Node kernels are not in it:
+# their cv::parallel_for_ runs on Debian's uninstrumented TBB, whose joins
+# ThreadSanitizer cannot see (docs/reliability.md). Usage: scripts/tsan.sh
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+bash scripts/install-deps.sh
+[ -f build-tsan/build.ninja ] || cmake --preset tsan >/dev/null
+cmake --build build-tsan --parallel "$(nproc)" --target test_graph_runtime
+export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$root/tests/sanitizers/tsan.supp"
+# The 100,000-node chain is a size test, not a threading one (and 15x slower here).
+build-tsan/tests/test_graph_runtime --gtest_filter='-*HundredThousand*' --gtest_brief=1
+echo "tsan: the runtime's tests ran with no ThreadSanitizer report"
