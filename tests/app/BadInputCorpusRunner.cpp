@@ -1,6 +1,4 @@
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,8 +10,6 @@
 #include "BadInputCorpus.h"
 #include "graph_runtime/AtomicFile.h"
 #include "support/TestPaths.h"
-
-extern char** environ;
 
 namespace skg::test {
 namespace fs = std::filesystem;
@@ -27,22 +23,12 @@ struct Running {
   std::chrono::steady_clock::time_point started;
 };
 
-pid_t spawnCook(const BadInputCase& c, const fs::path& out, const fs::path& log) {
+pid_t spawnCase(const BadInputCase& c, const fs::path& out, const fs::path& log) {
   // The runner's options first, so that a case ending in a flag without its
   // value really ends there.
-  std::vector<std::string> argv{cookExecutable().string(), "--output-dir", out.string(), "--quiet"};
-  argv.insert(argv.end(), c.args.begin(), c.args.end());
-  std::vector<char*> cargv;
-  for (auto& a : argv) cargv.push_back(a.data());
-  cargv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  pid_t pid = -1;
-  if (posix_spawn(&pid, cargv[0], &actions, nullptr, cargv.data(), environ) != 0) pid = -1;
-  posix_spawn_file_actions_destroy(&actions);
-  return pid;
+  std::vector<std::string> args{"--output-dir", out.string(), "--quiet"};
+  args.insert(args.end(), c.args.begin(), c.args.end());
+  return spawnCook(args, log);
 }
 
 // Regular files (final outputs or temporaries) anywhere under `dir`.
@@ -107,7 +93,7 @@ CorpusTally runCorpus(const std::vector<BadInputCase>& cases, const fs::path& wo
       r.out = work / ("out" + std::to_string(next));
       r.log = work / ("log" + std::to_string(next) + ".txt");
       r.started = std::chrono::steady_clock::now();
-      r.pid = spawnCook(*r.c, r.out, r.log);
+      r.pid = spawnCase(*r.c, r.out, r.log);
       ++next;
       if (r.pid < 0) {
         ++tally.tried;

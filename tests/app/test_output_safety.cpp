@@ -4,7 +4,6 @@
 // byte-identical re-cooks. Real executable, real files, real processes.
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,8 +19,6 @@
 #include "graph_runtime/AtomicFile.h"
 #include "io/ImageFile.h"
 #include "support/TestPaths.h"
-
-extern char** environ;
 
 using namespace skg;
 using nlohmann::json;
@@ -52,18 +49,8 @@ std::string bytesOf(const fs::path& p) {
 // skingraph-cook started in the background (its own PID, for signals).
 struct BackgroundCook {
   pid_t pid = -1;
-  explicit BackgroundCook(const std::vector<std::string>& args, const fs::path& log) {
-    std::vector<std::string> argv{test::cookExecutable().string()};
-    argv.insert(argv.end(), args.begin(), args.end());
-    std::vector<char*> cargv;
-    for (auto& a : argv) cargv.push_back(a.data());
-    cargv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    EXPECT_EQ(posix_spawn(&pid, cargv[0], &actions, nullptr, cargv.data(), environ), 0);
-    posix_spawn_file_actions_destroy(&actions);
+  explicit BackgroundCook(const std::vector<std::string>& args, const fs::path& log) : pid(test::spawnCook(args, log)) {
+    EXPECT_GT(pid, 0) << "skingraph-cook could not be started";
   }
   // The exit code, or 128 + the signal that ended it.
   int wait() {

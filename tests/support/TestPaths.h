@@ -1,6 +1,7 @@
 #pragma once
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace skg::test {
 
@@ -30,6 +31,9 @@ struct CommandResult {
 };
 // Runs a shell command line, capturing its output.
 CommandResult runCommand(const std::string& commandLine);
+// Starts skingraph-cook with `args` (no shell), stdout and stderr into `log`;
+// the child's PID, or -1 when it could not be started.
+int spawnCook(const std::vector<std::string>& args, const std::filesystem::path& log);
 std::string readText(const std::filesystem::path& path);
 
 }  // namespace skg::test
