@@ -18,12 +18,21 @@ quick=0
 bash scripts/install-deps.sh
 [ -f build-sanitize/build.ninja ] || cmake --preset sanitize >/dev/null
 cmake --build build-sanitize --parallel "$(nproc)" --target test_graph_runtime test_nodes test_app skingraph-cook
-export ASAN_OPTIONS="detect_leaks=1:fast_unwind_on_malloc=0:halt_on_error=1:detect_stack_use_after_return=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0"
-exclude='^(EditorFiles|EditorWindow)\.'
+asan="detect_leaks=1:halt_on_error=1:detect_stack_use_after_return=0"
+# Tests that render (llvmpipe JIT-compiles shaders): with slow unwinding,
+# ASan's malloc hook re-enters libgcc's unwinder while LLVM registers its EH
+# frames under the unwinder's lock, and the process deadlocks. They run with
+# fast unwinding; the others with full stacks, which leak suppressions need
+# (Debian's libstdc++ has no frame pointers).
+rendering='Presets\.(FullFace|LeePerrySmith)|ProcessResources|Preview\.'
+exclude='^(EditorFiles|EditorWindow)\.|_NOT_BUILT$'
 if [ $quick = 1 ]; then
-  exclude='^(EditorFiles|EditorWindow|BadInputCorpus)\.|ParallelCooksOfOnePath|FiveCooksSharing|PatchSynthesis\.Faithful|EveryRegionPreset|AHundredThousandNode|TwoCooksOfTheDefaultGraph|AKillDuringASave'
+  exclude="$exclude|^BadInputCorpus\.|ParallelCooksOfOnePath|FiveCooksSharing|PatchSynthesis\.Faithful|EveryRegionPreset|AHundredThousandNode|TwoCooksOfTheDefaultGraph|AKillDuringASave"
 fi
 cd build-sanitize
-ctest --output-on-failure --parallel "$(nproc)" -E "$exclude" --timeout 900
+status=0
+ASAN_OPTIONS="$asan:fast_unwind_on_malloc=0" ctest --output-on-failure --parallel "$(nproc)" -E "$exclude|$rendering" --timeout 900 || status=1
+ASAN_OPTIONS="$asan" ctest --output-on-failure --parallel "$(nproc)" -R "$rendering" -E "$exclude" --timeout 900 || status=1
+exit $status
