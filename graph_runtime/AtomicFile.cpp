@@ -263,7 +263,7 @@ AtomicFile::AtomicFile(const fs::path& destination, AtomicWriteOptions options)
     if (fd_ < 0 && errno != EEXIST) break;
   }
   if (fd_ < 0) throw std::runtime_error(name + ": cannot create a temporary file in " + folder.string() + " (" + std::strerror(errno) + ")");
-  registerTemporary(temporary_.c_str());
+  temporarySlot_ = registerTemporary(temporary_.c_str());
 }
 
 AtomicFile::~AtomicFile() { discard(); }
@@ -274,7 +274,8 @@ void AtomicFile::discard() {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   ::unlink(temporary_.c_str());
-  unregisterTemporary(temporary_.c_str());
+  unregisterTemporary(temporarySlot_);
+  temporarySlot_ = -1;
 }
 
 void AtomicFile::fail(const std::string& what, int error) {
@@ -310,7 +311,8 @@ void AtomicFile::commit() {
   if (::close(fd) != 0) fail("closing the written file failed", errno);
   if (::rename(temporary_.c_str(), target_.c_str()) != 0) fail("cannot move the written file into place", errno);
   committed_ = true;
-  unregisterTemporary(temporary_.c_str());
+  unregisterTemporary(temporarySlot_);
+  temporarySlot_ = -1;
   if (options_.durable) {
     const int dfd = ::open(target_.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dfd >= 0) {

@@ -83,6 +83,7 @@ private:
   std::filesystem::path destination_, target_, temporary_;
   AtomicWriteOptions options_;
   int fd_ = -1;
+  int temporarySlot_ = -1;  // its TemporaryRegistry.h slot, for a second signal's clean-up
   bool committed_ = false;
   bool replacing_ = false;  // an existing target whose mode and owner are kept
   unsigned mode_ = 0, uid_ = 0, gid_ = 0;

@@ -20,28 +20,27 @@ Slot slots[kSlots];
 
 }  // namespace
 
-void registerTemporary(const char* path) {
+int registerTemporary(const char* path) {
   const std::size_t n = std::strlen(path);
-  if (n >= sizeof(Slot::path)) return;
-  for (Slot& s : slots) {
+  if (n >= sizeof(Slot::path)) return -1;
+  for (int i = 0; i < kSlots; ++i) {
+    Slot& s = slots[i];
     int expected = 0;
     if (!s.state.compare_exchange_strong(expected, 1)) continue;
     std::memcpy(s.path, path, n + 1);
     s.state.store(2);
-    return;
+    return i;
   }
+  return -1;
 }
 
-void unregisterTemporary(const char* path) {
-  for (Slot& s : slots) {
-    if (s.state.load() != 2 || std::strcmp(s.path, path) != 0) continue;
-    int expected = 2;
-    if (s.state.compare_exchange_strong(expected, 1)) {
-      s.path[0] = '\0';
-      s.state.store(0);
-      return;
-    }
-  }
+void unregisterTemporary(int slot) {
+  if (slot < 0 || slot >= kSlots) return;
+  Slot& s = slots[slot];
+  int expected = 2;
+  if (!s.state.compare_exchange_strong(expected, 1)) return;
+  s.path[0] = '\0';
+  s.state.store(0);
 }
 
 int removeOpenTemporaries() {

@@ -8,8 +8,12 @@
 
 namespace skg {
 
-void registerTemporary(const char* path);    // a path longer than a slot, or a full table: not registered
-void unregisterTemporary(const char* path);
+// Returns the slot that holds `path`, for unregisterTemporary; -1 when it
+// could not be registered (a path longer than a slot, or a full table).
+int registerTemporary(const char* path);
+// Empties the caller's own slot (-1: nothing). By slot, not by path: a search
+// by path would read the other threads' slots while they are being emptied.
+void unregisterTemporary(int slot);
 // Async-signal-safe: unlinks every registered temporary. Returns how many.
 int removeOpenTemporaries();
 int openTemporaryCount();
