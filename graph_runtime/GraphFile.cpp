@@ -93,22 +93,22 @@ Graph graphFromCheckedJson(const json& input, const NodeRegistry& registry, cons
   for (std::size_t i = 0; i < doc["nodes"].size(); ++i) {
     const json& n = doc["nodes"][i];
     const std::string at = "/nodes/" + std::to_string(i);
+    // "g.json: node 3 (/nodes/3/id)" before the id is known, "node 'mold' (...)" after.
+    auto byIndex = [&](const std::string& field) { return source + ": node " + std::to_string(i) + " (" + at + field + ")"; };
     auto valueText = [&](const char* field) { return n.contains(field) ? jsonForMessage(n[field]) : std::string("missing"); };
     if (!n.is_object())
-      throw GraphError(source + ": node " + std::to_string(i) + " (" + at + ") must be an object with string fields \"id\" and \"type\", not " +
-                       jsonForMessage(n));
-    if (!n.contains("id") || !n["id"].is_string())
-      throw GraphError(source + ": node " + std::to_string(i) + " (" + at + "/id): \"id\" must be a string, not " + valueText("id"));
+      throw GraphError(byIndex("") + " must be an object with string fields \"id\" and \"type\", not " + jsonForMessage(n));
+    if (!n.contains("id") || !n["id"].is_string()) throw GraphError(byIndex("/id") + ": \"id\" must be a string, not " + valueText("id"));
     const std::string id = n["id"].get<std::string>();
+    auto byId = [&](const std::string& field) { return source + ": node '" + id + "' (" + at + field + ")"; };
     if (!n.contains("type") || !n["type"].is_string())
-      throw GraphError(source + ": node '" + id + "' (" + at + "/type): \"type\" must be a string, not " + valueText("type"));
+      throw GraphError(byId("/type") + ": \"type\" must be a string, not " + valueText("type"));
     const std::string type = n["type"].get<std::string>();
     const NodeTypeInfo* info = registry.find(type);
-    if (!info) throw GraphError(source + ": node '" + id + "' (" + at + "/type): unknown node type '" + type + "'");
+    if (!info) throw GraphError(byId("/type") + ": unknown node type '" + type + "'");
     json params = n.value("params", json::object());
-    if (!params.is_object())
-      throw GraphError(source + ": node '" + id + "' (" + at + "/params): \"params\" must be an object, not " + jsonForMessage(params));
-    const std::string versionAt = source + ": node '" + id + "' (" + at + "/type_version)";
+    if (!params.is_object()) throw GraphError(byId("/params") + ": \"params\" must be an object, not " + jsonForMessage(params));
+    const std::string versionAt = byId("/type_version");
     const int typeVersion = n.contains("type_version") ? exactVersion(n["type_version"], 1, info->version, versionAt + ": \"type_version\"") : 1;
     if (typeVersion > info->version)
       throw GraphError(versionAt + ": written for " + type + " version " + n["type_version"].dump() + ", newer than this program's version " +
@@ -121,11 +121,11 @@ Graph graphFromCheckedJson(const json& input, const NodeRegistry& registry, cons
         try {
           g.setParamJson(id, it.key(), it.value());
         } catch (const GraphError& e) {
-          throw GraphError(std::string(e.what()) + " (/nodes/" + std::to_string(i) + "/params/" + it.key() + ")");
+          throw GraphError(std::string(e.what()) + " (" + at + "/params/" + it.key() + ")");
         }
       }
       if (n.contains("ui")) {
-        if (!n["ui"].is_object()) throw GraphError("node '" + id + "' (/nodes/" + std::to_string(i) + "/ui): \"ui\" must be an object");
+        if (!n["ui"].is_object()) throw GraphError("node '" + id + "' (" + at + "/ui): \"ui\" must be an object");
         g.setUi(id, n["ui"]);
       }
     } catch (const GraphError& e) {
@@ -138,20 +138,19 @@ Graph graphFromCheckedJson(const json& input, const NodeRegistry& registry, cons
     std::map<std::string, std::size_t> linkInto;
     for (std::size_t i = 0; i < doc["links"].size(); ++i) {
       const json& l = doc["links"][i];
+      auto linkAt = [&](const std::string& field) { return source + ": link " + std::to_string(i) + " (/links/" + std::to_string(i) + field + ")"; };
       if (!l.is_object() || !l.contains("from") || !l.contains("to") || !l["from"].is_string() || !l["to"].is_string())
-        throw GraphError(source + ": link " + std::to_string(i) + " (/links/" + std::to_string(i) +
-                         "): needs string fields \"from\" and \"to\" (NODE.PORT)");
+        throw GraphError(linkAt("") + ": needs string fields \"from\" and \"to\" (NODE.PORT)");
       if (l.contains("key") && !l["key"].is_string())
-        throw GraphError(source + ": link " + std::to_string(i) + " (/links/" + std::to_string(i) + "/key): \"key\" must be a string, not " +
-                         l["key"].dump());
+        throw GraphError(linkAt("/key") + ": \"key\" must be a string, not " + l["key"].dump());
       const std::string to = l["to"].get<std::string>(), key = l.contains("key") ? l["key"].get<std::string>() : "";
       if (const auto [it, fresh] = linkInto.emplace(to + (key.empty() ? "" : "[" + key + "]"), i); !fresh)
-        throw GraphError(source + ": link " + std::to_string(i) + " (/links/" + std::to_string(i) + "): input '" + to +
-                         (key.empty() ? "" : "' key '" + key) + "' is already linked by link " + std::to_string(it->second));
+        throw GraphError(linkAt("") + ": input '" + to + (key.empty() ? "" : "' key '" + key) + "' is already linked by link " +
+                         std::to_string(it->second));
       try {
         g.connect(l["from"].get<std::string>(), to, key);
       } catch (const GraphError& e) {
-        throw GraphError(source + ": link " + std::to_string(i) + " (/links/" + std::to_string(i) + "): " + e.what());
+        throw GraphError(linkAt("") + ": " + e.what());
       }
     }
     try {

@@ -19,13 +19,19 @@ std::string formatNumber(double v) {
   return s.str();
 }
 
+// Text echoed in messages: a 100 kB value is not repeated back whole.
+std::string quoted(const std::string& text) {
+  if (text.size() <= 80) return "'" + text + "'";
+  return "'" + text.substr(0, 80) + "...' (" + std::to_string(text.size()) + " characters)";
+}
+
 // JSON given as text (--set): bounded in depth like every user document, and
 // refused with what was expected rather than parsed half-way.
 json jsonFromText(const std::string& text, const char* expected) {
   if (jsonNestingDepth(text, kMaxJsonDepth) > kMaxJsonDepth)
     throw ParamError(std::string("expected ") + expected + ", got JSON nested more than " + std::to_string(kMaxJsonDepth) + " levels deep");
   json parsed = json::parse(text, nullptr, false);
-  if (parsed.is_discarded()) throw ParamError(std::string("expected ") + expected + ", got '" + text.substr(0, 80) + (text.size() > 80 ? "...'" : "'"));
+  if (parsed.is_discarded()) throw ParamError(std::string("expected ") + expected + ", got " + quoted(text));
   return parsed;
 }
 
@@ -88,12 +94,6 @@ ParamSpec makeSpec(std::string name, ParamType type, ParamValue def, std::string
   return s;
 }
 
-
-// Text echoed in messages: a 100 kB value is not repeated back whole.
-std::string quoted(const std::string& text) {
-  if (text.size() <= 80) return "'" + text + "'";
-  return "'" + text.substr(0, 80) + "...' (" + std::to_string(text.size()) + " characters)";
-}
 
 }  // namespace
 

@@ -65,11 +65,13 @@ std::string cookUsage() {
 namespace {
 
 // A number in (0, max]; the message names the flag and the text.
-double parsePositive(const std::string& flag, const std::string& text, double max) {
+double parsePositive(const std::string& flag, const std::string& text, double max, const std::string& what = "a number",
+                     const std::string& example = "") {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || *end || !(v > 0.0 && v <= max))
-    throw std::invalid_argument(flag + ": '" + text + "' is not a number in (0, " + std::to_string(static_cast<long long>(max)) + "]");
+    throw std::invalid_argument(flag + ": '" + text + "' is not " + what + " in (0, " + std::to_string(static_cast<long long>(max)) + "]" +
+                                example);
   return v;
 }
 
@@ -107,10 +109,7 @@ CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
     else if (inlineOr("--cache-dir", v)) cl.cacheDir = v;
     else if (inlineOr("--threads", v)) cl.threads = static_cast<int>(parseCount("--threads", v, 1, 1024));
     else if (inlineOr("--proxy", v)) {
-      char* end = nullptr;
-      cl.proxy = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end || !(cl.proxy > 0.0 && cl.proxy <= 1.0))
-        throw std::invalid_argument("--proxy: '" + v + "' is not a scale in (0, 1] (e.g. 0.25)");
+      cl.proxy = parsePositive("--proxy", v, 1.0, "a scale", " (e.g. 0.25)");
     } else if (inlineOr("--max-seconds", v)) {
       cl.limits.maxSeconds = parsePositive("--max-seconds", v, 1e9);
     } else if (inlineOr("--max-memory-gb", v)) {

@@ -13,8 +13,10 @@ namespace skg {
 namespace {
 
 // Seconds per Wei-Levoy distance term (estimateWeiLevoyWork), measured on the
-// benchmark machine (bench/, 2 cores; the search runs on one).
-constexpr double kSecondsPerDistanceTerm = 0.4e-9;  // 0.34-0.45 ns from 64-512 px outputs, both searches
+// benchmark machine (bench/, 2 cores; the search runs on one):
+// bench_synthesis --benchmark_filter=CostCalibration gives 0.41 ns exhaustive
+// and 0.54 ns TSVQ; cooks of the default mold gave 0.34-0.45 ns.
+constexpr double kSecondsPerDistanceTerm = 0.4e-9;
 
 // The exemplar resampled by `scale` (area filter, renormalised; the mask by
 // nearest texel): coarser texels, the same structures.
@@ -89,8 +91,8 @@ NodeTypeInfo makeSynthesizeNode() {
       o.progress = progress;
       const WeiLevoyWork work = estimateWeiLevoyWork(exemplarNormals.size(), o);
       ctx.checkCost({work.distanceTerms * kSecondsPerDistanceTerm, work.bytes,
-                     "Wei-Levoy synthesis (search=" + p.getString("search") + ", " + std::to_string(width) + " x " + std::to_string(height) +
-                         " from a " + std::to_string(exemplarNormals.cols) + " x " + std::to_string(exemplarNormals.rows) + " exemplar)",
+                     "Wei-Levoy synthesis (search=" + p.getString("search") + ", " + sizeText(width, height) + " from a " +
+                         sizeText(exemplarNormals.cols, exemplarNormals.rows) + " exemplar)",
                      "lower width and height, shrink the exemplar (exemplar_scale), or use search=tsvq or method=patch"});
       out = synthesizeWeiLevoy(exemplarNormals, exemplarMask, o);
     } else {

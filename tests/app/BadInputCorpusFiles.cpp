@@ -16,13 +16,6 @@ using nlohmann::json;
 
 namespace {
 
-std::string bytesOf(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-void put(const fs::path& p, const std::string& bytes) { std::ofstream(p, std::ios::binary) << bytes; }
-
 // Noise, so that every format's pixel data fills most of its file (a smooth
 // gradient compresses to a few bytes, and a cut at 99% would only drop the end marker).
 cv::Mat testImage(int size) {
@@ -70,15 +63,15 @@ std::vector<BadInputCase> imageCases(const fs::path& dir) {
     ImageWriteOptions o;
     if (std::string(ext) == ".jpg") o.bitDepth = BitDepth::U8;
     writeImageFile(whole, testImage(96), o);
-    for (const auto& [what, bytes] : brokenVariants(bytesOf(whole))) {
+    for (const auto& [what, bytes] : brokenVariants(readText(whole))) {
       const fs::path f = dir / ("bad" + std::to_string(n++) + ext);
-      put(f, bytes);
+      writeBytes(f, bytes);
       add(std::string(ext + 1) + " " + what, f, {});
     }
   }
   {
     // A PNG whose header declares 200000 x 150000 pixels: refused before allocating.
-    std::string png = bytesOf(dir / "whole.png");
+    std::string png = readText(dir / "whole.png");
     auto be = [&](std::size_t at, std::uint32_t v) {
       for (int i = 0; i < 4; ++i) png[at + i] = char((v >> (24 - 8 * i)) & 0xff);
     };
@@ -90,7 +83,7 @@ std::vector<BadInputCase> imageCases(const fs::path& dir) {
       for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xedb88320u & (0u - (c & 1u)));
     }
     be(29, ~c);
-    put(dir / "huge.png", png);
+    writeBytes(dir / "huge.png", png);
     add("a header declaring 30 gigapixels", dir / "huge.png", {"--max-memory-gb"});
   }
   {
@@ -134,7 +127,7 @@ std::vector<BadInputCase> photoSetCases(const fs::path& dir) {
     fs::create_directories(folder);
     for (const auto& e : fs::directory_iterator(example))
       if (e.path().extension() == ".png") fs::copy_file(e.path(), folder / e.path().filename());
-    put(folder / "lights.json", replaced ? replaced->dump(1) : rawLights);
+    writeBytes(folder / "lights.json", replaced ? replaced->dump(1) : rawLights);
     if (change) change(folder);
     cases.push_back({"photo set: " + what, {(presets() / "capture.json").string(), "--set", "photos.path=" + folder.string()},
                      std::move(culprit), 1});
@@ -164,8 +157,8 @@ std::vector<BadInputCase> photoSetCases(const fs::path& dir) {
   capture("nested 100000 deep", nullptr, std::string(100000, '[') + std::string(100000, ']'), nullptr, {"lights.json"});
   capture("an empty lights.json", nullptr, "", nullptr, {"lights.json"});
   capture("a truncated photo", &lights, "", [](const fs::path& f) {
-    const std::string b = bytesOf(f / "photo_2.png");
-    put(f / "photo_2.png", b.substr(0, b.size() / 2));
+    const std::string b = readText(f / "photo_2.png");
+    writeBytes(f / "photo_2.png", b.substr(0, b.size() / 2));
   }, {"photo_2.png"});
   capture("a photo of another size", &lights, "", [](const fs::path& f) {
     writeImageFile(f / "photo_5.png", cv::Mat(10, 12, CV_32FC3, cv::Scalar(0.5, 0.5, 0.5)), {});
@@ -180,9 +173,9 @@ std::vector<BadInputCase> photoSetCases(const fs::path& dir) {
     const fs::path folder = dir / ("dil" + std::to_string(n++));
     fs::create_directories(folder);
     for (int i = 0; i < 4; ++i) fs::copy_file(example / ("photo_" + std::to_string(i) + ".png"), folder / ("p" + std::to_string(i) + ".png"));
-    put(folder / "filenames.txt", names);
-    put(folder / "light_directions.txt", dirs);
-    if (!intens.empty()) put(folder / "light_intensities.txt", intens);
+    writeBytes(folder / "filenames.txt", names);
+    writeBytes(folder / "light_directions.txt", dirs);
+    if (!intens.empty()) writeBytes(folder / "light_intensities.txt", intens);
     cases.push_back({"DiLiGenT: " + what, {(presets() / "capture.json").string(), "--set", "photos.path=" + folder.string()},
                      std::move(culprit), 1});
   };
@@ -210,7 +203,7 @@ std::vector<BadInputCase> meshCases(const fs::path& dir) {
    "links":[{"from":"load.mesh","to":"bake.mesh"},{"from":"bake.mesh","to":"save.mesh"},{"from":"bake.frames","to":"save.frames"}]})";
   std::vector<BadInputCase> cases;
   auto add = [&](const std::string& what, const std::string& file, const std::string& bytes, std::vector<std::string> culprit = {}) {
-    put(dir / file, bytes);
+    writeBytes(dir / file, bytes);
     culprit.insert(culprit.begin(), file);
     cases.push_back({"mesh: " + what, {graph, "--set", "load.path=" + (dir / file).string()}, std::move(culprit), 1});
   };

@@ -41,11 +41,6 @@ std::vector<std::string> temporariesUnder(const fs::path& dir) {
   return found;
 }
 
-std::string bytesOf(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 // skingraph-cook started in the background (its own PID, for signals).
 struct BackgroundCook {
   pid_t pid = -1;
@@ -97,7 +92,7 @@ TEST_F(OutputSafety, ParallelCooksOfOnePathAlwaysLeaveOneWholeFile) {
   writeGraph("b.json", moldGraph(256, 2, "face.exr"));
   ASSERT_EQ(cook(d("a.json") + " --quiet --output-dir " + d("ref_a")).exitCode, 0);
   ASSERT_EQ(cook(d("b.json") + " --quiet --output-dir " + d("ref_b")).exitCode, 0);
-  const std::string a = bytesOf(dir / "ref_a" / "face.exr"), b = bytesOf(dir / "ref_b" / "face.exr");
+  const std::string a = test::readText(dir / "ref_a" / "face.exr"), b = test::readText(dir / "ref_b" / "face.exr");
   ASSERT_NE(a, b);
   const std::string common = " --quiet --threads 1 --output-dir " + d("shared");
   int sawA = 0, sawB = 0;
@@ -105,7 +100,7 @@ TEST_F(OutputSafety, ParallelCooksOfOnePathAlwaysLeaveOneWholeFile) {
     const auto r = test::runCommand("(" + test::cookExecutable().string() + " " + d("a.json") + common + ") & (" +
                                     test::cookExecutable().string() + " " + d("b.json") + common + "); s=$?; wait $! || s=1; exit $s");
     ASSERT_EQ(r.exitCode, 0) << "round " << round << ": " << r.output;
-    const std::string got = bytesOf(dir / "shared" / "face.exr");
+    const std::string got = test::readText(dir / "shared" / "face.exr");
     ASSERT_TRUE(got == a || got == b) << "round " << round << ": the file matches neither cook (" << got.size() << " bytes)";
     (got == a ? sawA : sawB)++;
   }
@@ -155,7 +150,7 @@ TEST_F(OutputSafety, AnExistingFileOfAnotherKindIsNeverReplacedByASink) {
   auto r = cook(d("stats.json") + " --output-dir " + d(""));
   EXPECT_EQ(r.exitCode, 1) << r.output;
   EXPECT_NE(r.output.find("look.json: already exists and holds a PNG image, not JSON"), std::string::npos) << r.output;
-  EXPECT_EQ(bytesOf(dir / "look.json"), png);
+  EXPECT_EQ(test::readText(dir / "look.json"), png);
   writeGraph("save.json", R"({"format":"skingraph","version":2,"nodes":[
     {"id":"mold","type":"VirtualMold","params":{"size":32}},
     {"id":"save","type":"SaveImage","params":{"path":"notes.png"}}],
@@ -177,7 +172,7 @@ TEST_F(OutputSafety, TruncatedTiffAndJpegInputsAreRefusedWithTheFileNamed) {
     double keep;
   };
   for (const Case& c : {Case{"tif", 0.5}, Case{"tif", 0.95}, Case{"jpg", 0.5}, Case{"jpg", 0.9}}) {
-    const std::string bytes = bytesOf(dir / ("full." + c.name));
+    const std::string bytes = test::readText(dir / ("full." + c.name));
     const std::string cut = "cut_" + std::to_string(int(c.keep * 100)) + "." + c.name;
     std::ofstream(dir / cut, std::ios::binary) << bytes.substr(0, static_cast<std::size_t>(bytes.size() * c.keep));
     writeGraph("g.json", R"({"format":"skingraph","version":2,"nodes":[
@@ -225,7 +220,7 @@ TEST_F(OutputSafety, ReportsWriteNonUtf8PathsWithEscapes) {
 TEST_F(OutputSafety, AKillDuringASaveLeavesNoTemporaryAfterTheNextCook) {
   writeGraph("g.json", moldGraph(1024, 3, "face.exr"));
   ASSERT_EQ(cook(d("g.json") + " --quiet --output-dir " + d("out")).exitCode, 0);
-  const std::string whole = bytesOf(dir / "out" / "face.exr");
+  const std::string whole = test::readText(dir / "out" / "face.exr");
   int killedMidSave = 0;
   for (int trial = 0; trial < 5; ++trial) {
     BackgroundCook c({(dir / "g.json").string(), "--quiet", "--output-dir", (dir / "out").string()}, dir / "log.txt");
@@ -236,10 +231,10 @@ TEST_F(OutputSafety, AKillDuringASaveLeavesNoTemporaryAfterTheNextCook) {
     kill(c.pid, SIGKILL);
     EXPECT_EQ(c.wait(), 128 + SIGKILL);
     killedMidSave += !temporariesUnder(dir / "out").empty();
-    EXPECT_EQ(bytesOf(dir / "out" / "face.exr"), whole) << "the previous file is whole after a kill";
+    EXPECT_EQ(test::readText(dir / "out" / "face.exr"), whole) << "the previous file is whole after a kill";
     ASSERT_EQ(cook(d("g.json") + " --quiet --output-dir " + d("out")).exitCode, 0);
     EXPECT_TRUE(temporariesUnder(dir / "out").empty()) << "trial " << trial << ": the next cook removes a killed cook's temporary";
-    EXPECT_EQ(bytesOf(dir / "out" / "face.exr"), whole);
+    EXPECT_EQ(test::readText(dir / "out" / "face.exr"), whole);
   }
   EXPECT_GE(killedMidSave, 3) << "the kills must land during saves for this test to mean anything";
   std::cout << killedMidSave << " of 5 kills left a temporary; the next cook removed every one\n";
@@ -280,7 +275,7 @@ TEST_F(OutputSafety, WritingThroughALinkKeepsTheLinkAndTheFileKeepsItsMode) {
   ASSERT_EQ(::stat((dir / "library" / "face.exr").c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 07777, 0600u);
   ASSERT_EQ(cook(d("g2.json") + " --quiet --output-dir " + d("ref")).exitCode, 0);
-  EXPECT_EQ(bytesOf(dir / "library" / "face.exr"), bytesOf(dir / "ref" / "face.exr")) << "the link's target holds the new file";
+  EXPECT_EQ(test::readText(dir / "library" / "face.exr"), test::readText(dir / "ref" / "face.exr")) << "the link's target holds the new file";
 }
 
 TEST_F(OutputSafety, TwoCooksOfTheDefaultGraphGiveIdenticalBytes) {
@@ -290,15 +285,15 @@ TEST_F(OutputSafety, TwoCooksOfTheDefaultGraphGiveIdenticalBytes) {
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir / "one")) {
     ++files;
-    EXPECT_EQ(bytesOf(e.path()), bytesOf(dir / "two" / e.path().filename())) << e.path().filename() << " differs";
+    EXPECT_EQ(test::readText(e.path()), test::readText(dir / "two" / e.path().filename())) << e.path().filename() << " differs";
   }
   EXPECT_GE(files, 10);
   // --stamp is the opt-in for date and host.
   writeGraph("g.json", moldGraph(32, 1, "face.exr"));
   ASSERT_EQ(cook(d("g.json") + " --quiet --stamp --output-dir " + d("stamped")).exitCode, 0);
-  const std::string stamped = bytesOf(dir / "stamped" / "face.exr");
+  const std::string stamped = test::readText(dir / "stamped" / "face.exr");
   ASSERT_EQ(cook(d("g.json") + " --quiet --output-dir " + d("plain")).exitCode, 0);
-  const std::string plain = bytesOf(dir / "plain" / "face.exr");
+  const std::string plain = test::readText(dir / "plain" / "face.exr");
   // An EXR header attribute is name\0 type\0 int32 size, value; capDate is OpenEXR's date.
   auto capDateLength = [](const std::string& exr) {
     const std::string key("capDate\0string\0", 15);
@@ -333,11 +328,11 @@ int damageCacheEntries(const fs::path& cache) {
   for (const auto& e : fs::recursive_directory_iterator(cache)) {
     if (!e.is_regular_file()) continue;
     const fs::path p = e.path();
-    std::string bytes = bytesOf(p);
+    std::string bytes = test::readText(p);
     if (n % 3 == 0) bytes[bytes.size() / 2] ^= 0x5a;
     if (n % 3 == 1) bytes.resize(bytes.size() / 3);
     if (n % 3 == 2) bytes.assign(bytes.size(), 'x');
-    std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes;
+    test::writeBytes(p, bytes);
     ++n;
   }
   return n;
@@ -347,7 +342,7 @@ int damageCacheEntries(const fs::path& cache) {
 TEST_F(OutputSafety, FiveCooksSharingOneCacheFolderNeverCorruptAnEntryOrAnOutput) {
   writeGraph("g.json", cachedGraph());
   ASSERT_EQ(cook(d("g.json") + " --quiet --output-dir " + d("ref")).exitCode, 0);
-  const std::string refExr = bytesOf(dir / "ref" / "flat.exr"), refPng = bytesOf(dir / "ref" / "grown.png");
+  const std::string refExr = test::readText(dir / "ref" / "flat.exr"), refPng = test::readText(dir / "ref" / "grown.png");
   ASSERT_FALSE(refExr.empty());
   ASSERT_FALSE(refPng.empty());
   constexpr int kRounds = 10, kCooks = 5, kDamagedRound = 5;
@@ -367,8 +362,8 @@ TEST_F(OutputSafety, FiveCooksSharingOneCacheFolderNeverCorruptAnEntryOrAnOutput
     for (int i = 0; i < kCooks; ++i) {
       const std::string tag = std::to_string(round) + "_" + std::to_string(i);
       ASSERT_EQ(cooks[i]->wait(), 0) << "round " << round << " cook " << i << ": " << test::readText(dir / ("log" + tag + ".txt"));
-      EXPECT_EQ(bytesOf(dir / ("out" + tag) / "flat.exr"), refExr) << "round " << round << " cook " << i;
-      EXPECT_EQ(bytesOf(dir / ("out" + tag) / "grown.png"), refPng) << "round " << round << " cook " << i;
+      EXPECT_EQ(test::readText(dir / ("out" + tag) / "flat.exr"), refExr) << "round " << round << " cook " << i;
+      EXPECT_EQ(test::readText(dir / ("out" + tag) / "grown.png"), refPng) << "round " << round << " cook " << i;
       const json report = json::parse(test::readText(dir / ("r" + tag + ".json")));
       // Once a round has stored the entries, every cook after it takes flat and
       // grow from the cache (mold is then not needed); damaged ones are recomputed.

@@ -25,13 +25,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string bytesOf(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-void putBytes(const fs::path& p, const std::string& bytes) { std::ofstream(p, std::ios::binary) << bytes; }
-
 // Runs `work` in a child process and waits: exit 0 expected.
 void inChild(const std::function<void()>& work) {
   const pid_t child = ::fork();
@@ -68,12 +61,12 @@ using MakeWriter = std::function<Writer(bool fresh)>;
 void killWhileWriting(const fs::path& dir, const std::string& name, int maxDelayMs, const MakeWriter& makeWriter) {
   inChild([&] { makeWriter(false)(dir / ("old-" + name)); });
   inChild([&] { makeWriter(true)(dir / ("new-" + name)); });
-  const std::string oldBytes = bytesOf(dir / ("old-" + name)), newBytes = bytesOf(dir / ("new-" + name));
+  const std::string oldBytes = test::readText(dir / ("old-" + name)), newBytes = test::readText(dir / ("new-" + name));
   ASSERT_NE(oldBytes, newBytes);
   const fs::path out = dir / "out";
   fs::create_directories(out);
   const fs::path target = out / name;
-  putBytes(target, oldBytes);
+  test::writeBytes(target, oldBytes);
   int sawNew = 0;
   const test::KillTrialCounts counts = test::runKillTrials(
       20, out,
@@ -82,10 +75,10 @@ void killWhileWriting(const fs::path& dir, const std::string& name, int maxDelay
         return [write, target] { write(target); };
       },
       [&](int trial) {
-        const std::string now = bytesOf(target);
+        const std::string now = test::readText(target);
         EXPECT_TRUE(now == oldBytes || now == newBytes) << name << ", trial " << trial << ": " << now.size() << " bytes, neither file";
         sawNew += now == newBytes;
-        putBytes(target, oldBytes);
+        test::writeBytes(target, oldBytes);
       },
       7, maxDelayMs);
   EXPECT_EQ(counts.trials, 20);

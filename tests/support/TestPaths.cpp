@@ -70,6 +70,10 @@ int spawnCook(const std::vector<std::string>& args, const std::filesystem::path&
   return pid;
 }
 
+void writeBytes(const std::filesystem::path& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
 std::string readText(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream s;

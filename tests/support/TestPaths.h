@@ -34,7 +34,8 @@ CommandResult runCommand(const std::string& commandLine);
 // Starts skingraph-cook with `args` (no shell), stdout and stderr into `log`;
 // the child's PID, or -1 when it could not be started.
 int spawnCook(const std::vector<std::string>& args, const std::filesystem::path& log);
-std::string readText(const std::filesystem::path& path);
+std::string readText(const std::filesystem::path& path);  // the file's bytes ("" when it cannot be read)
+void writeBytes(const std::filesystem::path& path, const std::string& bytes);
 
 }  // namespace skg::test
 
