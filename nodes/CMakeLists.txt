@@ -44,6 +44,7 @@ target_sources(skingraph_nodes PRIVATE
   mesh/DefaultHeadNode.cpp
   mesh/LoadMeshNode.cpp
   mesh/MeshFile.cpp
+  mesh/MikkTSpace.cpp
   mesh/PlyHeader.cpp
   mesh/SaveMeshNode.cpp
   mesh/TangentBake.cpp

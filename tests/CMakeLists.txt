@@ -39,6 +39,7 @@ skingraph_test(test_nodes
     nodes/test_capture.cpp
     nodes/test_synthesis.cpp
     nodes/test_mesh.cpp
+    nodes/test_mikktspace.cpp
     nodes/test_default_head.cpp
     nodes/test_assembly.cpp
     nodes/test_kill_during_write.cpp
