@@ -14,7 +14,7 @@ namespace skg {
 namespace {
 
 constexpr char kMagic[8] = {'S', 'K', 'G', 'C', 'A', 'C', 'H', 'E'};
-constexpr std::uint32_t kEntryVersion = 1;
+constexpr std::uint32_t kEntryVersion = 2;  // 2: normal maps carry their space
 
 Hash128 checksum(const unsigned char* data, std::size_t size) {
   Hasher h;

@@ -8,6 +8,7 @@
 #include "capture/PhotometricStereoNode.h"
 #include "capture/PickPhotoNode.h"
 #include "capture/VirtualMoldNode.h"
+#include "export/TangentSpaceBakeNode.h"
 #include "mesh/DefaultHeadNode.h"
 #include "mesh/LoadMeshNode.h"
 #include "mesh/SaveMeshNode.h"
@@ -35,6 +36,7 @@ void registerBuiltinNodes(NodeRegistry& registry) {
   registry.add(makeLoadMeshNode());
   registry.add(makeTangentBakeNode());
   registry.add(makeSaveMeshNode());
+  registry.add(makeTangentSpaceBakeNode());
   registry.add(makeLafortuneViewNode());
   registry.add(makeRegionMaskNode());
   registry.add(makeRegionSelectNode());

@@ -45,6 +45,9 @@ target_sources(skingraph_nodes PRIVATE
   mesh/LoadMeshNode.cpp
   mesh/MeshFile.cpp
   mesh/MikkTSpace.cpp
+  export/GltfSpecularFit.cpp
+  export/TangentSpaceBake.cpp
+  export/TangentSpaceBakeNode.cpp
   mesh/PlyHeader.cpp
   mesh/SaveMeshNode.cpp
   mesh/TangentBake.cpp

@@ -18,6 +18,8 @@ NodeTypeInfo makeLoadNormalMapNode() {
       ParamSpec::choice("convention", "opengl", normalConventionOptions(), "the file's Y convention: opengl (+Y up) or directx (-Y)"),
       ParamSpec::choice("encoding", "auto", {"auto", "encoded", "raw"},
                         "auto: integer files hold (n+1)/2, float files raw xyz"),
+      ParamSpec::choice("space", "texture", {"texture", "tangent"},
+                        "texture: UV-aligned (captures, grown maps); tangent: a MikkTSpace map baked for a mesh (docs/interop.md)"),
   };
   t.kernel = std::make_shared<FunctionKernel>([](ComputeContext& ctx) {
     const auto path = ctx.resolveInputPath(ctx.params().getString("path"));
@@ -29,7 +31,8 @@ NodeTypeInfo makeLoadNormalMapNode() {
     const bool raw = enc == "raw" || (enc == "auto" && info.fileIsFloat);
     const NormalConvention conv = normalConventionFromOption(ctx.params().getString("convention"));
     cv::Mat normals = raw ? normalizeNormals(pixels, conv) : decodeNormals(pixels, conv);
-    ctx.setOutput("normals", std::make_shared<NormalMapValue>(std::move(normals)));
+    const NormalSpace space = ctx.params().getString("space") == "tangent" ? NormalSpace::Tangent : NormalSpace::Texture;
+    ctx.setOutput("normals", std::make_shared<NormalMapValue>(std::move(normals), cv::Mat(), space));
   });
   return t;
 }

@@ -81,6 +81,7 @@ void PreviewRenderer::setMesh(const MeshData& m, const TangentFramesData& f) {
                              std::to_string(m.positions.size()) + ": bake them from this mesh");
   std::vector<Vertex> v(m.positions.size());
   for (std::size_t i = 0; i < v.size(); ++i) v[i] = {m.positions[i], m.normals[i], m.uvs[i], f.dU[i], f.dV[i], f.normal[i]};
+  mikkTSpace_ = f.basis == "mikktspace";
   const MeshBounds b = meshBounds(m.positions);
   boundsMin_ = b.min;
   boundsMax_ = b.max;
@@ -187,13 +188,14 @@ void PreviewRenderer::updateLobeTable(const LafortuneBrdf& brdf) {
 
 PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
   const int lights = std::clamp(static_cast<int>(s.lights.size()), 1, 4);
-  const int index = 8 * (lights - 1) + (s.specular == SpecularMode::Pixel ? 4 : 0) + (s.fineStructure ? 2 : 0) +
-                    (s.output == PreviewOutput::Display ? 1 : 0);
+  const int index = 32 * (mikkTSpace_ ? 1 : 0) + 8 * (lights - 1) + (s.specular == SpecularMode::Pixel ? 4 : 0) +
+                    (s.fineStructure ? 2 : 0) + (s.output == PreviewOutput::Display ? 1 : 0);
   if (programs_[index]) return *programs_[index];
   std::string defines = "#version 330 core\n#define LIGHT_COUNT " + std::to_string(lights) + "\n";
   defines += s.specular == SpecularMode::Pixel ? "#define SPECULAR_PIXEL\n" : "#define SPECULAR_VERTEX\n";
   if (s.fineStructure) defines += "#define FINE_STRUCTURE\n";
   if (s.output == PreviewOutput::Display) defines += "#define DISPLAY_OUTPUT\n";
+  if (mikkTSpace_) defines += "#define BASIS_MIKKTSPACE\n";
   auto compile = [&](GLenum type, const std::string& src) {
     const GLuint sh = gl_.CreateShader(type);
     const char* text = src.c_str();

@@ -6,13 +6,19 @@
 //
 // Per vertex (object space): the light position is brought into object
 // space with the inverse object-to-world matrix (on the CPU, once a frame),
-// light and view vectors are formed and moved into texture space with
-// M_T = [dU dV N_uv] (L' = M_T^T L); they are interpolated and renormalised per
-// pixel, where the normal map's N gives N.L'. Diffuse: albedo / pi x N.L'.
-// Specular: the 3-lobe Lafortune BRDF on the vertex normal (`Vertex`, the
-// paper's 2001 limit) or on the per-pixel normal (`Pixel`, read from a table
-// of the lobes rebuilt when the BRDF changes: LobeTable.h). One program per
-// shading mode (branches on uniforms are not free on llvmpipe).
+// light and view vectors are formed and interpolated with the vertex's frame.
+// Per pixel, the map's normal t is taken through the interpolated frame,
+// n = normalize(t.x dU + t.y dV + t.z N_uv) (the paper's M_T = [dU dV N_uv];
+// for MikkTSpace frames dV is sign * cross(N, T) rebuilt per pixel), and lit
+// in object space. (The paper moved L and V into texture space instead,
+// L' = M_T^T L renormalised per pixel: the same for orthonormal frames, but
+// the paper frames of a real head are up to tens of degrees off orthogonal,
+// where that renormalisation distorts shading and no baked tangent-space map
+// can reproduce it.) Diffuse: albedo / pi x n.L. Specular: the 3-lobe
+// Lafortune BRDF on the vertex normal (`Vertex`, the paper's 2001 limit) or
+// on the per-pixel normal (`Pixel`, read from a table of the lobes rebuilt
+// when the BRDF changes: LobeTable.h). One program per shading mode and
+// basis (branches on uniforms are not free on llvmpipe).
 //
 // Textures and vertex buffers are uploaded by setMesh / setNormalMap /
 // setAlbedo only: a BRDF, light or camera change re-renders without
@@ -75,6 +81,8 @@ public:
   PreviewRenderer(const PreviewRenderer&) = delete;
   PreviewRenderer& operator=(const PreviewRenderer&) = delete;
 
+  // Frames of basis "mikktspace" (TangentBake) shade the normal map as a
+  // MikkTSpace tangent-space map; any other basis, as the paper's texture space.
   void setMesh(const MeshData& mesh, const TangentFramesData& frames);
   // Unit normals (CV_32FC3), row 0 at the top; mipmapped, trilinear + anisotropic.
   void setNormalMap(const cv::Mat& normals);
@@ -111,7 +119,8 @@ private:
   void updateLobeTable(const LafortuneBrdf& brdf);
 
   gl::Functions gl_;
-  std::array<std::unique_ptr<Program>, 32> programs_;  // lights x specular x fine x output
+  std::array<std::unique_ptr<Program>, 64> programs_;  // basis x lights x specular x fine x output
+  bool mikkTSpace_ = false;  // the mesh's frames are MikkTSpace (BASIS_MIKKTSPACE), not texture-space
   unsigned vao_ = 0, buffers_[3] = {0, 0, 0};
   unsigned normalTex_ = 0, albedoTex_ = 0;
   int indexCount_ = 0;

@@ -1,6 +1,10 @@
 #pragma once
 // GLSL 3.30 core sources of the preview, specialised by #defines:
-// SPECULAR_VERTEX or SPECULAR_PIXEL, FINE_STRUCTURE, DISPLAY_OUTPUT, and
+// SPECULAR_VERTEX or SPECULAR_PIXEL, FINE_STRUCTURE, DISPLAY_OUTPUT,
+// BASIS_MIKKTSPACE (a tangent-space map shaded as Blender, Unreal and glTF
+// clients do: the map's normal is taken through the interpolated,
+// unnormalised T and N with B = sign * cross(N, T); without it, through the
+// interpolated paper frame dU, dV, N_uv), and
 // LIGHT_COUNT (1-4): loops of a fixed count unroll, and only the varyings
 // the lights need are interpolated (interpolation is costly on llvmpipe).
 // The vertex lobes are evaluated analytically; the pixel lobes are read from
@@ -50,26 +54,41 @@ uniform vec3 uCameraObj;      // camera position in object space
 uniform vec4 uLightObj[LIGHT_COUNT];  // object space: xyz position (w = 1) or direction (w = 0)
 uniform vec3 uLightE[LIGHT_COUNT];    // colour x intensity
 out vec2 vUv;
-out vec3 vV;
-out vec3 vL[LIGHT_COUNT];
+out vec3 vPosition;  // object space: light and view directions are formed per pixel
 #ifdef SPECULAR_VERTEX
 out vec3 vSpecular;
 #endif
-vec3 toTexture(vec3 w) { return vec3(dot(aDU, w), dot(aDV, w), dot(aNuv, w)); }
-void main() {
-  vec3 V = normalize(uCameraObj - aPosition);
-  vV = toTexture(V);
-  vec3 n = normalize(aNormal);
-#ifdef SPECULAR_VERTEX
-  vSpecular = vec3(0.0);
+#ifdef FINE_STRUCTURE
+out vec3 vT;
+#ifdef BASIS_MIKKTSPACE
+out float vSign;
+#else
+out vec3 vB;
 #endif
+#endif
+out vec3 vN;
+void main() {
+  // The frame the map's normal is taken through (interpolated, unnormalised).
+  vN = aNuv;
+#ifdef FINE_STRUCTURE
+  vT = aDU;
+#ifdef BASIS_MIKKTSPACE
+  // aDU = T, aNuv = N, aDV = the vertex's bitangent sign * cross(N, T).
+  vSign = dot(aDV, cross(aNuv, aDU)) < 0.0 ? -1.0 : 1.0;
+#else
+  vB = aDV;
+#endif
+#endif
+  vPosition = aPosition;
+#ifdef SPECULAR_VERTEX
+  vec3 V = normalize(uCameraObj - aPosition);
+  vec3 n = normalize(aNormal);
+  vSpecular = vec3(0.0);
   for (int i = 0; i < LIGHT_COUNT; ++i) {
     vec3 L = uLightObj[i].w > 0.5 ? normalize(uLightObj[i].xyz - aPosition) : normalize(uLightObj[i].xyz);
-    vL[i] = toTexture(L);
-#ifdef SPECULAR_VERTEX
     vSpecular += lafortune(L, V, n) * uLightE[i] * max(dot(n, L), 0.0);
-#endif
   }
+#endif
   vUv = aUv;
   gl_Position = uViewProj * uModel * vec4(aPosition, 1.0);
 }
@@ -77,11 +96,21 @@ void main() {
 
 inline constexpr const char* kFragment = R"(
 in vec2 vUv;
-in vec3 vV;
-in vec3 vL[LIGHT_COUNT];
+in vec3 vPosition;
+uniform vec3 uCameraObj;
+uniform vec4 uLightObj[LIGHT_COUNT];
 #ifdef SPECULAR_VERTEX
 in vec3 vSpecular;
 #endif
+#ifdef FINE_STRUCTURE
+in vec3 vT;
+#ifdef BASIS_MIKKTSPACE
+in float vSign;
+#else
+in vec3 vB;
+#endif
+#endif
+in vec3 vN;
 uniform sampler2D uNormalMap;
 uniform sampler2D uAlbedo;
 uniform vec3 uLightE[LIGHT_COUNT];
@@ -107,15 +136,21 @@ vec3 srgb(vec3 c) {
 }
 void main() {
 #ifdef FINE_STRUCTURE
-  vec3 N = normalize(texture(uNormalMap, vUv).xyz * 2.0 - 1.0);
+  vec3 t = texture(uNormalMap, vUv).xyz * 2.0 - 1.0;
+#ifdef BASIS_MIKKTSPACE
+  vec3 B = vSign * cross(vN, vT);
 #else
-  vec3 N = vec3(0.0, 0.0, 1.0);
+  vec3 B = vB;
 #endif
-  vec3 V = normalize(vV);
+  vec3 N = normalize(t.x * vT + t.y * B + t.z * vN);
+#else
+  vec3 N = normalize(vN);
+#endif
+  vec3 V = normalize(uCameraObj - vPosition);
   vec3 albedo = albedoLinear(texture(uAlbedo, vUv).rgb);
   vec3 c = vec3(0.0);
   for (int i = 0; i < LIGHT_COUNT; ++i) {
-    vec3 L = normalize(vL[i]);
+    vec3 L = normalize(uLightObj[i].xyz - vPosition * uLightObj[i].w);
     float ndl = dot(N, L);
     // Unlit texels skip the lobes (llvmpipe skips a branch no pixel of a block takes).
     if (ndl > 0.0) {

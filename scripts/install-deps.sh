@@ -15,6 +15,8 @@ PACKAGES=(
   xvfb xauth
   # the sanitizer, ThreadSanitizer and libFuzzer builds (scripts/sanitize.sh, tsan.sh, fuzz.sh)
   clang libclang-rt-14-dev
+  # Node.js runs the Khronos glTF-Validator (tools/npm) in the interop tests
+  nodejs
 )
 
 missing=()
@@ -24,14 +26,25 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-deps: all ${#PACKAGES[@]} packages present"
-  exit 0
-fi
+# Debian's nodejs comes without npm; a Node.js that bundles npm needs no package.
+if ! command -v npm >/dev/null 2>&1; then missing+=(npm); fi
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-echo "install-deps: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+else
+  echo "install-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# npm tools the tests run (Debian lacks them), pinned by tools/npm/package-lock.json.
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+stamp="$root/tools/npm/node_modules/.skingraph-installed-lock.json"
+if ! cmp -s "$root/tools/npm/package-lock.json" "$stamp" 2>/dev/null; then
+  echo "install-deps: npm ci in tools/npm"
+  (cd "$root/tools/npm" && npm ci --no-audit --no-fund --loglevel=error)
+  cp "$root/tools/npm/package-lock.json" "$stamp"
+fi

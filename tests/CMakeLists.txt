@@ -40,6 +40,7 @@ skingraph_test(test_nodes
     nodes/test_synthesis.cpp
     nodes/test_mesh.cpp
     nodes/test_mikktspace.cpp
+    nodes/test_export.cpp
     nodes/test_default_head.cpp
     nodes/test_assembly.cpp
     nodes/test_kill_during_write.cpp
@@ -50,6 +51,7 @@ skingraph_test(test_preview
     preview/test_preview.cpp
     preview/test_lobe_table.cpp
     preview/test_cluster_culling.cpp
+    preview/test_mikktspace_preview.cpp
   LIBS skingraph_nodes skingraph_preview_headless OpenEXR::IlmThread)
 
 skingraph_test(test_app

@@ -1,12 +1,17 @@
 #include "NormalMapValue.h"
 
 #include <stdexcept>
+#include <string>
 
 #include "../BinaryIO.h"
 
 namespace skg {
 
-NormalMapValue::NormalMapValue(cv::Mat normals, cv::Mat mask) : normals_(std::move(normals)), mask_(std::move(mask)) {
+const char* normalSpaceName(NormalSpace space) { return space == NormalSpace::Tangent ? "tangent (MikkTSpace)" : "texture"; }
+
+NormalMapValue::NormalMapValue(cv::Mat normals, cv::Mat mask, NormalSpace space)
+    : normals_(std::move(normals)), mask_(std::move(mask)), space_(space) {
+  if (space_ != NormalSpace::Texture && space_ != NormalSpace::Tangent) throw std::invalid_argument("unknown normal-map space");
   if (normals_.empty() || normals_.type() != CV_32FC3)
     throw std::invalid_argument("NormalMap values must be non-empty float32 3-channel images");
   if (!mask_.empty() && (mask_.type() != CV_8UC1 || mask_.size() != normals_.size()))
@@ -20,12 +25,15 @@ std::size_t NormalMapValue::bytes() const {
 void NormalMapValue::write(BinaryWriter& out) const {
   out.mat(normals_);
   out.mat(mask_);
+  out.u32(static_cast<std::uint32_t>(space_));
 }
 
 ValuePtr NormalMapValue::read(BinaryReader& in) {
   cv::Mat n = in.mat();
   cv::Mat m = in.mat();
-  return std::make_shared<NormalMapValue>(std::move(n), std::move(m));
+  const std::uint32_t space = in.u32();
+  if (space > 1) throw std::runtime_error("unknown normal-map space " + std::to_string(space));
+  return std::make_shared<NormalMapValue>(std::move(n), std::move(m), static_cast<NormalSpace>(space));
 }
 
 }  // namespace skg

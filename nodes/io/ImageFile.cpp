@@ -8,6 +8,7 @@
 #include <ctime>
 #include <stdexcept>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "graph_runtime/AtomicFile.h"
@@ -122,8 +123,16 @@ BitDepth resolveBitDepth(const std::filesystem::path& path, BitDepth requested, 
   return BitDepth::U16;
 }
 
-void writeImageFile(const std::filesystem::path& path, const cv::Mat& image, const ImageWriteOptions& options) {
-  const std::string name = path.string();
+namespace {
+
+// The pixels (colour-encoded as asked) and the file's spec for one write;
+// every check happens here, before anything is written anywhere.
+struct PreparedImage {
+  cv::Mat pixels;
+  OIIO::ImageSpec spec;
+};
+
+PreparedImage prepareImage(const std::string& name, const std::filesystem::path& path, const cv::Mat& image, const ImageWriteOptions& options) {
   if (image.empty() || image.depth() != CV_32F || image.channels() > 4)
     throw std::runtime_error(name + ": only float32 images of 1-4 channels can be written");
   const std::string ext = lowerExtension(path);
@@ -134,37 +143,59 @@ void writeImageFile(const std::filesystem::path& path, const cv::Mat& image, con
   if (ext == ".png" && floatFile) throw std::runtime_error(name + ": PNG stores 8 or 16-bit integers; use EXR or TIFF for float");
   if (isFloatFormat(ext) && !floatFile) throw std::runtime_error(name + ": EXR stores half or float; choose bit depth half or float");
 
-  cv::Mat pixels = image.isContinuous() ? image : image.clone();
+  PreparedImage p;
+  p.pixels = image.isContinuous() ? image : image.clone();
   const bool srgb = !options.isData &&
                     (options.colorSpace == ColorSpace::SRGB || (options.colorSpace == ColorSpace::Auto && !floatFile));
   if (srgb) {
-    pixels = pixels.clone();
-    linearToSrgbInPlace(pixels);
+    p.pixels = p.pixels.clone();
+    linearToSrgbInPlace(p.pixels);
   }
-
-  // The writer is chosen by the extension before anything on disk is touched;
-  // the temporary keeps that extension.
-  auto out = OIIO::ImageOutput::create(name);
-  if (!out) throw std::runtime_error(name + ": no image format has the extension '" + ext + "' (use .png, .exr, .tif or .jpg)");
-  AtomicFile file(path);  // the extension decides the kind a replaced file must be
-  const std::string tmp = file.temporaryPath().string();
   const OIIO::TypeDesc type = depth == BitDepth::U8    ? OIIO::TypeDesc::UINT8
                               : depth == BitDepth::U16 ? OIIO::TypeDesc::UINT16
                               : depth == BitDepth::Half ? OIIO::TypeDesc::HALF
                                                         : OIIO::TypeDesc::FLOAT;
-  OIIO::ImageSpec spec(pixels.cols, pixels.rows, pixels.channels(), type);
-  if (isFloatFormat(ext)) spec.attribute("compression", "zip");
-  spec.attribute("oiio:ColorSpace", srgb ? "sRGB" : "Linear");
-  addProvenance(spec, options.stamp);
-  if (!out->open(tmp, spec)) {
-    const std::string err = out->geterror();
+  p.spec = OIIO::ImageSpec(p.pixels.cols, p.pixels.rows, p.pixels.channels(), type);
+  if (isFloatFormat(ext)) p.spec.attribute("compression", "zip");
+  p.spec.attribute("oiio:ColorSpace", srgb ? "sRGB" : "Linear");
+  addProvenance(p.spec, options.stamp);
+  return p;
+}
+
+void emitImage(OIIO::ImageOutput& out, const std::string& target, const PreparedImage& p, const std::string& name) {
+  if (!out.open(target, p.spec)) {
+    const std::string err = out.geterror();
     throw std::runtime_error(name + ": cannot open for writing (" + err + ")");
   }
-  if (!out->write_image(OIIO::TypeDesc::FLOAT, pixels.data) || !out->close()) {
-    const std::string err = out->geterror();
+  if (!out.write_image(OIIO::TypeDesc::FLOAT, p.pixels.data) || !out.close()) {
+    const std::string err = out.geterror();
     throw std::runtime_error(name + ": writing failed (" + err + ")");
   }
+}
+
+}  // namespace
+
+void writeImageFile(const std::filesystem::path& path, const cv::Mat& image, const ImageWriteOptions& options) {
+  const std::string name = path.string();
+  const PreparedImage prepared = prepareImage(name, path, image, options);
+  // The writer is chosen by the extension before anything on disk is touched;
+  // the temporary keeps that extension.
+  auto out = OIIO::ImageOutput::create(name);
+  if (!out) throw std::runtime_error(name + ": no image format has the extension '" + lowerExtension(path) + "' (use .png, .exr, .tif or .jpg)");
+  AtomicFile file(path);  // the extension decides the kind a replaced file must be
+  emitImage(*out, file.temporaryPath().string(), prepared, name);
   file.commit();
+}
+
+std::vector<unsigned char> encodeImage(const std::string& name, const cv::Mat& image, const ImageWriteOptions& options) {
+  const PreparedImage prepared = prepareImage(name, name, image, options);
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput memory(bytes);
+  auto out = OIIO::ImageOutput::create(name, &memory);
+  if (!out || !out->supports("ioproxy"))
+    throw std::runtime_error(name + ": no in-memory image writer has the extension '" + lowerExtension(name) + "'");
+  emitImage(*out, name, prepared, name);
+  return bytes;
 }
 
 }  // namespace skg

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -41,6 +42,10 @@ struct ImageWriteOptions {
 // existing file of another kind is refused. The format is chosen by the
 // extension. Throws std::runtime_error naming the file.
 void writeImageFile(const std::filesystem::path& path, const cv::Mat& image, const ImageWriteOptions& options);
+// The bytes writeImageFile would write for a file called `name` (its
+// extension picks the format), in memory: for images embedded in other files
+// (glTF binaries). Throws std::runtime_error naming `name`.
+std::vector<unsigned char> encodeImage(const std::string& name, const cv::Mat& image, const ImageWriteOptions& options);
 BitDepth resolveBitDepth(const std::filesystem::path& path, BitDepth requested, bool isData);
 
 void srgbToLinearInPlace(cv::Mat& image);  // float32; alpha (4th channel) untouched

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "MikkTSpace.h"
+
 namespace skg {
 namespace {
 
@@ -97,6 +99,25 @@ TangentFramesData bakeStandardFrames(const MeshData& m) {
     f.normal[v] = N;
     f.handedness[v] = hand;
   }
+  return f;
+}
+
+TangentFramesData framesOf(const TangentMesh& t) {
+  TangentFramesData f = allocate(t.mesh.positions.size(), "mikktspace");
+  for (std::size_t v = 0; v < t.tangents.size(); ++v) {
+    const glm::vec3 N = safeNormalize(t.mesh.normals[v], glm::vec3(0, 0, 1)), T(t.tangents[v]);
+    f.dU[v] = T;
+    f.dV[v] = glm::cross(N, T) * t.tangents[v].w;
+    f.normal[v] = N;
+    f.handedness[v] = t.tangents[v].w;
+  }
+  return f;
+}
+
+TangentFramesData bakeMikkTSpaceFrames(const MeshData& mesh, MeshData& split) {
+  TangentMesh t = withMikkTSpaceTangents(mesh);
+  TangentFramesData f = framesOf(t);
+  split = std::move(t.mesh);
   return f;
 }
 

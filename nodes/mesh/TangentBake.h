@@ -4,6 +4,7 @@
 
 #include "graph_runtime/values/MeshValue.h"
 #include "graph_runtime/values/TangentFramesValue.h"
+#include "MikkTSpace.h"
 
 namespace skg {
 
@@ -22,5 +23,13 @@ TangentFramesData bakePaperFrames(const MeshData& mesh);
 // Gram-Schmidt orthonormalised against the vertex normal, the bitangent
 // rebuilt as handedness x (N x T) with handedness = sign((N x T) . B).
 TangentFramesData bakeStandardFrames(const MeshData& mesh);
+
+// MikkTSpace (MikkTSpace.h), basis "mikktspace": per vertex dU = T,
+// dV = sign x (N x T), normal = N and handedness = sign, on the mesh with
+// the vertices whose corners got different tangents split; that mesh is
+// returned in `split` (the frames match it, not `mesh`).
+TangentFramesData bakeMikkTSpaceFrames(const MeshData& mesh, MeshData& split);
+// The frames of a mesh that carries MikkTSpace tangents (basis "mikktspace").
+TangentFramesData framesOf(const TangentMesh& mesh);
 
 }  // namespace skg

@@ -43,7 +43,8 @@ NodeTypeInfo makeLafortuneViewNode() {
   t.doc = "Renders the mesh with texture-space bump mapping and the 3-lobe Lafortune skin BRDF (OpenGL, headless).";
   t.inputs = {
       {"mesh", {ValueType::Mesh}, true, false, "the head"},
-      {"frames", {ValueType::TangentFrames}, true, false, "its texture-space frames (TangentBake)"},
+      {"frames", {ValueType::TangentFrames}, true, false,
+       "its frames (TangentBake): paper or standard for texture-space maps, mikktspace for tangent-space maps"},
       {"normals", {ValueType::NormalMap}, false, false, "the face normal map, in the mesh's UV space (flat when absent)"},
       {"albedo", {ValueType::Image}, false, false, "the albedo map, linear RGB(A) (white when absent)"},
   };
@@ -90,6 +91,10 @@ NodeTypeInfo makeLafortuneViewNode() {
     RenderSession::Inputs in{ctx.input<MeshValue>("mesh"), ctx.input<TangentFramesValue>("frames"),
                              ctx.optionalInput<NormalMapValue>("normals"), ctx.optionalInput<ImageValue>("albedo")};
     if (in.albedo && in.albedo->image().channels() < 3) throw std::runtime_error("input 'albedo' must be RGB or RGBA");
+    const bool mikk = in.frames->frames().basis == "mikktspace";
+    if (in.normals && mikk && in.normals->space() != NormalSpace::Tangent)
+      throw std::runtime_error("input 'normals' is a texture-space map but the frames are MikkTSpace: use TangentBake's paper basis, "
+                               "or convert the map with TangentSpaceBake");
     cv::Mat image = RenderSession::instance().render(in, s, glBackendFromName(p.getString("backend")));
     ctx.setOutput("image", std::make_shared<ImageValue>(std::move(image)));
   });

@@ -4,6 +4,7 @@
 
 #include <OpenEXR/IlmThreadPool.h>
 
+#include "GLTestContext.h"
 #include "ProcessResources.h"
 #include "io/ImageFile.h"
 #include "mesh/DefaultHead.h"
@@ -19,22 +20,7 @@ using namespace skg;
 
 namespace {
 
-// One context for the whole suite; tests skip when no headless GL exists.
-HeadlessContext* context() {
-  static std::unique_ptr<HeadlessContext> ctx = [] {
-    try {
-      return createHeadlessContext();
-    } catch (const std::exception& e) {
-      std::printf("no headless OpenGL: %s\n", e.what());
-      return std::unique_ptr<HeadlessContext>();
-    }
-  }();
-  return ctx.get();
-}
-
-#define SKG_REQUIRE_GL()                                            \
-  if (!context()) GTEST_SKIP() << "no headless OpenGL context here"; \
-  context()->makeCurrent()
+HeadlessContext* context() { return test::glContext(); }
 
 // A unit quad in the z = 0 plane facing +z, UVs (x, y) + 0.5.
 MeshData quad() {

@@ -1,0 +1,165 @@
+#include "TangentSpaceBake.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/core/utility.hpp>
+
+namespace skg {
+namespace {
+
+constexpr int kBandRows = 16;
+
+glm::vec3 sampleBilinear(const cv::Mat& map, float u, float v) {
+  const float x = u * map.cols - 0.5f, y = (1.0f - v) * map.rows - 0.5f;
+  const float fx = std::floor(x), fy = std::floor(y);
+  const float ax = x - fx, ay = y - fy;
+  auto at = [&map](int col, int row) {
+    const cv::Vec3f& p = map.at<cv::Vec3f>(std::clamp(row, 0, map.rows - 1), std::clamp(col, 0, map.cols - 1));
+    return glm::vec3(p[0], p[1], p[2]);
+  };
+  const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
+  const glm::vec3 top = glm::mix(at(x0, y0), at(x0 + 1, y0), ax), bottom = glm::mix(at(x0, y0 + 1), at(x0 + 1, y0 + 1), ax);
+  return glm::mix(top, bottom, ay);
+}
+
+glm::vec3 unitOr(const glm::vec3& v, const glm::vec3& fallback) {
+  const float len = glm::length(v);
+  return len > 1e-12f && std::isfinite(len) ? v / len : fallback;
+}
+
+struct BakeContext {
+  const TangentMesh& mesh;
+  const TangentFramesData& paper;
+  const cv::Mat& detail;
+  cv::Mat& out;
+  cv::Mat& coverage;
+};
+
+// One triangle's texels within rows [rowBegin, rowEnd).
+void rasterise(const BakeContext& c, std::size_t f, int rowBegin, int rowEnd) {
+  const glm::uvec3 tri = c.mesh.mesh.triangles[f];
+  const int W = c.out.cols, H = c.out.rows;
+  glm::vec2 p[3];
+  for (int k = 0; k < 3; ++k) {
+    const glm::vec2 uv = c.mesh.mesh.uvs[tri[k]];
+    p[k] = {uv.x * W - 0.5f, (1.0f - uv.y) * H - 0.5f};
+  }
+  const float area = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[1].y - p[0].y) * (p[2].x - p[0].x);
+  if (!(std::abs(area) > 1e-12f)) return;
+  const int x0 = std::max(0, static_cast<int>(std::ceil(std::min({p[0].x, p[1].x, p[2].x}))));
+  const int x1 = std::min(W - 1, static_cast<int>(std::floor(std::max({p[0].x, p[1].x, p[2].x}))));
+  const int y0 = std::max(rowBegin, static_cast<int>(std::ceil(std::min({p[0].y, p[1].y, p[2].y}))));
+  const int y1 = std::min(rowEnd - 1, static_cast<int>(std::floor(std::max({p[0].y, p[1].y, p[2].y}))));
+  glm::vec3 dU[3], dV[3], Nuv[3], T[3], N[3];
+  float sign = 0;
+  for (int k = 0; k < 3; ++k) {
+    const unsigned src = c.mesh.sourceVertex[tri[k]];
+    dU[k] = c.paper.dU[src];
+    dV[k] = c.paper.dV[src];
+    Nuv[k] = c.paper.normal[src];
+    T[k] = glm::vec3(c.mesh.tangents[tri[k]]);
+    N[k] = c.mesh.mesh.normals[tri[k]];
+    sign += c.mesh.tangents[tri[k]].w;
+  }
+  sign = sign < 0 ? -1.0f : 1.0f;
+  for (int y = y0; y <= y1; ++y) {
+    cv::Vec3f* row = c.out.ptr<cv::Vec3f>(y);
+    std::uint8_t* cov = c.coverage.ptr<std::uint8_t>(y);
+    for (int x = x0; x <= x1; ++x) {
+      const glm::vec2 q{static_cast<float>(x), static_cast<float>(y)};
+      auto edge = [&q](const glm::vec2& a, const glm::vec2& b) { return (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x); };
+      const float w0 = edge(p[1], p[2]) / area, w1 = edge(p[2], p[0]) / area, w2 = edge(p[0], p[1]) / area;
+      constexpr float kEps = -1e-5f;
+      if (w0 < kEps || w1 < kEps || w2 < kEps) continue;
+      const glm::vec2 uv = w0 * c.mesh.mesh.uvs[tri.x] + w1 * c.mesh.mesh.uvs[tri.y] + w2 * c.mesh.mesh.uvs[tri.z];
+      const glm::vec3 t = sampleBilinear(c.detail, uv.x, uv.y);
+      const glm::vec3 world = unitOr(t.x * (w0 * dU[0] + w1 * dU[1] + w2 * dU[2]) + t.y * (w0 * dV[0] + w1 * dV[1] + w2 * dV[2]) +
+                                         t.z * (w0 * Nuv[0] + w1 * Nuv[1] + w2 * Nuv[2]),
+                                     glm::vec3(0, 0, 1));
+      const glm::vec3 Ti = w0 * T[0] + w1 * T[1] + w2 * T[2], Ni = w0 * N[0] + w1 * N[1] + w2 * N[2];
+      const glm::vec3 Bi = sign * glm::cross(Ni, Ti);
+      const glm::mat3 M(Ti, Bi, Ni);
+      const float det = glm::determinant(M);
+      glm::vec3 s(0, 0, 1);
+      if (std::abs(det) > 1e-12f && std::isfinite(det)) s = unitOr(glm::inverse(M) * world, s);
+      row[x] = cv::Vec3f(s.x, s.y, s.z);
+      cov[x] = 255;
+    }
+  }
+}
+
+}  // namespace
+
+void dilateNormals(cv::Mat& normals, cv::Mat& coverage, int rings) {
+  cv::Mat previous;
+  for (int ring = 0; ring < rings; ++ring) {
+    coverage.copyTo(previous);
+    // Texels covered before this ring are only read, uncovered ones only
+    // written, so the normals are updated in place.
+    cv::parallel_for_(cv::Range(0, normals.rows), [&](const cv::Range& r) {
+      for (int y = r.start; y < r.end; ++y) {
+        const std::uint8_t* prevRow = previous.ptr<std::uint8_t>(y);
+        for (int x = 0; x < normals.cols; ++x) {
+          if (prevRow[x]) continue;
+          cv::Vec3f sum(0, 0, 0);
+          int n = 0;
+          for (int dy = -1; dy <= 1; ++dy) {
+            const int yy = y + dy;
+            if (yy < 0 || yy >= normals.rows) continue;
+            const std::uint8_t* pr = previous.ptr<std::uint8_t>(yy);
+            const cv::Vec3f* nr = normals.ptr<cv::Vec3f>(yy);
+            for (int dx = -1; dx <= 1; ++dx) {
+              const int xx = x + dx;
+              if (xx < 0 || xx >= normals.cols || !pr[xx]) continue;
+              sum += nr[xx];
+              ++n;
+            }
+          }
+          if (!n) continue;
+          const float len = std::sqrt(sum.dot(sum));
+          normals.at<cv::Vec3f>(y, x) = len > 1e-6f ? sum / len : cv::Vec3f(0, 0, 1);
+          coverage.at<std::uint8_t>(y, x) = 128;
+        }
+      }
+    });
+  }
+}
+
+TangentSpaceBakeResult bakeTangentSpaceNormals(const TangentMesh& mesh, const TangentFramesData& paper, const cv::Mat& detail,
+                                               const TangentSpaceBakeOptions& o) {
+  if (detail.empty() || detail.type() != CV_32FC3) throw std::invalid_argument("the detail map must be unit normals (float32 xyz)");
+  if (mesh.tangents.size() != mesh.mesh.positions.size() || mesh.sourceVertex.size() != mesh.mesh.positions.size())
+    throw std::invalid_argument("the mesh's tangents do not match its vertices");
+  for (unsigned src : mesh.sourceVertex)
+    if (src >= paper.dU.size() || src >= paper.dV.size() || src >= paper.normal.size())
+      throw std::invalid_argument("the paper frames have " + std::to_string(paper.dU.size()) + " vertices, fewer than the mesh's source");
+  const int W = o.width > 0 ? o.width : detail.cols, H = o.height > 0 ? o.height : detail.rows;
+  TangentSpaceBakeResult r;
+  r.normals = cv::Mat(H, W, CV_32FC3, cv::Scalar(0, 0, 1));
+  r.coverage = cv::Mat::zeros(H, W, CV_8UC1);
+  const int bands = (H + kBandRows - 1) / kBandRows;
+  std::vector<std::vector<std::uint32_t>> inBand(bands);
+  for (std::size_t f = 0; f < mesh.mesh.triangles.size(); ++f) {
+    float lo = INFINITY, hi = -INFINITY;
+    for (int k = 0; k < 3; ++k) {
+      const float y = (1.0f - mesh.mesh.uvs[mesh.mesh.triangles[f][k]].y) * H - 0.5f;
+      lo = std::min(lo, y);
+      hi = std::max(hi, y);
+    }
+    const int b0 = std::max(0, static_cast<int>(std::ceil(lo)) / kBandRows), b1 = std::min(bands - 1, static_cast<int>(std::floor(hi)) / kBandRows);
+    if (!(hi >= 0 && lo <= H - 1)) continue;
+    for (int b = b0; b <= b1; ++b) inBand[b].push_back(static_cast<std::uint32_t>(f));
+  }
+  const BakeContext ctx{mesh, paper, detail, r.normals, r.coverage};
+  cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
+    for (int b = range.start; b < range.end; ++b)
+      for (std::uint32_t f : inBand[b]) rasterise(ctx, f, b * kBandRows, std::min(H, (b + 1) * kBandRows));
+  });
+  dilateNormals(r.normals, r.coverage, o.padding);
+  return r;
+}
+
+}  // namespace skg
