@@ -1,5 +1,6 @@
 #include "GraphFile.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -33,6 +34,16 @@ const std::vector<std::function<void(json&)>>& upgraders() {
 }
 
 std::string errnoText() { return std::strerror(errno); }
+
+// "NODE.PORT" names an input its node's type has retired (NodeTypeInfo::retiredInputs).
+bool linksRetiredInput(const Graph& g, const std::string& to) {
+  const std::size_t dot = to.rfind('.');
+  if (dot == std::string::npos) return false;
+  const auto it = g.nodes().find(to.substr(0, dot));
+  if (it == g.nodes().end() || !it->second.type) return false;
+  const auto& retired = it->second.type->retiredInputs;
+  return std::find(retired.begin(), retired.end(), to.substr(dot + 1)) != retired.end();
+}
 
 // A version number exactly as written: an integer (never a float or a string)
 // of at least `lo`. Any integer above `hi` returns hi + 1, "newer than this
@@ -144,6 +155,7 @@ Graph graphFromCheckedJson(const json& input, const NodeRegistry& registry, cons
       if (l.contains("key") && !l["key"].is_string())
         throw GraphError(linkAt("/key") + ": \"key\" must be a string, not " + l["key"].dump());
       const std::string to = l["to"].get<std::string>(), key = l.contains("key") ? l["key"].get<std::string>() : "";
+      if (linksRetiredInput(g, to)) continue;
       if (const auto [it, fresh] = linkInto.emplace(to + (key.empty() ? "" : "[" + key + "]"), i); !fresh)
         throw GraphError(linkAt("") + ": input '" + to + (key.empty() ? "" : "' key '" + key) + "' is already linked by link " +
                          std::to_string(it->second));

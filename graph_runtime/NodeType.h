@@ -61,6 +61,10 @@ struct NodeTypeInfo {
   // are never served from a cache (the files may have been removed since).
   bool sink = false;
   ParamUpgrader upgradeParams;  // may be empty when version == 1
+  // Inputs older versions of the type had and this one has not: links into
+  // them in a graph file are dropped on load (the type's doc says why), so
+  // old graphs still open.
+  std::vector<std::string> retiredInputs;
   std::shared_ptr<const NodeKernel> kernel;
 
   const InputPortSpec* findInput(const std::string& port) const;

@@ -46,6 +46,8 @@ target_sources(skingraph_nodes PRIVATE
   mesh/MeshFile.cpp
   mesh/MikkTSpace.cpp
   export/GltfSpecularFit.cpp
+  export/GltfWriter.cpp
+  export/ObjWriter.cpp
   export/TangentSpaceBake.cpp
   export/TangentSpaceBakeNode.cpp
   mesh/PlyHeader.cpp

@@ -40,6 +40,7 @@ skingraph_test(test_nodes
     nodes/test_synthesis.cpp
     nodes/test_mesh.cpp
     nodes/test_mikktspace.cpp
+    nodes/MikkTSpaceReference.cpp
     nodes/test_export.cpp
     nodes/test_default_head.cpp
     nodes/test_assembly.cpp

@@ -1,6 +1,6 @@
 #pragma once
-// Reading meshes through Assimp (OBJ, glTF/GLB, FBX, PLY, ...) and writing
-// glTF 2.0 binaries, as plain functions on MeshData.
+// Reading meshes through Assimp (OBJ, glTF/GLB, FBX, PLY, ...), as plain
+// functions on MeshData (writing them is nodes/export: GltfWriter.h, ObjWriter.h).
 //
 // UV convention: as Assimp delivers them, v up (OpenGL/OBJ): Assimp's glTF 2
 // importer already flips glTF's top-left V, so every format arrives alike.
@@ -26,10 +26,5 @@ struct MeshLoadOptions {
 // std::runtime_error naming the file: unreadable, no triangles, no UVs (in the
 // requested set), non-finite positions.
 MeshData loadMeshFile(const std::filesystem::path& path, const MeshLoadOptions& options);
-
-// A glTF 2.0 binary (.glb): POSITION, NORMAL, TEXCOORD_0 (V flipped to glTF's
-// top-left origin) and, with frames, TANGENT (xyz = dU, w = handedness) plus
-// `_DV` (the paper basis's dV, which is not always handedness x N x T).
-void writeGlb(const std::filesystem::path& path, const MeshData& mesh, const TangentFramesData* frames);
 
 }  // namespace skg

@@ -200,7 +200,7 @@ std::vector<BadInputCase> meshCases(const fs::path& dir) {
     {"id":"load","type":"LoadMesh","params":{"path":"input.obj"}},
     {"id":"bake","type":"TangentBake","params":{}},
     {"id":"save","type":"SaveMesh","params":{"path":"out.glb"}}],
-   "links":[{"from":"load.mesh","to":"bake.mesh"},{"from":"bake.mesh","to":"save.mesh"},{"from":"bake.frames","to":"save.frames"}]})";
+   "links":[{"from":"load.mesh","to":"bake.mesh"},{"from":"bake.mesh","to":"save.mesh"}]})";
   std::vector<BadInputCase> cases;
   auto add = [&](const std::string& what, const std::string& file, const std::string& bytes, std::vector<std::string> culprit = {}) {
     writeBytes(dir / file, bytes);

@@ -1,8 +1,22 @@
 // nodes/export: the glTF material fit, and the written glTF / OBJ files
 // checked by the Khronos glTF-Validator and read back.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include <cstring>
+#include <filesystem>
+#include <optional>
+
+#include "MikkTSpaceReference.h"
 #include "export/GltfSpecularFit.h"
+#include "export/GltfWriter.h"
+#include "export/ObjWriter.h"
+#include "export/TangentSpaceBake.h"
+#include "io/ImageFile.h"
+#include "mesh/DefaultHead.h"
+#include "mesh/MeshFile.h"
+#include "mesh/TangentBake.h"
+#include "support/TestPaths.h"
 
 using namespace skg;
 
@@ -47,4 +61,191 @@ TEST(GltfSpecularFit, MeasuredSkinLobes) {
   // Skin's measured specular: about 2-3 % head-on, ~20 % near grazing (design notes).
   EXPECT_NEAR(fit.albedoLafortune[0], 0.025, 0.015);
   EXPECT_GT(fit.albedoGltf[3], fit.albedoGltf[0]);
+}
+
+// ---------------------------------------------------------------------------
+// Written files, checked by a real client (the Khronos glTF-Validator through
+// Debian's nodejs) and read back.
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ValidatorReport {
+  int errors = -1, warnings = -1, infos = -1;
+  std::string messages;
+};
+
+// The validator's report, or nothing when node or the npm package is absent
+// (scripts/install-deps.sh installs them).
+std::optional<ValidatorReport> validateGltf(const fs::path& file) {
+  const fs::path script = test::fixtures().parent_path().parent_path() / "tools/npm/validate-gltf.js";
+  if (!fs::exists(script.parent_path() / "node_modules/gltf-validator")) return std::nullopt;
+  const test::CommandResult r = test::runCommand("node '" + script.string() + "' '" + file.string() + "' 2>&1");
+  if (r.exitCode == 127) return std::nullopt;
+  const auto doc = nlohmann::json::parse(r.output, nullptr, false);
+  if (r.exitCode != 0 || doc.is_discarded()) {
+    ADD_FAILURE() << "the validator did not run on " << file << ": " << r.output;
+    return ValidatorReport{};
+  }
+  ValidatorReport v{doc["errors"].get<int>(), doc["warnings"].get<int>(), doc["infos"].get<int>(), {}};
+  for (const auto& m : doc["messages"]) v.messages += "  " + m.get<std::string>() + "\n";
+  return v;
+}
+
+#define SKG_EXPECT_VALID_GLTF(file)                                                                   \
+  do {                                                                                               \
+    const auto report = validateGltf(file);                                                          \
+    if (!report) GTEST_SKIP() << "glTF-Validator not installed (scripts/install-deps.sh installs it)"; \
+    EXPECT_EQ(report->errors, 0) << report->messages;                                               \
+    EXPECT_EQ(report->warnings, 0) << report->messages;                                             \
+    std::cout << (file).filename().string() << ": glTF-Validator " << report->errors << " errors, "   \
+              << report->warnings << " warnings, " << report->infos << " infos\n" << report->messages;   \
+  } while (0)
+
+// A .glb's JSON and binary chunk, and its accessors as floats/indices.
+struct Glb {
+  nlohmann::json doc;
+  std::string bin;
+  template <class T>
+  std::vector<T> accessor(std::size_t index) const {
+    const auto& acc = doc["accessors"][index];
+    const auto& view = doc["bufferViews"][acc["bufferView"].get<std::size_t>()];
+    const std::size_t offset = view.value("byteOffset", std::size_t{0}), count = acc["count"].get<std::size_t>();
+    std::vector<T> out(count);
+    std::memcpy(out.data(), bin.data() + offset, count * sizeof(T));
+    return out;
+  }
+  std::size_t attribute(const char* name) const { return doc["meshes"][0]["primitives"][0]["attributes"][name].get<std::size_t>(); }
+};
+
+Glb readGlb(const fs::path& path) {
+  const std::string bytes = test::readText(path);
+  Glb g;
+  std::uint32_t jsonLength = 0, binLength = 0;
+  std::memcpy(&jsonLength, bytes.data() + 12, 4);
+  g.doc = nlohmann::json::parse(bytes.substr(20, jsonLength));
+  std::memcpy(&binLength, bytes.data() + 20 + jsonLength, 4);
+  g.bin = bytes.substr(20 + jsonLength + 8, binLength);
+  return g;
+}
+
+// A texture-space detail map with structure in both directions.
+cv::Mat ripples(int w, int h) {
+  cv::Mat n(h, w, CV_32FC3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const cv::Vec3f v(0.3f * std::sin(0.2f * x), 0.2f * std::cos(0.15f * y), 1.0f);
+      n.at<cv::Vec3f>(y, x) = v / std::sqrt(v.dot(v));
+    }
+  return n;
+}
+
+GltfMaterialSpec headMaterial(const MeshData& head, int w, int h) {
+  GltfMaterialSpec m;
+  m.baseColor = makeHeadAlbedo(w, h, 3);
+  m.normal = bakeTangentSpaceNormals(withMikkTSpaceTangents(head), bakePaperFrames(head), ripples(w, h), {}).normals;
+  const GltfSpecularFit fit = fitGltfSpecular(LafortuneBrdf::measuredSkin());
+  m.roughness = fit.roughness;
+  m.specularFactor = fit.specularFactor;
+  return m;
+}
+
+// The file's mesh (UVs back to v up) and its per-corner tangents.
+std::pair<MeshData, std::vector<glm::vec4>> meshAndCornerTangents(const Glb& g) {
+  MeshData m;
+  m.positions = g.accessor<glm::vec3>(g.attribute("POSITION"));
+  m.normals = g.accessor<glm::vec3>(g.attribute("NORMAL"));
+  m.uvs = g.accessor<glm::vec2>(g.attribute("TEXCOORD_0"));
+  for (auto& t : m.uvs) t.y = 1.0f - t.y;
+  const std::vector<glm::vec4> tangents = g.accessor<glm::vec4>(g.attribute("TANGENT"));
+  const std::vector<std::uint32_t> idx = g.accessor<std::uint32_t>(g.doc["meshes"][0]["primitives"][0]["indices"].get<std::size_t>());
+  std::vector<glm::vec4> corners;
+  for (std::size_t i = 0; i + 2 < idx.size(); i += 3) {
+    m.triangles.emplace_back(idx[i], idx[i + 1], idx[i + 2]);
+    for (int k = 0; k < 3; ++k) corners.push_back(tangents[idx[i + k]]);
+  }
+  return {m, corners};
+}
+
+}  // namespace
+
+TEST(GltfExport, DefaultHeadGlbWithItsMaterialPassesTheKhronosValidator) {
+  const MeshData head = makeDefaultHead();
+  test::TempDir dir;
+  const GltfMaterialSpec material = headMaterial(head, 512, 256);
+  const auto files = writeGltf(dir / "head.glb", head, material);
+  ASSERT_EQ(files.size(), 1u);
+  const Glb g = readGlb(dir / "head.glb");
+  const auto& mat = g.doc["materials"][0];
+  EXPECT_EQ(mat["pbrMetallicRoughness"]["metallicFactor"], 0.0);
+  EXPECT_NEAR(mat["pbrMetallicRoughness"]["roughnessFactor"].get<double>(), material.roughness, 1e-6);
+  EXPECT_TRUE(mat["pbrMetallicRoughness"].contains("baseColorTexture"));
+  EXPECT_TRUE(mat.contains("normalTexture"));
+  ASSERT_EQ(g.doc["images"].size(), 2u);
+  for (const auto& image : g.doc["images"]) EXPECT_EQ(image["mimeType"], "image/png");
+  SKG_EXPECT_VALID_GLTF(dir / "head.glb");
+}
+
+TEST(GltfExport, GltfWithExternalBufferAndImagesPassesTheKhronosValidator) {
+  const MeshData head = makeDefaultHead();
+  test::TempDir dir;
+  GltfMaterialSpec material = headMaterial(head, 256, 128);
+  material.specularFactor = 0.5f;  // KHR_materials_specular is written below 1
+  const auto files = writeGltf(dir / "head.gltf", head, material);
+  ASSERT_EQ(files.size(), 4u);
+  for (const char* name : {"head.gltf", "head.bin", "head_basecolor.png", "head_normal.png"}) EXPECT_TRUE(fs::exists(dir / name)) << name;
+  const auto doc = nlohmann::json::parse(test::readText(dir / "head.gltf"));
+  EXPECT_EQ(doc["extensionsUsed"][0], "KHR_materials_specular");
+  EXPECT_EQ(doc["materials"][0]["extensions"]["KHR_materials_specular"]["specularFactor"], 0.5);
+  SKG_EXPECT_VALID_GLTF(dir / "head.gltf");
+}
+
+TEST(GltfExport, FileTangentsAreMikkTSpaceWithTheGltfSignOnTheDefaultHead) {
+  test::TempDir dir;
+  writeGltf(dir / "head.glb", makeDefaultHead(), {});
+  const auto [mesh, corners] = meshAndCornerTangents(readGlb(dir / "head.glb"));
+  const test::MikkAgreement a = test::compareMikk(mesh, corners);
+  EXPECT_LE(a.meanAngleDeg, 0.5);
+  EXPECT_EQ(a.signAgreement, 1.0);
+}
+
+TEST(GltfExport, FileTangentsAreMikkTSpaceWithTheGltfSignOnLeePerrySmithsMirroredUvs) {
+  SKG_REQUIRE_SHARED_DATA("heads/LeePerrySmith/LeePerrySmith.glb");
+  MeshLoadOptions o;
+  o.flipV = true;
+  const MeshData lee = loadMeshFile(test::sharedData() / "heads/LeePerrySmith/LeePerrySmith.glb", o);
+  test::TempDir dir;
+  writeGltf(dir / "lee.glb", lee, {});
+  const auto [mesh, corners] = meshAndCornerTangents(readGlb(dir / "lee.glb"));
+  EXPECT_GT(mesh.positions.size(), lee.positions.size()) << "mirror-seam vertices are split";
+  const test::MikkAgreement a = test::compareMikk(mesh, corners);
+  std::cout << "LeePerrySmith GLB: " << a.corners << " corners (" << a.mirrored << " mirrored), mean " << a.meanAngleDeg
+            << " deg, sign " << 100 * a.signAgreement << " %\n";
+  EXPECT_LE(a.meanAngleDeg, 0.5);
+  EXPECT_EQ(a.signAgreement, 1.0);
+  EXPECT_GT(a.mirrored, 1000u);
+  SKG_EXPECT_VALID_GLTF(dir / "lee.glb");
+}
+
+TEST(ObjExport, WritesObjMtlAndMapsThatAssimpReadsBack) {
+  const MeshData head = makeDefaultHead();
+  test::TempDir dir;
+  const auto files = writeObj(dir / "head.obj", head, headMaterial(head, 256, 128));
+  ASSERT_EQ(files.size(), 4u);
+  const std::string mtl = test::readText(dir / "head.mtl");
+  EXPECT_NE(mtl.find("map_Kd head_basecolor.png"), std::string::npos) << mtl;
+  EXPECT_NE(mtl.find("norm head_normal.png"), std::string::npos) << mtl;
+  EXPECT_NE(mtl.find("Pr 0."), std::string::npos) << mtl;
+  const MeshData back = loadMeshFile(dir / "head.obj", {});
+  EXPECT_EQ(back.triangles.size(), head.triangles.size());
+  EXPECT_EQ(back.positions.size(), head.positions.size());
+  double maxUv = 0;
+  for (std::size_t f = 0; f < head.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k)
+      maxUv = std::max<double>(maxUv, glm::length(back.uvs[back.triangles[f][k]] - head.uvs[head.triangles[f][k]]));
+  EXPECT_LT(maxUv, 1e-6) << "OBJ keeps v up, as in memory";
+  ImageReadInfo info;
+  readImageFile(dir / "head_normal.png", ColorSpace::Linear, &info);
+  EXPECT_EQ(info.fileBits, 16);
 }

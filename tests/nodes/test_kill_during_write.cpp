@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "export/GltfWriter.h"
 #include "io/ImageFile.h"
 #include "mesh/DefaultHead.h"
 #include "mesh/MeshFile.h"
@@ -109,7 +110,6 @@ TEST(KillDuringWrite, SaveMeshLeavesTheOldOrTheWholeNewGlb) {
     o.rows = 200;
     o.scale = fresh ? 1.1f : 1.0f;
     MeshData head = makeDefaultHead(o);
-    TangentFramesData frames = bakeStandardFrames(head);
-    return [head = std::move(head), frames = std::move(frames)](const fs::path& p) { writeGlb(p, head, &frames); };
+    return [head = std::move(head)](const fs::path& p) { writeGltf(p, head, {}); };
   });
 }

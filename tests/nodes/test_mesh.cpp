@@ -10,7 +10,9 @@
 
 #include <cstring>
 
+#include "export/GltfWriter.h"
 #include "mesh/MeshFile.h"
+#include "mesh/MikkTSpace.h"
 #include "mesh/TangentBake.h"
 #include "support/TestPaths.h"
 
@@ -262,9 +264,8 @@ TEST(SaveMesh, GlbTangentSignMakesTheBitangentPointUpTheTexture) {
   // up). Checked on the written bytes against dP/dv computed here from each
   // triangle's positions and UVs, independently of the baker.
   const Analytic a = sphere();
-  const TangentFramesData f = bakeStandardFrames(a.mesh);
   test::TempDir dir;
-  writeGlb(dir / "sphere.glb", a.mesh, &f);
+  writeGltf(dir / "sphere.glb", a.mesh, {});
   const std::string glb = test::readText(dir / "sphere.glb");
   std::uint32_t jsonLength = 0;
   std::memcpy(&jsonLength, glb.data() + 12, 4);
@@ -282,9 +283,13 @@ TEST(SaveMesh, GlbTangentSignMakesTheBitangentPointUpTheTexture) {
     const glm::vec3 v = (e2 * d1.x - e1 * d2.x) / det;  // dP/dv
     for (unsigned c = 0; c < 3; ++c) dPdv[t[c]] += v;
   }
+  // The file's vertices are the input's, split where MikkTSpace gave a vertex two tangents.
+  const TangentMesh written = withMikkTSpaceTangents(a.mesh);
+  ASSERT_EQ(acc["count"].get<std::size_t>(), written.sourceVertex.size());
   int agree = 0, total = 0;
-  for (std::size_t i = 0; i < dPdv.size(); ++i) {
-    const glm::vec4 T = tangents[i];
+  for (std::size_t w = 0; w < written.sourceVertex.size(); ++w) {
+    const glm::vec4 T = tangents[w];
+    const std::size_t i = written.sourceVertex[w];
     ASSERT_TRUE(T.w == 1.0f || T.w == -1.0f) << "w is a sign";
     ASSERT_NEAR(glm::length(glm::vec3(T)), 1.0f, 1e-4f) << "glTF tangents are unit vectors";
     // The analytic sphere's pole vertices have no normal (dP/du vanishes there).
@@ -300,20 +305,20 @@ TEST(SaveMesh, GlbTangentSignMakesTheBitangentPointUpTheTexture) {
 
 TEST(SaveMesh, GlbRoundTripsThroughAssimp) {
   const Analytic a = sphere();
-  const TangentFramesData f = bakeStandardFrames(a.mesh);
   test::TempDir dir;
-  writeGlb(dir / "sphere.glb", a.mesh, &f);
+  writeGltf(dir / "sphere.glb", a.mesh, {});
+  const TangentMesh expected = withMikkTSpaceTangents(a.mesh);
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile((dir / "sphere.glb").string(), aiProcess_ValidateDataStructure);
   ASSERT_TRUE(scene) << importer.GetErrorString();
   ASSERT_EQ(scene->mNumMeshes, 1u);
   const aiMesh* m = scene->mMeshes[0];
-  ASSERT_EQ(m->mNumVertices, a.mesh.positions.size());
+  ASSERT_EQ(m->mNumVertices, expected.mesh.positions.size());
   ASSERT_TRUE(m->HasTangentsAndBitangents());
   for (unsigned i = 0; i < m->mNumVertices; i += 11) {
-    EXPECT_NEAR(m->mVertices[i].z, a.mesh.positions[i].z, 1e-6f);
-    EXPECT_NEAR(m->mTextureCoords[0][i].y, a.mesh.uvs[i].y, 1e-6f) << "V survives the glTF flip and Assimp's flip back";
-    EXPECT_NEAR(m->mTangents[i].x, f.dU[i].x, 1e-5f);
+    EXPECT_NEAR(m->mVertices[i].z, expected.mesh.positions[i].z, 1e-6f);
+    EXPECT_NEAR(m->mTextureCoords[0][i].y, expected.mesh.uvs[i].y, 1e-6f) << "V survives the glTF flip and Assimp's flip back";
+    EXPECT_NEAR(m->mTangents[i].x, expected.tangents[i].x, 1e-5f);
   }
   // And back through our own loader.
   const MeshData back = loadMeshFile(dir / "sphere.glb", {});

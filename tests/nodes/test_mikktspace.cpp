@@ -9,88 +9,14 @@
 #include "mesh/DefaultHead.h"
 #include "mesh/MeshFile.h"
 #include "mesh/MikkTSpace.h"
+#include "MikkTSpaceReference.h"
 #include "support/TestPaths.h"
 
 using namespace skg;
 
 namespace {
 
-struct Reference {
-  std::vector<glm::dvec3> tangent;  // per corner
-  std::vector<int> sign;
-};
-
-Reference referenceTangents(const MeshData& m) {
-  const std::size_t nt = m.triangles.size();
-  std::vector<glm::dvec3> dPdu(nt);
-  std::vector<int> orient(nt, 0);  // 0: no UV area
-  for (std::size_t f = 0; f < nt; ++f) {
-    const glm::uvec3 t = m.triangles[f];
-    const glm::dvec3 e1 = glm::dvec3(m.positions[t.y]) - glm::dvec3(m.positions[t.x]);
-    const glm::dvec3 e2 = glm::dvec3(m.positions[t.z]) - glm::dvec3(m.positions[t.x]);
-    const glm::dvec2 d1 = glm::dvec2(m.uvs[t.y]) - glm::dvec2(m.uvs[t.x]);
-    const glm::dvec2 d2 = glm::dvec2(m.uvs[t.z]) - glm::dvec2(m.uvs[t.x]);
-    // [e1 e2] = [dP/du dP/dv] [d1 d2]  =>  [dP/du dP/dv] = [e1 e2] [d1 d2]^-1
-    const glm::dmat2 J(d1, d2);
-    const double det = glm::determinant(J);
-    if (std::abs(det) < 1e-14 || glm::length(glm::cross(e1, e2)) < 1e-20) continue;
-    const glm::dmat2 inv = glm::inverse(J);
-    dPdu[f] = e1 * inv[0][0] + e2 * inv[0][1];
-    orient[f] = det > 0 ? 1 : -1;
-  }
-  std::vector<std::vector<unsigned>> cornersOf(m.positions.size());
-  for (std::size_t f = 0; f < nt; ++f)
-    for (int k = 0; k < 3; ++k) cornersOf[m.triangles[f][k]].push_back(static_cast<unsigned>(f * 3 + k));
-  Reference r;
-  r.tangent.resize(nt * 3);
-  r.sign.resize(nt * 3);
-  for (std::size_t v = 0; v < cornersOf.size(); ++v) {
-    const glm::dvec3 n = glm::normalize(glm::dvec3(m.normals[v]));
-    glm::dvec3 sum[2] = {glm::dvec3(0), glm::dvec3(0)};  // mirrored, preserving
-    for (unsigned c : cornersOf[v]) {
-      const unsigned f = c / 3;
-      if (!orient[f]) continue;
-      const glm::uvec3 t = m.triangles[f];
-      glm::dvec3 a = glm::dvec3(m.positions[t[(c + 1) % 3]]) - glm::dvec3(m.positions[v]);
-      glm::dvec3 b = glm::dvec3(m.positions[t[(c + 2) % 3]]) - glm::dvec3(m.positions[v]);
-      a = glm::normalize(a - n * glm::dot(n, a));
-      b = glm::normalize(b - n * glm::dot(n, b));
-      const double angle = std::acos(std::clamp(glm::dot(a, b), -1.0, 1.0));
-      sum[orient[f] > 0] += glm::normalize(dPdu[f] - n * glm::dot(n, dPdu[f])) * angle;
-    }
-    for (unsigned c : cornersOf[v]) {
-      const int o = orient[c / 3];
-      r.sign[c] = o;
-      r.tangent[c] = o ? glm::normalize(sum[o > 0]) : glm::dvec3(0);
-    }
-  }
-  return r;
-}
-
-struct Agreement {
-  double meanAngleDeg = 0, maxAngleDeg = 0, signAgreement = 0;
-  std::size_t corners = 0, mirrored = 0;
-};
-
-Agreement compare(const MeshData& m) {
-  const std::vector<glm::vec4> ours = mikkTSpaceCornerTangents(m);
-  const Reference ref = referenceTangents(m);
-  Agreement a;
-  std::size_t signsEqual = 0;
-  for (std::size_t c = 0; c < ours.size(); ++c) {
-    if (!ref.sign[c]) continue;  // corners of triangles without UV area: checked separately
-    ++a.corners;
-    a.mirrored += ref.sign[c] < 0;
-    signsEqual += (ours[c].w > 0) == (ref.sign[c] > 0);
-    const glm::dvec3 t(glm::vec3(ours[c]));
-    const double deg = std::atan2(glm::length(glm::cross(t, ref.tangent[c])), glm::dot(t, ref.tangent[c])) * 180.0 / M_PI;
-    a.meanAngleDeg += deg;
-    a.maxAngleDeg = std::max(a.maxAngleDeg, deg);
-  }
-  a.meanAngleDeg /= double(a.corners);
-  a.signAgreement = double(signsEqual) / double(a.corners);
-  return a;
-}
+test::MikkAgreement compare(const MeshData& m) { return test::compareMikk(m, mikkTSpaceCornerTangents(m)); }
 
 // A grid over [0,1]^2; mirrored = the right half's u runs back (u = 1 - u'),
 // sharing the middle column, as a mirrored face layout does.
@@ -148,7 +74,7 @@ TEST(MikkTSpace, MirroredHalfGetsMinusUAndNegativeSignAndTheSeamIsSplit) {
 }
 
 TEST(MikkTSpace, AgreesWithIndependentComputationOnMirroredGrid) {
-  const Agreement a = compare(planeGrid(24, true));
+  const test::MikkAgreement a = compare(planeGrid(24, true));
   EXPECT_LE(a.meanAngleDeg, 0.01);
   EXPECT_EQ(a.signAgreement, 1.0);
   EXPECT_GT(a.mirrored, 0u);
@@ -175,7 +101,7 @@ TEST(MikkTSpace, ZeroUvAreaTrianglesTakeTheirVertexTangent) {
 }
 
 TEST(MikkTSpace, AgreesWithIndependentComputationOnTheDefaultHead) {
-  const Agreement a = compare(makeDefaultHead());
+  const test::MikkAgreement a = compare(makeDefaultHead());
   EXPECT_LE(a.meanAngleDeg, 0.5);
   EXPECT_EQ(a.signAgreement, 1.0);
   RecordProperty("mean_angle_deg", std::to_string(a.meanAngleDeg));
@@ -186,7 +112,7 @@ TEST(MikkTSpace, AgreesWithIndependentComputationOnLeePerrySmithMirroredVertices
   MeshLoadOptions o;
   o.flipV = true;  // its textures' UV origin (docs/heads.md)
   const MeshData lee = loadMeshFile(test::sharedData() / "heads/LeePerrySmith/LeePerrySmith.glb", o);
-  const Agreement a = compare(lee);
+  const test::MikkAgreement a = compare(lee);
   std::cout << "LeePerrySmith: " << a.corners << " corners, " << a.mirrored << " mirrored; mean " << a.meanAngleDeg
             << " deg, max " << a.maxAngleDeg << " deg, sign " << 100 * a.signAgreement << " %\n";
   EXPECT_LE(a.meanAngleDeg, 0.5);
