@@ -22,3 +22,6 @@ target_compile_definitions(bench_face PRIVATE SKINGRAPH_PRESETS="${SKINGRAPH_PRE
 add_executable(bench_editor bench_editor.cpp)
 target_link_libraries(bench_editor PRIVATE skingraph_editor_lib benchmark::benchmark skingraph_warnings)
 target_compile_definitions(bench_editor PRIVATE SKINGRAPH_PRESETS="${SKINGRAPH_PRESET_DIR}")
+
+add_executable(bench_maps bench_maps.cpp)
+target_link_libraries(bench_maps PRIVATE skingraph_nodes benchmark::benchmark skingraph_warnings)

@@ -9,6 +9,7 @@
 #include "capture/PickPhotoNode.h"
 #include "capture/VirtualMoldNode.h"
 #include "export/TangentSpaceBakeNode.h"
+#include "maps/HeightFromNormalsNode.h"
 #include "mesh/DefaultHeadNode.h"
 #include "mesh/LoadMeshNode.h"
 #include "mesh/SaveMeshNode.h"
@@ -37,6 +38,7 @@ void registerBuiltinNodes(NodeRegistry& registry) {
   registry.add(makeTangentBakeNode());
   registry.add(makeSaveMeshNode());
   registry.add(makeTangentSpaceBakeNode());
+  registry.add(makeHeightFromNormalsNode());
   registry.add(makeLafortuneViewNode());
   registry.add(makeRegionMaskNode());
   registry.add(makeRegionSelectNode());

@@ -50,6 +50,8 @@ target_sources(skingraph_nodes PRIVATE
   export/ObjWriter.cpp
   export/TangentSpaceBake.cpp
   export/TangentSpaceBakeNode.cpp
+  maps/HeightFromNormals.cpp
+  maps/HeightFromNormalsNode.cpp
   mesh/PlyHeader.cpp
   mesh/SaveMeshNode.cpp
   mesh/TangentBake.cpp

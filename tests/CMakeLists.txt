@@ -42,6 +42,7 @@ skingraph_test(test_nodes
     nodes/test_mikktspace.cpp
     nodes/MikkTSpaceReference.cpp
     nodes/test_export.cpp
+    nodes/test_maps.cpp
     nodes/test_default_head.cpp
     nodes/test_assembly.cpp
     nodes/test_kill_during_write.cpp
