@@ -10,6 +10,13 @@
 #include "capture/VirtualMoldNode.h"
 #include "export/TangentSpaceBakeNode.h"
 #include "maps/HeightFromNormalsNode.h"
+#include "maps/NormalBlendNode.h"
+#include "maps/NormalStrengthNode.h"
+#include "maps/MixByMaskNode.h"
+#include "maps/LevelsNode.h"
+#include "maps/ResizeNode.h"
+#include "maps/ChannelPackNode.h"
+#include "maps/ChannelExtractNode.h"
 #include "mesh/DefaultHeadNode.h"
 #include "mesh/LoadMeshNode.h"
 #include "mesh/SaveMeshNode.h"
@@ -39,6 +46,13 @@ void registerBuiltinNodes(NodeRegistry& registry) {
   registry.add(makeSaveMeshNode());
   registry.add(makeTangentSpaceBakeNode());
   registry.add(makeHeightFromNormalsNode());
+  registry.add(makeNormalBlendNode());
+  registry.add(makeNormalStrengthNode());
+  registry.add(makeMixByMaskNode());
+  registry.add(makeLevelsNode());
+  registry.add(makeResizeNode());
+  registry.add(makeChannelPackNode());
+  registry.add(makeChannelExtractNode());
   registry.add(makeLafortuneViewNode());
   registry.add(makeRegionMaskNode());
   registry.add(makeRegionSelectNode());

@@ -52,6 +52,15 @@ target_sources(skingraph_nodes PRIVATE
   export/TangentSpaceBakeNode.cpp
   maps/HeightFromNormals.cpp
   maps/HeightFromNormalsNode.cpp
+  maps/ImageOps.cpp
+  maps/NormalBlend.cpp
+  maps/NormalBlendNode.cpp
+  maps/NormalStrengthNode.cpp
+  maps/MixByMaskNode.cpp
+  maps/LevelsNode.cpp
+  maps/ResizeNode.cpp
+  maps/ChannelPackNode.cpp
+  maps/ChannelExtractNode.cpp
   mesh/PlyHeader.cpp
   mesh/SaveMeshNode.cpp
   mesh/TangentBake.cpp

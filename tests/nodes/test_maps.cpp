@@ -7,7 +7,12 @@
 #include <glm/glm.hpp>
 
 #include "capture/VirtualMold.h"
+#include "io/ImageFile.h"
+#include "io/NormalEncoding.h"
 #include "maps/HeightFromNormals.h"
+#include "maps/ImageOps.h"
+#include "maps/NormalBlend.h"
+#include "support/TestPaths.h"
 
 using namespace skg;
 
@@ -153,4 +158,126 @@ TEST(HeightFromNormals, MatchesGroundTruthFromNormalsCapturedByPhotometricStereo
   std::cout << "captured cheek: correlation " << e.correlation << ", RMS " << 100 * e.rmsOfRange << " % of the range\n";
   EXPECT_GE(e.correlation, 0.98);
   EXPECT_LE(e.rmsOfRange, 0.05);
+}
+
+// ---------------------------------------------------------------------------
+// NormalBlend and the image operations.
+
+namespace {
+
+cv::Mat randomNormals(cv::Size size, float tilt, int seed) {
+  cv::Mat n(size, CV_32FC3);
+  cv::RNG rng(seed);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const cv::Vec3f v(static_cast<float>(rng.uniform(-tilt, tilt)), static_cast<float>(rng.uniform(-tilt, tilt)), 1.0f);
+      n.at<cv::Vec3f>(y, x) = v / std::sqrt(v.dot(v));
+    }
+  return n;
+}
+
+double maxDifference(const cv::Mat& a, const cv::Mat& b) {
+  double lo, hi;
+  const cv::Mat d = cv::abs(a - b);
+  cv::minMaxLoc(d.reshape(1), &lo, &hi);
+  return hi;
+}
+
+}  // namespace
+
+TEST(NormalBlend, FlatBaseReturnsTheDetailAndFlatDetailTheBaseInEveryMode) {
+  const cv::Size size(64, 48);
+  const cv::Mat flat(size, CV_32FC3, cv::Scalar(0, 0, 1)), a = randomNormals(size, 0.8f, 1);
+  for (NormalBlendMode m : {NormalBlendMode::Reoriented, NormalBlendMode::Whiteout}) {
+    EXPECT_LT(maxDifference(blendNormals(flat, a, m, 1.0f), a), 1e-6) << int(m);
+    EXPECT_LT(maxDifference(blendNormals(a, flat, m, 1.0f), a), 1e-6) << int(m);
+  }
+  // Linear averages: a flat partner halves the tilt instead (why it is only for comparison).
+  EXPECT_GT(maxDifference(blendNormals(flat, a, NormalBlendMode::Linear, 1.0f), a), 0.05);
+  // Strength 0: the base, whatever the detail.
+  EXPECT_LT(maxDifference(blendNormals(a, randomNormals(size, 0.8f, 2), NormalBlendMode::Reoriented, 0.0f), a), 1e-6);
+}
+
+TEST(NormalBlend, ReorientedKeepsTheDetailsTiltOnASteepBase) {
+  // Base tilted 45 deg about y; detail tilted 20 deg about x. RNM rotates the
+  // detail with the base: the result is 20 deg from the base, as on flat skin.
+  const cv::Size size(4, 4);
+  const float s = std::sqrt(0.5f), d = glm::radians(20.0f);
+  const cv::Mat base(size, CV_32FC3, cv::Scalar(s, 0, s)), detail(size, CV_32FC3, cv::Scalar(0, std::sin(d), std::cos(d)));
+  auto angleToBase = [&](NormalBlendMode m) {
+    const cv::Vec3f r = blendNormals(base, detail, m, 1.0f).at<cv::Vec3f>(0, 0);
+    return glm::degrees(std::acos(std::clamp(r.dot(cv::Vec3f(s, 0, s)), -1.0f, 1.0f)));
+  };
+  EXPECT_NEAR(angleToBase(NormalBlendMode::Reoriented), 20.0f, 0.01f);
+  // Linear averages the two directions instead: halfway between base and detail.
+  EXPECT_GT(std::abs(angleToBase(NormalBlendMode::Linear) - 20.0f), 3.0f);
+}
+
+TEST(NormalBlend, StrengthScalesSlopes) {
+  const cv::Mat n(2, 2, CV_32FC3, cv::Scalar(0.6, 0, 0.8));
+  const cv::Vec3f twice = scaleNormalStrength(n, 2.0f).at<cv::Vec3f>(0, 0);
+  EXPECT_NEAR(twice[0] / twice[2], 2 * 0.6 / 0.8, 1e-5);
+  const cv::Vec3f none = scaleNormalStrength(n, 0.0f).at<cv::Vec3f>(0, 0);
+  EXPECT_EQ(none, cv::Vec3f(0, 0, 1));
+}
+
+TEST(NormalBlend, GrownDetailOverLeePerrySmithsWrinkleMapKeepsBoth) {
+  SKG_REQUIRE_SHARED_DATA("heads/LeePerrySmith/Infinite-Level_02_Tangent_SmoothUV.jpg");
+  const cv::Mat encoded = readImageFile(test::sharedData() / "heads/LeePerrySmith/Infinite-Level_02_Tangent_SmoothUV.jpg", ColorSpace::Linear);
+  const cv::Mat base = decodeNormals(encoded, NormalConvention::OpenGL);
+  MoldOptions o;
+  o.size = 256;
+  cv::Mat tile = normalsFromHeight(moldHeight(o)), detail;
+  cv::repeat(tile, base.rows / 256, base.cols / 256, detail);
+  const cv::Mat out = blendNormals(base, detail, NormalBlendMode::Reoriented, 1.0f);
+  // Low frequencies are the base's (the wrinkles), high ones the detail's (the pores).
+  cv::Mat lowOut, lowBase;
+  cv::GaussianBlur(out, lowOut, cv::Size(0, 0), 12.0);
+  cv::GaussianBlur(base, lowBase, cv::Size(0, 0), 12.0);
+  const double lowError = cv::norm(lowOut, lowBase, cv::NORM_L2) / std::sqrt(double(out.total()));
+  cv::Mat hiOut = out - lowOut, detailLow, hiDetail;
+  cv::GaussianBlur(detail, detailLow, cv::Size(0, 0), 12.0);
+  hiDetail = detail - detailLow;
+  std::vector<cv::Mat> a, b;
+  cv::split(hiOut, a);
+  cv::split(hiDetail, b);
+  cv::Scalar ma, sa, mb, sb;
+  cv::meanStdDev(a[0], ma, sa);
+  cv::meanStdDev(b[0], mb, sb);
+  const double corr = cv::mean((a[0] - ma[0]).mul(b[0] - mb[0]))[0] / (sa[0] * sb[0]);
+  std::cout << "LeePerrySmith + detail: low-pass RMS from the base " << lowError << ", detail correlation " << corr << "\n";
+  EXPECT_LT(lowError, 0.05);
+  EXPECT_GT(corr, 0.9);
+}
+
+TEST(ImageOps, LevelsMixPackExtractResize) {
+  cv::Mat img(2, 2, CV_32FC4, cv::Scalar(0.25, 0.5, 0.75, 0.3));
+  const cv::Mat lv = applyLevels(img, {0.25, 0.75, 1.0, 0.0, 1.0});
+  EXPECT_NEAR(lv.at<cv::Vec4f>(0, 0)[0], 0.0f, 1e-6f);
+  EXPECT_NEAR(lv.at<cv::Vec4f>(0, 0)[1], 0.5f, 1e-6f);
+  EXPECT_NEAR(lv.at<cv::Vec4f>(0, 0)[2], 1.0f, 1e-6f);
+  EXPECT_NEAR(lv.at<cv::Vec4f>(0, 0)[3], 0.3f, 1e-6f) << "alpha untouched";
+  EXPECT_NEAR(applyLevels(img, {0, 1, 2.0, 0, 1}).at<cv::Vec4f>(0, 0)[0], 0.5f, 1e-6f) << "gamma 2: 0.25^(1/2)";
+
+  const cv::Mat a(4, 4, CV_32FC1, cv::Scalar(0)), b(2, 2, CV_32FC1, cv::Scalar(1));
+  cv::Mat m(4, 4, CV_32FC1, cv::Scalar(0));
+  m.col(3).setTo(1.0f);
+  m.col(2).setTo(0.25f);
+  const cv::Mat mix = mixByMask(a, b, m);
+  EXPECT_FLOAT_EQ(mix.at<float>(1, 0), 0.0f);
+  EXPECT_FLOAT_EQ(mix.at<float>(1, 2), 0.25f);
+  EXPECT_FLOAT_EQ(mix.at<float>(1, 3), 1.0f);
+
+  const cv::Mat packed = packChannels({{img, 2}, {cv::Mat(), 0}, {b, 0}}, 0.5);
+  ASSERT_EQ(packed.channels(), 3);
+  EXPECT_EQ(packed.size(), img.size());
+  EXPECT_EQ(packed.at<cv::Vec3f>(1, 1), cv::Vec3f(0.75f, 0.5f, 1.0f));
+  EXPECT_FLOAT_EQ(extractChannel(packed, 2).at<float>(0, 0), 1.0f);
+  EXPECT_THROW(extractChannel(packed, 3), std::invalid_argument);
+
+  cv::Mat ids(2, 2, CV_32FC1);
+  ids.at<float>(0, 0) = 1, ids.at<float>(0, 1) = 2, ids.at<float>(1, 0) = 3, ids.at<float>(1, 1) = 4;
+  const cv::Mat big = resizeImage(ids, {4, 4}, ResizeFilter::Nearest);
+  EXPECT_FLOAT_EQ(big.at<float>(3, 3), 4.0f);
+  EXPECT_FLOAT_EQ(resizeImage(ids, {1, 1}, ResizeFilter::Smooth).at<float>(0, 0), 2.5f) << "area average";
 }

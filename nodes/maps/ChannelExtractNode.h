@@ -1,0 +1,7 @@
+#pragma once
+#include "graph_runtime/NodeType.h"
+
+namespace skg {
+// ChannelExtract (ImageOps.h).
+NodeTypeInfo makeChannelExtractNode();
+}  // namespace skg

@@ -1,0 +1,7 @@
+#pragma once
+#include "graph_runtime/NodeType.h"
+
+namespace skg {
+// Levels (ImageOps.h).
+NodeTypeInfo makeLevelsNode();
+}  // namespace skg

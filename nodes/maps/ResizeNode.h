@@ -1,0 +1,7 @@
+#pragma once
+#include "graph_runtime/NodeType.h"
+
+namespace skg {
+// Resize (ImageOps.h).
+NodeTypeInfo makeResizeNode();
+}  // namespace skg
