@@ -6,6 +6,7 @@
 
 #include "Regions.h"
 #include "graph_runtime/ComputeContext.h"
+#include "graph_runtime/CostLimits.h"
 #include "graph_runtime/values/ImageValue.h"
 #include "graph_runtime/values/LabelMapValue.h"
 
@@ -18,9 +19,16 @@ NodeTypeInfo makeRegionMaskNode() {
   t.doc = "Face regions from named points on the albedo map: each used texel joins its nearest point's region (weighted Voronoi).";
   t.inputs = {{"albedo", {ValueType::Image}, true, false,
                "an image in the head's UV space; with 4 channels, alpha > 0.5 marks the texels the UV islands use"}};
-  t.outputs = {{"labels", ValueType::LabelMap, "a region index per texel (-1 = none) and the region names"}};
+  t.outputs = {
+      {"labels", ValueType::LabelMap, "a region index per texel (-1 = none) and the region names, at the albedo's size "
+                                      "(a label image: SaveImage writes the indices as grey levels)"},
+      {"id_map", ValueType::Image, "a colour ID map at id_width x id_height: one distinct colour a region, black where no "
+                                   "region (write as 8-bit PNG; the colours are in docs/interop.md)"},
+  };
   t.params = {ParamSpec::points("points", defaultRegionPoints(),
-                                "named points in UV [0,1]^2 (v up); points sharing a name form one region; weight > 1 grows a point's cell")};
+                                "named points in UV [0,1]^2 (v up); points sharing a name form one region; weight > 1 grows a point's cell"),
+              ParamSpec::integer("id_width", 4096, 16, 16384, "ID map width (the face map's)").asResolution(),
+              ParamSpec::integer("id_height", 2048, 16, 16384, "ID map height").asResolution()};
   t.kernel = std::make_shared<FunctionKernel>([](ComputeContext& ctx) {
     const cv::Mat& albedo = ctx.input<ImageValue>("albedo")->image();
     const auto& points = ctx.params().getPoints("points");
@@ -35,7 +43,14 @@ NodeTypeInfo makeRegionMaskNode() {
       used = alpha > 0.5f;
     }
     const auto names = regionNamesOf(points);
+    const cv::Size idSize(static_cast<int>(ctx.params().getInt("id_width")), static_cast<int>(ctx.params().getInt("id_height")));
+    ctx.checkCost({0.0, double(idSize.area()) * 17.0, "RegionMask ID map at " + sizeText(idSize.width, idSize.height),
+                   "lower id_width and id_height (or cook a --proxy)"});
     ctx.setOutput("labels", std::make_shared<LabelMapValue>(voronoiLabels(points, names, albedo.size(), used), names));
+    // The ID map's own Voronoi at its size, for crisp borders.
+    cv::Mat usedAtIdSize;
+    if (!used.empty()) cv::resize(used, usedAtIdSize, idSize, 0, 0, cv::INTER_NEAREST);
+    ctx.setOutput("id_map", std::make_shared<ImageValue>(regionIdImage(voronoiLabels(points, names, idSize, usedAtIdSize), names.size())));
   });
   return t;
 }

@@ -197,4 +197,53 @@ double boundaryLength(const cv::Mat& labels) {
   return len;
 }
 
+std::vector<cv::Vec3b> regionIdPalette(std::size_t regions) {
+  static const cv::Vec3b kFirst[] = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {255, 255, 0}, {255, 0, 255}, {0, 255, 255},
+                                     {255, 128, 0}, {128, 0, 255}, {0, 255, 128}, {255, 0, 128}, {128, 255, 0}, {0, 128, 255}};
+  std::vector<cv::Vec3b> palette;
+  for (std::size_t i = 0; i < regions; ++i) {
+    if (i < std::size(kFirst)) {
+      palette.push_back(kFirst[i]);
+      continue;
+    }
+    // Golden-angle hues at alternating value, skipping any colour already used.
+    for (std::size_t k = i;; ++k) {
+      const double hue = std::fmod(k * 137.50776405, 360.0), value = (k % 2) ? 0.75 : 1.0, sat = (k % 3) ? 1.0 : 0.6;
+      const double c = value * sat, x = c * (1 - std::abs(std::fmod(hue / 60.0, 2.0) - 1)), m = value - c;
+      double r = 0, g = 0, b = 0;
+      const int sector = static_cast<int>(hue / 60.0);
+      if (sector == 0) r = c, g = x;
+      else if (sector == 1) r = x, g = c;
+      else if (sector == 2) g = c, b = x;
+      else if (sector == 3) g = x, b = c;
+      else if (sector == 4) r = x, b = c;
+      else r = c, b = x;
+      const cv::Vec3b colour(cv::saturate_cast<uchar>((r + m) * 255), cv::saturate_cast<uchar>((g + m) * 255), cv::saturate_cast<uchar>((b + m) * 255));
+      if (colour != cv::Vec3b(0, 0, 0) && std::find(palette.begin(), palette.end(), colour) == palette.end()) {
+        palette.push_back(colour);
+        break;
+      }
+    }
+  }
+  return palette;
+}
+
+cv::Mat regionIdImage(const cv::Mat& labels, std::size_t regions) {
+  const std::vector<cv::Vec3b> palette = regionIdPalette(regions);
+  auto decode = [](uchar v) {
+    const double e = v / 255.0;
+    return static_cast<float>(e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4));
+  };
+  std::vector<cv::Vec3f> linear;
+  for (const cv::Vec3b& c : palette) linear.emplace_back(decode(c[0]), decode(c[1]), decode(c[2]));
+  cv::Mat out(labels.size(), CV_32FC3, cv::Scalar(0, 0, 0));
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    cv::Vec3f* o = out.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < labels.cols; ++x)
+      if (l[x] >= 0 && static_cast<std::size_t>(l[x]) < linear.size()) o[x] = linear[l[x]];
+  }
+  return out;
+}
+
 }  // namespace skg

@@ -32,6 +32,15 @@ std::vector<std::string> regionNamesOf(const std::vector<NamedPoint>& points);
 // given amplitude and wavelength (texels). Texels labelled -1 stay -1.
 cv::Mat curveLabels(const cv::Mat& labels, std::uint64_t seed, double amplitude, double wavelength);
 
+// ID-map colours, 8-bit sRGB, one per region index: the primaries and
+// secondaries first (what compositors' colour pickers and Substance's ID
+// masks select best), then further hues spaced by the golden angle, all
+// distinct; texels of no region are black.
+std::vector<cv::Vec3b> regionIdPalette(std::size_t regions);
+// The labels as a colour ID image: linear float RGB whose 8-bit sRGB encoding
+// is exactly the palette (so a PNG written at 8 bits holds the palette's values).
+cv::Mat regionIdImage(const cv::Mat& labels, std::size_t regions);
+
 // A region's mask (CV_8UC1), optionally grown by `margin` texels.
 cv::Mat regionMask(const cv::Mat& labels, int label, int margin);
 

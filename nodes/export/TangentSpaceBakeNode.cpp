@@ -21,8 +21,8 @@ NodeTypeInfo makeTangentSpaceBakeNode() {
   };
   t.outputs = {{"normals", ValueType::NormalMap, "MikkTSpace tangent-space normals; mask = texels the triangles cover"}};
   t.params = {
-      ParamSpec::integer("width", 0, 0, 65536, "output width in texels (0: the detail map's)"),
-      ParamSpec::integer("height", 0, 0, 65536, "output height in texels (0: the detail map's)"),
+      ParamSpec::integer("width", 0, 0, 65536, "output width in texels (0: the detail map's)").asResolution(),
+      ParamSpec::integer("height", 0, 0, 65536, "output height in texels (0: the detail map's)").asResolution(),
       ParamSpec::integer("padding", 16, 0, 256, "texels of edge padding grown around each UV island (8 or more for mipmaps)"),
   };
   t.kernel = std::make_shared<FunctionKernel>([](ComputeContext& ctx) {

@@ -5,7 +5,9 @@
 
 #include "assembly/Regions.h"
 #include "capture/VirtualMold.h"
+#include "io/ImageFile.h"
 #include "mesh/DefaultHead.h"
+#include "support/TestPaths.h"
 #include "synthesis/PatchSynthesis.h"
 #include "synthesis/TextureMetrics.h"
 
@@ -129,6 +131,46 @@ TEST(RegionMask, DefaultPointsLayOutTheFaceOnTheDefaultHead) {
   EXPECT_EQ(labelAt(0.7, 0.45), 2) << "the other cheek";
   EXPECT_EQ(labelAt(0.5, 0.15), 3) << "chin at the bottom";
   EXPECT_EQ(labelAt(0.02, 0.02), -1) << "outside the islands";
+}
+
+TEST(RegionMask, IdMapHasOneDistinctColourPerRegionOnEveryFaceTexelAndSurvivesAn8BitPng) {
+  const auto points = defaultRegionPoints();
+  const auto names = regionNamesOf(points);
+  const cv::Mat albedo = makeHeadAlbedo(1024, 512, 1);
+  cv::Mat alpha;
+  cv::extractChannel(albedo, alpha, 3);
+  const cv::Mat used = alpha > 0.5f, labels = voronoiLabels(points, names, albedo.size(), used);
+  const cv::Mat id = regionIdImage(labels, names.size());
+  test::TempDir dir;
+  writeImageFile(dir / "regions_id.png", id, {BitDepth::U8});
+  ImageReadInfo info;
+  const cv::Mat back = readImageFile(dir / "regions_id.png", ColorSpace::Linear, &info);  // the raw 8-bit codes / 255
+  EXPECT_EQ(info.fileBits, 8);
+  const std::vector<cv::Vec3b> palette = regionIdPalette(names.size());
+  for (std::size_t i = 0; i < palette.size(); ++i)
+    for (std::size_t j = i + 1; j < palette.size(); ++j) EXPECT_NE(palette[i], palette[j]);
+  std::vector<int> seen(palette.size(), 0);
+  int unlabelledFaceTexels = 0, strangeColours = 0;
+  for (int y = 0; y < back.rows; ++y)
+    for (int x = 0; x < back.cols; ++x) {
+      const cv::Vec3f f = back.at<cv::Vec3f>(y, x);
+      const cv::Vec3b code(cv::saturate_cast<uchar>(f[0] * 255), cv::saturate_cast<uchar>(f[1] * 255), cv::saturate_cast<uchar>(f[2] * 255));
+      const int label = labels.at<int>(y, x);
+      if (used.at<uchar>(y, x) && label < 0) ++unlabelledFaceTexels;
+      if (label < 0) {
+        strangeColours += code != cv::Vec3b(0, 0, 0);
+        continue;
+      }
+      strangeColours += code != palette[label];
+      ++seen[label];
+    }
+  EXPECT_EQ(unlabelledFaceTexels, 0);
+  EXPECT_EQ(strangeColours, 0) << "every texel holds exactly its region's palette colour (or black)";
+  for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_GT(seen[i], 1000) << names[i];
+  // Past the first twelve, further colours stay distinct.
+  const auto many = regionIdPalette(40);
+  for (std::size_t i = 0; i < many.size(); ++i)
+    for (std::size_t j = i + 1; j < many.size(); ++j) EXPECT_NE(many[i], many[j]) << i << " " << j;
 }
 
 TEST(CurveSpline, EveryBoundaryBecomesALongerRandomCurveAndTheSeedDecides) {
