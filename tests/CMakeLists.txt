@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(skingraph_test_support STATIC support/TestNodes.cpp support/TestPaths.cpp support/KillTrials.cpp)
+add_library(skingraph_test_support STATIC support/TestNodes.cpp support/TestPaths.cpp support/KillTrials.cpp support/GltfValidator.cpp)
 target_include_directories(skingraph_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(skingraph_test_support PUBLIC skingraph_runtime GTest::gtest PRIVATE skingraph_warnings)
 target_compile_definitions(skingraph_test_support PRIVATE

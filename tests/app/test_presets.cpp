@@ -8,6 +8,7 @@
 
 #include "capture/PhotometricStereo.h"
 #include "io/ImageFile.h"
+#include "support/GltfValidator.h"
 #include "support/TestPaths.h"
 
 using namespace skg;
@@ -24,7 +25,8 @@ std::string reducedFaceMap(int w, int h) {
   };
   for (const std::string r : {"forehead", "nose", "cheek", "chin"})
     sets += " --set mold_" + r + ".size=128" + wh("grow_" + r) + wh("select_" + r) + " --set select_" + r + ".margin=" + std::to_string(w / 25);
-  return sets + wh("spline") + " --set spline.amplitude=" + std::to_string(w / 85);
+  return sets + wh("spline") + " --set spline.amplitude=" + std::to_string(w / 85) + " --set regions.id_width=" + std::to_string(w) +
+         " --set regions.id_height=" + std::to_string(h);
 }
 
 }  // namespace
@@ -65,11 +67,21 @@ TEST(Presets, FullFaceCooksAtReducedSize) {
                         " --report " + (out / "report.json").string());
   ASSERT_EQ(res.exitCode, 0) << res.output;
   const auto report = nlohmann::json::parse(test::readText(out / "report.json"));
-  EXPECT_EQ(report["files"].size(), 14u) << "4 regions x 2 maps, the face map x 2, the albedo, the regions, 2 renders";
+  EXPECT_EQ(report["files"].size(), 20u) << "4 regions x 2 maps, the face map x 2, the albedo, the regions, 2 renders, and the "
+                                           "deliverables: MikkTSpace map, height, displacement, cavity, ID map, head.glb";
   ImageReadInfo info;
   const cv::Mat n = readImageFile(out / "nose_normals.png", ColorSpace::Linear, &info);
   EXPECT_EQ(info.fileBits, 16) << "normal maps are 16-bit PNG by default";
   EXPECT_EQ(n.cols, 128);
+  readImageFile(out / "face_normals_mikktspace.png", ColorSpace::Linear, &info);
+  EXPECT_EQ(info.fileBits, 16);
+  readImageFile(out / "displacement.exr", ColorSpace::Linear, &info);
+  EXPECT_TRUE(info.fileIsFloat);
+  EXPECT_EQ(info.fileBits, 32) << "displacement is float EXR";
+  const cv::Mat id = readImageFile(out / "regions_id.png", ColorSpace::Linear, &info);
+  EXPECT_EQ(info.fileBits, 8);
+  EXPECT_EQ(id.size(), cv::Size(512, 256)) << "the ID map is at the face map's size";
+  SKG_EXPECT_VALID_GLTF(out / "head.glb");
 }
 
 TEST(Presets, FullFaceRendersTheHeadWithVisibleFineStructure) {

@@ -16,6 +16,7 @@
 #include "mesh/DefaultHead.h"
 #include "mesh/MeshFile.h"
 #include "mesh/TangentBake.h"
+#include "support/GltfValidator.h"
 #include "support/TestPaths.h"
 
 using namespace skg;
@@ -70,38 +71,6 @@ TEST(GltfSpecularFit, MeasuredSkinLobes) {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct ValidatorReport {
-  int errors = -1, warnings = -1, infos = -1;
-  std::string messages;
-};
-
-// The validator's report, or nothing when node or the npm package is absent
-// (scripts/install-deps.sh installs them).
-std::optional<ValidatorReport> validateGltf(const fs::path& file) {
-  const fs::path script = test::fixtures().parent_path().parent_path() / "tools/npm/validate-gltf.js";
-  if (!fs::exists(script.parent_path() / "node_modules/gltf-validator")) return std::nullopt;
-  const test::CommandResult r = test::runCommand("node '" + script.string() + "' '" + file.string() + "' 2>&1");
-  if (r.exitCode == 127) return std::nullopt;
-  const auto doc = nlohmann::json::parse(r.output, nullptr, false);
-  if (r.exitCode != 0 || doc.is_discarded()) {
-    ADD_FAILURE() << "the validator did not run on " << file << ": " << r.output;
-    return ValidatorReport{};
-  }
-  ValidatorReport v{doc["errors"].get<int>(), doc["warnings"].get<int>(), doc["infos"].get<int>(), {}};
-  for (const auto& m : doc["messages"]) v.messages += "  " + m.get<std::string>() + "\n";
-  return v;
-}
-
-#define SKG_EXPECT_VALID_GLTF(file)                                                                   \
-  do {                                                                                               \
-    const auto report = validateGltf(file);                                                          \
-    if (!report) GTEST_SKIP() << "glTF-Validator not installed (scripts/install-deps.sh installs it)"; \
-    EXPECT_EQ(report->errors, 0) << report->messages;                                               \
-    EXPECT_EQ(report->warnings, 0) << report->messages;                                             \
-    std::cout << (file).filename().string() << ": glTF-Validator " << report->errors << " errors, "   \
-              << report->warnings << " warnings, " << report->infos << " infos\n" << report->messages;   \
-  } while (0)
 
 // A .glb's JSON and binary chunk, and its accessors as floats/indices.
 struct Glb {
