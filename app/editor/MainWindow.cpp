@@ -19,6 +19,7 @@
 #include <QVBoxLayout>
 
 #include "CookScheduler.h"
+#include "actions/OutputActions.h"
 #include "EditorModel.h"
 #include "GraphScene.h"
 #include "GraphView.h"
@@ -48,6 +49,8 @@ MainWindow::MainWindow(const NodeRegistry& registry, EditorOptions options, QWid
   palette_ = new NodePalette(registry_, this);
   view_ = new GraphView(scene_, palette_, this);
   setCentralWidget(view_);
+  outputs_ = std::make_unique<OutputActions>(*this, *model_, scheduler_->cache(), options_.batch);
+  connect(outputs_.get(), &OutputActions::message, this, [this](const QString& m) { showMessage(m, 20000); });
   buildDocks();
   buildMenus();
   statusBar()->showMessage("Ready");
@@ -71,6 +74,8 @@ MainWindow::MainWindow(const NodeRegistry& registry, EditorOptions options, QWid
       menu.addAction("Frame selection in a backdrop", this, [this] { scene_->frameSelection("Frame"); });
       if (node->nodeType().name == "LafortuneView")
         menu.addAction("Show in the 3D preview", this, [this, id = node->id()] { preview_->setViewNode(id); });
+      menu.addSeparator();
+      outputs_->addToNodeMenu(&menu, node->id());
     } else {
       QMenu* add = menu.addMenu("Add node");
       std::map<std::string, QMenu*> byCategory;
@@ -193,6 +198,8 @@ void MainWindow::buildMenus() {
     const QString f = QFileDialog::getSaveFileName(this, "Save graph as", QString(), "SkinGraph graphs (*.json)");
     if (!f.isEmpty()) saveTo(f.toStdString());
   });
+  file->addSeparator();
+  outputs_->addToFileMenu(file);
   file->addSeparator();
   presetMenu_ = file->addMenu("Insert &Preset");
   rebuildPresetMenu();

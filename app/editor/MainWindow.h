@@ -27,6 +27,7 @@ class ImageViewer;
 class Inspector;
 class NodePalette;
 class NodeRegistry;
+class OutputActions;
 class PreviewWidget;
 
 struct EditorOptions {
@@ -68,6 +69,7 @@ public:
   ImageViewer& viewer() { return *viewer_; }
   PreviewWidget& preview() { return *preview_; }
   NodePalette& palette() { return *palette_; }
+  OutputActions& outputs() { return *outputs_; }
   QString lastMessage() const { return lastMessage_; }
 
 protected:
@@ -90,6 +92,7 @@ private:
   EditorOptions options_;
   std::unique_ptr<EditorModel> model_;
   std::unique_ptr<CookScheduler> scheduler_;
+  std::unique_ptr<OutputActions> outputs_;  // after scheduler_: destroyed (its cook joined) first
   GraphScene* scene_ = nullptr;
   GraphView* view_ = nullptr;
   NodePalette* palette_ = nullptr;
