@@ -15,8 +15,11 @@ PACKAGES=(
   xvfb xauth
   # the sanitizer, ThreadSanitizer and libFuzzer builds (scripts/sanitize.sh, tsan.sh, fuzz.sh)
   clang libclang-rt-14-dev
-  # Node.js runs the Khronos glTF-Validator (tools/npm) in the interop tests
+  # Node.js runs the Khronos glTF-Validator (tools/npm) in the interop tests;
+  # Blender imports the written glTF and computes its own MikkTSpace tangents
+  # (its glTF importer needs numpy)
   nodejs
+  blender python3-numpy
 )
 
 missing=()

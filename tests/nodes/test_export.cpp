@@ -8,7 +8,10 @@
 #include <optional>
 
 #include "MikkTSpaceReference.h"
+#include "BuiltinNodes.h"
 #include "export/GltfSpecularFit.h"
+#include "graph_runtime/GraphFile.h"
+#include "graph_runtime/NodeRegistry.h"
 #include "export/GltfWriter.h"
 #include "export/ObjWriter.h"
 #include "export/TangentSpaceBake.h"
@@ -217,4 +220,98 @@ TEST(ObjExport, WritesObjMtlAndMapsThatAssimpReadsBack) {
   ImageReadInfo info;
   readImageFile(dir / "head_normal.png", ColorSpace::Linear, &info);
   EXPECT_EQ(info.fileBits, 16);
+}
+
+// ---------------------------------------------------------------------------
+// Blender (Debian's `blender`, headless) imports the written GLB with its own
+// glTF importer and computes its own MikkTSpace tangents: ours must agree.
+
+namespace {
+
+struct BlenderAgreement {
+  double meanAngleDeg = 0, maxAngleDeg = 0, signAgreement = 0;
+  std::size_t corners = 0, mirrored = 0;
+};
+
+std::optional<BlenderAgreement> compareWithBlender(const fs::path& glb, const fs::path& work) {
+  if (test::runCommand("command -v blender >/dev/null 2>&1").exitCode != 0) return std::nullopt;
+  const fs::path script = test::fixtures().parent_path() / "nodes/blender_loop_tangents.py";
+  const fs::path json = work / "blender.json";
+  const test::CommandResult r =
+      test::runCommand("blender -b --factory-startup --python '" + script.string() + "' -- '" + glb.string() + "' '" + json.string() + "' 2>&1");
+  if (r.exitCode != 0 || !fs::exists(json)) {
+    ADD_FAILURE() << "Blender did not import " << glb << ":\n" << r.output;
+    return BlenderAgreement{};
+  }
+  const auto doc = nlohmann::json::parse(test::readText(json));
+  const auto [mesh, corners] = meshAndCornerTangents(readGlb(glb));
+  const auto& faces = doc["faces"];
+  EXPECT_EQ(faces.size(), mesh.triangles.size()) << "Blender keeps every triangle";
+  BlenderAgreement a;
+  std::size_t signs = 0;
+  for (std::size_t f = 0; f < std::min(faces.size(), mesh.triangles.size()); ++f)
+    for (const auto& c : faces[f]) {
+      const glm::vec3 p(c["p"][0].get<float>(), c["p"][1].get<float>(), c["p"][2].get<float>());
+      int k = 0;  // the corner of our triangle at this position
+      for (int j = 1; j < 3; ++j)
+        if (glm::length(mesh.positions[mesh.triangles[f][j]] - p) < glm::length(mesh.positions[mesh.triangles[f][k]] - p)) k = j;
+      const glm::dvec3 theirs(c["t"][0].get<double>(), c["t"][1].get<double>(), c["t"][2].get<double>());
+      const glm::vec4 ours = corners[f * 3 + k];
+      const glm::dvec3 t{glm::vec3(ours)};
+      const double deg = std::atan2(glm::length(glm::cross(t, theirs)), glm::dot(t, theirs)) * 180.0 / M_PI;
+      a.meanAngleDeg += deg;
+      a.maxAngleDeg = std::max(a.maxAngleDeg, deg);
+      signs += (ours.w > 0) == (c["sign"].get<double>() > 0);
+      a.mirrored += c["sign"].get<double>() < 0;
+      ++a.corners;
+    }
+  a.meanAngleDeg /= double(std::max<std::size_t>(a.corners, 1));
+  a.signAgreement = double(signs) / double(std::max<std::size_t>(a.corners, 1));
+  return a;
+}
+
+#define SKG_EXPECT_BLENDER_AGREES(glb, work, what)                                                                   \
+  do {                                                                                                               \
+    const auto b = compareWithBlender(glb, work);                                                                    \
+    if (!b) GTEST_SKIP() << "Debian's blender is not installed (scripts/install-deps.sh installs it)";              \
+    std::cout << what << " in Blender 3.4: " << b->corners << " corners (" << b->mirrored << " mirrored), mean "   \
+              << b->meanAngleDeg << " deg, max " << b->maxAngleDeg << " deg, sign " << 100 * b->signAgreement << " %\n"; \
+    EXPECT_GT(b->corners, 1000u);                                                                                    \
+    EXPECT_LE(b->meanAngleDeg, 0.5);                                                                                 \
+    EXPECT_EQ(b->signAgreement, 1.0);                                                                                \
+  } while (0)
+
+}  // namespace
+
+TEST(BlenderImport, DefaultHeadTangentsAgreeWithBlendersMikkTSpace) {
+  test::TempDir dir;
+  writeGltf(dir / "head.glb", makeDefaultHead(), {});
+  SKG_EXPECT_BLENDER_AGREES(dir / "head.glb", dir.path(), "default head");
+}
+
+TEST(BlenderImport, LeePerrySmithTangentsAgreeWithBlendersMikkTSpaceOnMirroredUvs) {
+  SKG_REQUIRE_SHARED_DATA("heads/LeePerrySmith/LeePerrySmith.glb");
+  MeshLoadOptions o;
+  o.flipV = true;
+  test::TempDir dir;
+  writeGltf(dir / "lee.glb", loadMeshFile(test::sharedData() / "heads/LeePerrySmith/LeePerrySmith.glb", o), {});
+  SKG_EXPECT_BLENDER_AGREES(dir / "lee.glb", dir.path(), "LeePerrySmith");
+}
+
+TEST(SaveMesh, AVersion1GraphWithItsFramesLinkStillOpensAndTheLinkIsDropped) {
+  NodeRegistry registry;
+  registerBuiltinNodes(registry);
+  const auto doc = nlohmann::json::parse(R"({"format":"skingraph","version":2,"nodes":[
+    {"id":"head","type":"DefaultHead","type_version":1,"params":{}},
+    {"id":"bake","type":"TangentBake","type_version":1,"params":{}},
+    {"id":"save","type":"SaveMesh","type_version":1,"params":{"path":"head.glb"}}],
+    "links":[{"from":"head.mesh","to":"bake.mesh"},{"from":"bake.mesh","to":"save.mesh"},{"from":"bake.frames","to":"save.frames"}]})");
+  const Graph g = graphFromJson(doc, registry, "old.json");
+  const auto& inputs = g.nodes().at("save").inputs;
+  ASSERT_EQ(inputs.size(), 1u);
+  EXPECT_EQ(inputs[0].toPort, "mesh");
+  // An input that never existed is still an error.
+  auto bad = doc;
+  bad["links"][2]["to"] = "save.tangents";
+  EXPECT_THROW(graphFromJson(bad, registry, "bad.json"), std::exception);
 }
