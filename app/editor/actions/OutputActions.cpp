@@ -1,5 +1,7 @@
 #include "OutputActions.h"
 
+#include <algorithm>
+
 #include <QFileDialog>
 #include <QMenu>
 #include <QMessageBox>
@@ -12,8 +14,12 @@ namespace skg {
 
 OutputActions::OutputActions(QWidget& window, EditorModel& model, MemoryCache& cache, bool batch)
     : window_(window), model_(model), batch_(batch), cook_(std::make_unique<OutputCook>(cache)) {
-  connect(cook_.get(), &OutputCook::progress, this, [this](int done, int, const QString& node) {
-    if (progress_) progress_->setLabelText(QString("Cooking… %1 nodes done, last: %2").arg(done).arg(node));
+  connect(cook_.get(), &OutputCook::progress, this, [this](int done, int total, const QString& node) {
+    lastProgress_ = {done, total};
+    if (!progress_) return;
+    progress_->setMaximum(total);
+    progress_->setValue(std::min(done, total));
+    progress_->setLabelText(QString("%1 of %2 nodes: %3 done").arg(done).arg(total).arg(node));
   });
   connect(cook_.get(), &OutputCook::finished, this, &OutputActions::onFinished);
 }

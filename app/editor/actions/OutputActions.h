@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include <QObject>
 #include <QPointer>
@@ -39,6 +40,7 @@ public:
   std::string cookOutputsInto(const std::filesystem::path& folder);
   std::string exportOutput(const std::string& node, const std::string& port, const ExportChoice& choice);
   OutputCook& cook() { return *cook_; }
+  std::pair<int, int> lastProgress() const { return lastProgress_; }  // (done, total) of the last progress report
 
 Q_SIGNALS:
   void message(const QString& text);
@@ -54,6 +56,7 @@ private:
   std::unique_ptr<OutputCook> cook_;
   QPointer<QProgressDialog> progress_;
   std::filesystem::path lastFolder_;
+  std::pair<int, int> lastProgress_{0, 0};
 };
 
 }  // namespace skg

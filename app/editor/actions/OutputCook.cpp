@@ -48,19 +48,31 @@ std::string OutputCook::start(std::unique_ptr<Graph> snapshot, std::vector<std::
     return why;
   }
   if (worker_.joinable()) worker_.join();
+  // Every node the cook will visit: the targets and all upstream of them.
+  std::set<std::string> visit;
+  std::vector<std::string> stack(targets.begin(), targets.end());
+  while (!stack.empty()) {
+    const std::string id = stack.back();
+    stack.pop_back();
+    if (!visit.insert(id).second) continue;
+    if (const auto it = snapshot->nodes().find(id); it != snapshot->nodes().end())
+      for (const Link& l : it->second.inputs) stack.push_back(l.fromNode);
+  }
+  const int total = static_cast<int>(visit.size());
   running_ = true;
   summary_ = {};
   cancel_ = std::make_shared<CancelToken>();
-  worker_ = std::thread([this, graph = std::move(snapshot), targets = std::move(targets), outputs, cancel = cancel_] {
+  worker_ = std::thread([this, graph = std::move(snapshot), targets = std::move(targets), outputs, cancel = cancel_, total] {
     Evaluator evaluator(cache_);
     CookOptions options;
     options.outputs = outputs;
     options.cancel = cancel;
     auto done = std::make_shared<std::atomic<int>>(0);
-    // Upstream nodes are counted as they finish; the total is known once the cook has its plan.
-    options.onNodeDone = [this, done](const std::string& node, const NodeStatus&) {
+    // Nodes are counted as they finish, served from the cache or computed.
+    options.onNodeDone = [this, done, total](const std::string& node, const NodeStatus&) {
       const int n = ++*done;
-      QMetaObject::invokeMethod(this, [this, n, node = QString::fromStdString(node)] { Q_EMIT progress(n, -1, node); }, Qt::QueuedConnection);
+      QMetaObject::invokeMethod(this, [this, n, total, node = QString::fromStdString(node)] { Q_EMIT progress(n, total, node); },
+                                Qt::QueuedConnection);
     };
     OutputCookSummary s;
     try {

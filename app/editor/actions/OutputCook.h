@@ -45,6 +45,7 @@ public:
   static std::vector<std::string> sinksOf(const Graph& graph);
 
 Q_SIGNALS:
+  // `done` of the `total` nodes the cook visits have finished, the last being `node`.
   void progress(int done, int total, const QString& node);
   void finished();
 

@@ -61,6 +61,9 @@ TEST(EditorOutputs, CookOutputsWritesEverySinkAndSummarisesTheFilesWritten) {
   EXPECT_TRUE(std::filesystem::exists(out / "head.glb"));
   EXPECT_TRUE(s.text().contains("grown.png")) << s.text().toStdString();
   EXPECT_TRUE(w->lastMessage().contains("2 file(s) written")) << w->lastMessage().toStdString();
+  // Per-node progress: the sinks and every node upstream of them (mold, ps, flat, grow, head), counted to the end.
+  waitFor([&] { return w->outputs().lastProgress().first == 7; }, 10);
+  EXPECT_EQ(w->outputs().lastProgress(), std::make_pair(7, 7));
   closeMessageBoxes();
   EXPECT_FALSE(w->model().isModified() && w->model().graph().nodes().count("export_grow_normals")) << "the graph is not changed";
 }
