@@ -10,6 +10,10 @@ target_link_libraries(skingraph_cook_lib PUBLIC skingraph_nodes skingraph_runtim
 # Until an install step exists, the presets are found in the source tree.
 target_compile_definitions(skingraph_cook_lib PRIVATE SKINGRAPH_PRESET_DIR="${SKINGRAPH_PRESET_DIR}")
 
+# The mesh importer's own process (nodes/mesh/MeshImportProcess.h).
+add_executable(skingraph-mesh-import meshimport/main.cpp)
+target_link_libraries(skingraph-mesh-import PRIVATE skingraph_mesh_import skingraph_warnings)
+
 add_executable(skingraph-cook cook/main.cpp)
 target_link_libraries(skingraph-cook PRIVATE skingraph_cook_lib skingraph_warnings)
 

@@ -43,7 +43,6 @@ target_sources(skingraph_nodes PRIVATE
   mesh/DefaultHead.cpp
   mesh/DefaultHeadNode.cpp
   mesh/LoadMeshNode.cpp
-  mesh/MeshFile.cpp
   mesh/MikkTSpace.cpp
   export/GltfSpecularFit.cpp
   export/GltfWriter.cpp
@@ -61,12 +60,24 @@ target_sources(skingraph_nodes PRIVATE
   maps/ResizeNode.cpp
   maps/ChannelPackNode.cpp
   maps/ChannelExtractNode.cpp
-  mesh/PlyHeader.cpp
   mesh/SaveMeshNode.cpp
   mesh/TangentBake.cpp
   mesh/TangentBakeNode.cpp
 )
-target_link_libraries(skingraph_nodes PRIVATE assimp::assimp)
+target_link_libraries(skingraph_nodes PUBLIC skingraph_mesh_import)
+# Mesh files through Assimp, on their own: the skingraph-mesh-import helper
+# (app/meshimport) links only this, so each import starts quickly, and
+# loadMeshFile runs the import in that helper (MeshImportProcess.h).
+add_library(skingraph_mesh_import STATIC
+  mesh/MeshFile.cpp
+  mesh/MeshImportProcess.cpp
+  mesh/PlyHeader.cpp
+)
+target_include_directories(skingraph_mesh_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(skingraph_mesh_import PUBLIC skingraph_runtime PRIVATE assimp::assimp skingraph_warnings)
+# Test programs and the build tree's executables find the helper here.
+target_compile_definitions(skingraph_mesh_import PRIVATE SKINGRAPH_MESH_IMPORTER_BUILD_PATH="$<TARGET_FILE:skingraph-mesh-import>")
+add_dependencies(skingraph_nodes skingraph-mesh-import)
 target_sources(skingraph_nodes PRIVATE
   render/LafortuneViewNode.cpp
   render/RenderSession.cpp

@@ -36,7 +36,7 @@ trap 'rm -rf "$tmp"' EXIT
 cat > "$tmp/mesh.json" <<'JSON'
 {"format":"skingraph","version":2,"nodes":[{"id":"head","type":"DefaultHead","params":{"albedo_width":64}},
  {"id":"bake","type":"TangentBake","params":{"basis":"standard"}},{"id":"save","type":"SaveMesh","params":{"path":"head.glb"}}],
- "links":[{"from":"head.mesh","to":"bake.mesh"},{"from":"bake.mesh","to":"save.mesh"},{"from":"bake.frames","to":"save.frames"}]}
+ "links":[{"from":"head.mesh","to":"bake.mesh"},{"from":"bake.mesh","to":"save.mesh"}]}
 JSON
 ASAN_OPTIONS=detect_leaks=0 build-sanitize/app/skingraph-cook "$tmp/mesh.json" --output-dir "$tmp" --quiet
 (printf '\x02'; head -c 60000 "$tmp/head.glb") > "$corpus/mesh/head_glb"

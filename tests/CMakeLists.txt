@@ -39,6 +39,7 @@ skingraph_test(test_nodes
     nodes/test_capture.cpp
     nodes/test_synthesis.cpp
     nodes/test_mesh.cpp
+    nodes/test_mesh_import_process.cpp
     nodes/test_mikktspace.cpp
     nodes/MikkTSpaceReference.cpp
     nodes/test_export.cpp

@@ -28,7 +28,11 @@ NodeTypeInfo makeLoadMeshNode() {
     o.scale = static_cast<float>(p.getFloat("scale"));
     o.centre = p.getBool("centre");
     o.flipV = p.getBool("flip_v");
-    ctx.setOutput("mesh", std::make_shared<MeshValue>(loadMeshFile(ctx.resolveInputPath(p.getString("path")), o)));
+    MeshImportLimits limits;
+    limits.maxSeconds = ctx.limits().maxSeconds;
+    limits.maxBytes = ctx.limits().maxBytes;
+    limits.poll = [&ctx] { ctx.checkCancelled(); };
+    ctx.setOutput("mesh", std::make_shared<MeshValue>(loadMeshFile(ctx.resolveInputPath(p.getString("path")), o, limits)));
   });
   return t;
 }

@@ -11,6 +11,7 @@
 #include <assimp/scene.h>
 #include <nlohmann/json.hpp>
 
+#include "MeshImportProcess.h"
 #include "PlyHeader.h"
 #include "graph_runtime/AtomicFile.h"
 
@@ -78,11 +79,27 @@ void checkImportedMeshes(const aiScene& scene, const std::string& name) {
 
 }  // namespace
 
-MeshData loadMeshFile(const std::filesystem::path& path, const MeshLoadOptions& o) {
-  const std::string name = path.string();
+namespace {
+
+void requireRegularFile(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
-    throw std::runtime_error(name + (std::filesystem::exists(path, ec) ? ": not a regular file (a folder, device, FIFO or socket)" : ": no such file"));
+    throw std::runtime_error(path.string() +
+                             (std::filesystem::exists(path, ec) ? ": not a regular file (a folder, device, FIFO or socket)" : ": no such file"));
+}
+
+}  // namespace
+
+MeshData loadMeshFile(const std::filesystem::path& path, const MeshLoadOptions& o, const MeshImportLimits& limits) {
+  requireRegularFile(path);
+  const std::filesystem::path importer = meshImporterPath();
+  if (importer.empty()) return importMeshInProcess(path, o);
+  return importMeshInChildProcess(importer, path, o, limits);
+}
+
+MeshData importMeshInProcess(const std::filesystem::path& path, const MeshLoadOptions& o) {
+  const std::string name = path.string();
+  requireRegularFile(path);
   // Before Assimp allocates for the declared counts. By content, not name:
   // Assimp falls back to sniffing when a file's extension does not match it,
   // and its PLY reader looped for minutes on a damaged header in a ".glb"

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "graph_runtime/values/MeshValue.h"
+#include "MeshImportProcess.h"
 #include "graph_runtime/values/TangentFramesValue.h"
 
 namespace skg {
@@ -24,7 +25,12 @@ struct MeshLoadOptions {
 // All meshes of the scene, with their node transforms applied, triangulated,
 // identical vertices joined, normals computed where absent. Throws
 // std::runtime_error naming the file: unreadable, no triangles, no UVs (in the
-// requested set), non-finite positions.
-MeshData loadMeshFile(const std::filesystem::path& path, const MeshLoadOptions& options);
+// requested set), non-finite positions, or the importer crashed, ran past the
+// time limit or needed more than the memory limit. The import runs in the
+// skingraph-mesh-import child process (MeshImportProcess.h) when it is found,
+// so Assimp's own crashes on damaged files cannot take SkinGraph down.
+MeshData loadMeshFile(const std::filesystem::path& path, const MeshLoadOptions& options, const MeshImportLimits& limits = {});
+// The same import in this process (the helper itself, and where no helper is installed).
+MeshData importMeshInProcess(const std::filesystem::path& path, const MeshLoadOptions& options);
 
 }  // namespace skg

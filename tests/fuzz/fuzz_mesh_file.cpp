@@ -1,7 +1,8 @@
 // libFuzzer: bytes as a mesh file, through loadMeshFile (what LoadMesh
-// calls): SkinGraph's PLY header check, Assimp's importer, then SkinGraph's
-// checks of what it imported. The first byte picks the extension. The only
-// acceptable failure is std::runtime_error naming the file.
+// calls): SkinGraph's PLY header check, Assimp's importer in the
+// skingraph-mesh-import child process, then SkinGraph's checks of what came
+// back. The first byte picks the extension. The only acceptable failure is
+// std::runtime_error naming the file: a crash of Assimp in the child is one.
 #include <stdexcept>
 
 #include "FuzzFiles.h"
