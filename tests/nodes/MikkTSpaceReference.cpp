@@ -61,7 +61,7 @@ MikkAgreement compareMikk(const MeshData& m, const std::vector<glm::vec4>& ours)
     ++a.corners;
     a.mirrored += ref.sign[c] < 0;
     signsEqual += (ours[c].w > 0) == (ref.sign[c] > 0);
-    const glm::dvec3 t(glm::vec3(ours[c]));
+    const glm::dvec3 t{glm::vec3(ours[c])};
     const double deg = std::atan2(glm::length(glm::cross(t, ref.tangent[c])), glm::dot(t, ref.tangent[c])) * 180.0 / M_PI;
     a.meanAngleDeg += deg;
     a.maxAngleDeg = std::max(a.maxAngleDeg, deg);
