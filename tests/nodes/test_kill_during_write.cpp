@@ -59,10 +59,14 @@ using Writer = std::function<void(const fs::path&)>;
 using MakeWriter = std::function<Writer(bool fresh)>;
 
 // Old file in place, a child rewriting the new one until killed, 20 times.
+// The references are written under the target's own name (in folders of
+// their own): a file may name itself inside (a glTF's node and mesh names).
 void killWhileWriting(const fs::path& dir, const std::string& name, int maxDelayMs, const MakeWriter& makeWriter) {
-  inChild([&] { makeWriter(false)(dir / ("old-" + name)); });
-  inChild([&] { makeWriter(true)(dir / ("new-" + name)); });
-  const std::string oldBytes = test::readText(dir / ("old-" + name)), newBytes = test::readText(dir / ("new-" + name));
+  fs::create_directories(dir / "old");
+  fs::create_directories(dir / "new");
+  inChild([&] { makeWriter(false)(dir / "old" / name); });
+  inChild([&] { makeWriter(true)(dir / "new" / name); });
+  const std::string oldBytes = test::readText(dir / "old" / name), newBytes = test::readText(dir / "new" / name);
   ASSERT_NE(oldBytes, newBytes);
   const fs::path out = dir / "out";
   fs::create_directories(out);
