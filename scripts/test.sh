@@ -1,12 +1,24 @@
 #!/usr/bin/env bash
-# The whole test suite: set up, build, run every test through ctest, then the
-# ThreadSanitizer run of the runtime's tests (scripts/tsan.sh, its own build).
-# The AddressSanitizer + UndefinedBehaviorSanitizer suite and the fuzzers are
-# scripts/sanitize.sh and scripts/fuzz.sh (docs/reliability.md: too long to
-# build within CI's time on 2 cores).
+# The whole test suite, as CI runs it (.ci/run):
+#  1. set up and build (scripts/build.sh), every test through ctest;
+#  2. ThreadSanitizer: the runtime's tests (scripts/tsan.sh, build-tsan/);
+#  3. AddressSanitizer + UndefinedBehaviorSanitizer with leak detection: the
+#     non-GUI suite minus its long soaks (scripts/sanitize.sh --quick,
+#     build-sanitize/);
+#  4. the five libFuzzer targets, 20 s each on their seed corpora
+#     (scripts/fuzz.sh, the same instrumented tree).
+# Steps 2-4 have their own builds (about 15 minutes cold on 2 cores);
+# SKINGRAPH_SANITIZERS=0 skips them for a quick local run.
+# Extra arguments go to ctest (e.g. -R MikkTSpace).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 bash scripts/build.sh
 (cd build && ctest --output-on-failure --parallel "$(nproc)" "$@")
+if [ "${SKINGRAPH_SANITIZERS:-1}" = "0" ]; then
+  echo "test: sanitizer and fuzzer steps skipped (SKINGRAPH_SANITIZERS=0)"
+  exit 0
+fi
 bash scripts/tsan.sh
+bash scripts/sanitize.sh --quick
+bash scripts/fuzz.sh 20

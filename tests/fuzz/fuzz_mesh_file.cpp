@@ -14,7 +14,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto path = skg::fuzz::scratchFolder() / (std::string("mesh") + kExtensions[data[0] % 4]);
   skg::fuzz::writeBytes(path, data + 1, size - 1);
   try {
-    (void)skg::loadMeshFile(path, {});
+    // A hang in the importer is stopped and reported like a crash: well
+    // inside libFuzzer's own -timeout, so the run reports it as an error.
+    skg::MeshImportLimits limits;
+    limits.maxSeconds = 10;
+    (void)skg::loadMeshFile(path, {}, limits);
   } catch (const std::runtime_error&) {
   }
   return 0;
