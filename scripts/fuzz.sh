@@ -38,7 +38,8 @@ cat > "$tmp/mesh.json" <<'JSON'
  {"id":"bake","type":"TangentBake","params":{"basis":"standard"}},{"id":"save","type":"SaveMesh","params":{"path":"head.glb"}}],
  "links":[{"from":"head.mesh","to":"bake.mesh"},{"from":"bake.mesh","to":"save.mesh"}]}
 JSON
-ASAN_OPTIONS=detect_leaks=0 build-sanitize/app/skingraph-cook "$tmp/mesh.json" --output-dir "$tmp" --quiet
+source "$root/scripts/sanitizer-env.sh"
+ASAN_OPTIONS=detect_leaks=0 "${sanitizer_run[@]}" build-sanitize/app/skingraph-cook "$tmp/mesh.json" --output-dir "$tmp" --quiet
 (printf '\x02'; head -c 60000 "$tmp/head.glb") > "$corpus/mesh/head_glb"
 # Images: the first byte picks .png .exr .tif .jpg .hdr .pfm.
 i=0
@@ -60,7 +61,7 @@ for target in fuzz_graph_file fuzz_param_text fuzz_photo_set fuzz_mesh_file fuzz
     fuzz_mesh_file) dir="$corpus/mesh" ;; fuzz_image_file) dir="$corpus/image" ;; esac
   seeds=$(ls "$dir" | wc -l)
   log="$tmp/$target.log"
-  if "build-sanitize/tests/fuzz/$target" -max_total_time="$seconds" -max_len=65536 -timeout=20 -rss_limit_mb=2560 \
+  if "${sanitizer_run[@]}" "build-sanitize/tests/fuzz/$target" -max_total_time="$seconds" -max_len=65536 -timeout=20 -rss_limit_mb=2560 \
       -artifact_prefix=build-sanitize/fuzz-crashes/ -print_final_stats=1 "$dir" >"$log" 2>&1; then
     result=ok
   else

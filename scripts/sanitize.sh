@@ -18,6 +18,7 @@ quick=0
 bash scripts/install-deps.sh
 [ -f build-sanitize/build.ninja ] || cmake --preset sanitize >/dev/null
 cmake --build build-sanitize --parallel "$(nproc)" --target test_graph_runtime test_nodes test_app skingraph-cook
+source "$root/scripts/sanitizer-env.sh"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0"
 asan="detect_leaks=1:halt_on_error=1:detect_stack_use_after_return=0"
@@ -33,6 +34,6 @@ if [ $quick = 1 ]; then
 fi
 cd build-sanitize
 status=0
-ASAN_OPTIONS="$asan:fast_unwind_on_malloc=0" ctest --output-on-failure --parallel "$(nproc)" -E "$exclude|$rendering" --timeout 900 || status=1
-ASAN_OPTIONS="$asan" ctest --output-on-failure --parallel "$(nproc)" -R "$rendering" -E "$exclude" --timeout 900 || status=1
+ASAN_OPTIONS="$asan:fast_unwind_on_malloc=0" "${sanitizer_run[@]}" ctest --output-on-failure --parallel "$(nproc)" -E "$exclude|$rendering" --timeout 900 || status=1
+ASAN_OPTIONS="$asan" "${sanitizer_run[@]}" ctest --output-on-failure --parallel "$(nproc)" -R "$rendering" -E "$exclude" --timeout 900 || status=1
 exit $status
