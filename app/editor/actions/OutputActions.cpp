@@ -62,7 +62,7 @@ void OutputActions::addToNodeMenu(QMenu* menu, const std::string& node) {
 
 std::string OutputActions::cookOutputsInto(const std::filesystem::path& folder) {
   auto snapshot = std::make_unique<Graph>(model_.graph());
-  std::vector<std::string> sinks = OutputCook::sinksOf(*snapshot);
+  std::vector<std::string> sinks = snapshot->sinks();
   OutputPolicy outputs;
   outputs.root = folder;
   if (std::string why = cook_->start(std::move(snapshot), std::move(sinks), outputs); !why.empty()) return why;

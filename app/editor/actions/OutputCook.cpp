@@ -31,13 +31,6 @@ void OutputCook::cancel() {
   if (cancel_) cancel_->cancel();
 }
 
-std::vector<std::string> OutputCook::sinksOf(const Graph& graph) {
-  std::vector<std::string> sinks;
-  for (const auto& [id, n] : graph.nodes())
-    if (n.type && n.type->sink) sinks.push_back(id);
-  return sinks;
-}
-
 std::string OutputCook::start(std::unique_ptr<Graph> snapshot, std::vector<std::string> targets, OutputPolicy outputs) {
   if (running_) return "a cook of outputs is already running";
   if (targets.empty()) return "the graph has no outputs to cook (no SaveImage, SaveMesh or other sink)";
@@ -48,17 +41,7 @@ std::string OutputCook::start(std::unique_ptr<Graph> snapshot, std::vector<std::
     return why;
   }
   if (worker_.joinable()) worker_.join();
-  // Every node the cook will visit: the targets and all upstream of them.
-  std::set<std::string> visit;
-  std::vector<std::string> stack(targets.begin(), targets.end());
-  while (!stack.empty()) {
-    const std::string id = stack.back();
-    stack.pop_back();
-    if (!visit.insert(id).second) continue;
-    if (const auto it = snapshot->nodes().find(id); it != snapshot->nodes().end())
-      for (const Link& l : it->second.inputs) stack.push_back(l.fromNode);
-  }
-  const int total = static_cast<int>(visit.size());
+  const int total = static_cast<int>(snapshot->upstream(targets).size());  // the nodes the cook visits
   running_ = true;
   summary_ = {};
   cancel_ = std::make_shared<CancelToken>();

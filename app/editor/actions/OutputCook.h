@@ -41,9 +41,6 @@ public:
   void cancel();
   const OutputCookSummary& lastSummary() const { return summary_; }
 
-  // Every sink of a graph, in id order.
-  static std::vector<std::string> sinksOf(const Graph& graph);
-
 Q_SIGNALS:
   // `done` of the `total` nodes the cook visits have finished, the last being `node`.
   void progress(int done, int total, const QString& node);
