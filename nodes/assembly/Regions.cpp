@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/SplitMix.h"
+#include "io/ImageFile.h"
 
 namespace skg {
 namespace {
@@ -230,12 +231,11 @@ std::vector<cv::Vec3b> regionIdPalette(std::size_t regions) {
 
 cv::Mat regionIdImage(const cv::Mat& labels, std::size_t regions) {
   const std::vector<cv::Vec3b> palette = regionIdPalette(regions);
-  auto decode = [](uchar v) {
-    const double e = v / 255.0;
-    return static_cast<float>(e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4));
-  };
-  std::vector<cv::Vec3f> linear;
-  for (const cv::Vec3b& c : palette) linear.emplace_back(decode(c[0]), decode(c[1]), decode(c[2]));
+  // The palette's codes / 255, sRGB-decoded as every writer encodes them (io/ImageFile.h).
+  cv::Mat codes(1, static_cast<int>(palette.size()), CV_32FC3);
+  for (std::size_t i = 0; i < palette.size(); ++i) codes.at<cv::Vec3f>(0, static_cast<int>(i)) = cv::Vec3f(palette[i]) / 255.0f;
+  if (!palette.empty()) srgbToLinearInPlace(codes);
+  std::vector<cv::Vec3f> linear(codes.begin<cv::Vec3f>(), codes.end<cv::Vec3f>());
   cv::Mat out(labels.size(), CV_32FC3, cv::Scalar(0, 0, 0));
   for (int y = 0; y < labels.rows; ++y) {
     const int* l = labels.ptr<int>(y);
