@@ -7,13 +7,16 @@
 
 namespace skg {
 
+// n / |n|, or +Z (the flat normal) when n is shorter than minLength.
+inline cv::Vec3f unitNormal(const cv::Vec3f& n, float minLength = 1e-6f) {
+  const float len = std::sqrt(n.dot(n));
+  return len > minLength ? n / len : cv::Vec3f(0, 0, 1);
+}
+
 // Every pixel back to unit length (after blending or resampling); zero
 // vectors become +Z, the flat normal.
 inline void renormalize(cv::Mat& normals) {
-  normals.forEach<cv::Vec3f>([](cv::Vec3f& n, const int*) {
-    const float len = std::sqrt(n.dot(n));
-    n = len > 1e-6f ? n / len : cv::Vec3f(0, 0, 1);
-  });
+  normals.forEach<cv::Vec3f>([](cv::Vec3f& n, const int*) { n = unitNormal(n); });
 }
 
 }  // namespace skg

@@ -7,6 +7,9 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "common/NormalMaps.h"
+#include "common/Vectors.h"
+
 namespace skg {
 namespace {
 
@@ -25,10 +28,8 @@ glm::vec3 sampleBilinear(const cv::Mat& map, float u, float v) {
   return glm::mix(top, bottom, ay);
 }
 
-glm::vec3 unitOr(const glm::vec3& v, const glm::vec3& fallback) {
-  const float len = glm::length(v);
-  return len > 1e-12f && std::isfinite(len) ? v / len : fallback;
-}
+// The bake's guard against a zero vector (its frame sums are of order 1).
+constexpr float kMinLength = 1e-12f;
 
 struct BakeContext {
   const TangentMesh& mesh;
@@ -76,15 +77,15 @@ void rasterise(const BakeContext& c, std::size_t f, int rowBegin, int rowEnd) {
       if (w0 < kEps || w1 < kEps || w2 < kEps) continue;
       const glm::vec2 uv = w0 * c.mesh.mesh.uvs[tri.x] + w1 * c.mesh.mesh.uvs[tri.y] + w2 * c.mesh.mesh.uvs[tri.z];
       const glm::vec3 t = sampleBilinear(c.detail, uv.x, uv.y);
-      const glm::vec3 world = unitOr(t.x * (w0 * dU[0] + w1 * dU[1] + w2 * dU[2]) + t.y * (w0 * dV[0] + w1 * dV[1] + w2 * dV[2]) +
-                                         t.z * (w0 * Nuv[0] + w1 * Nuv[1] + w2 * Nuv[2]),
-                                     glm::vec3(0, 0, 1));
+      const glm::vec3 paper = t.x * (w0 * dU[0] + w1 * dU[1] + w2 * dU[2]) + t.y * (w0 * dV[0] + w1 * dV[1] + w2 * dV[2]) +
+                              t.z * (w0 * Nuv[0] + w1 * Nuv[1] + w2 * Nuv[2]);
+      const glm::vec3 world = safeNormalize(paper, glm::vec3(0, 0, 1), kMinLength);
       const glm::vec3 Ti = w0 * T[0] + w1 * T[1] + w2 * T[2], Ni = w0 * N[0] + w1 * N[1] + w2 * N[2];
       const glm::vec3 Bi = sign * glm::cross(Ni, Ti);
       const glm::mat3 M(Ti, Bi, Ni);
       const float det = glm::determinant(M);
       glm::vec3 s(0, 0, 1);
-      if (std::abs(det) > 1e-12f && std::isfinite(det)) s = unitOr(glm::inverse(M) * world, s);
+      if (std::abs(det) > 1e-12f && std::isfinite(det)) s = safeNormalize(glm::inverse(M) * world, s, kMinLength);
       row[x] = cv::Vec3f(s.x, s.y, s.z);
       cov[x] = 255;
     }
@@ -119,8 +120,7 @@ void dilateNormals(cv::Mat& normals, cv::Mat& coverage, int rings) {
             }
           }
           if (!n) continue;
-          const float len = std::sqrt(sum.dot(sum));
-          normals.at<cv::Vec3f>(y, x) = len > 1e-6f ? sum / len : cv::Vec3f(0, 0, 1);
+          normals.at<cv::Vec3f>(y, x) = unitNormal(sum);
           coverage.at<std::uint8_t>(y, x) = 128;
         }
       }

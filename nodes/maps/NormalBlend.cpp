@@ -11,10 +11,10 @@
 namespace skg {
 namespace {
 
-inline cv::Vec3f unit(const cv::Vec3f& v) {
-  const float len = std::sqrt(v.dot(v));
-  return len > 1e-12f ? v / len : cv::Vec3f(0, 0, 1);
-}
+// Blends and scalings of unit vectors: only an exact cancellation is degenerate.
+constexpr float kMinLength = 1e-12f;
+
+inline cv::Vec3f unit(const cv::Vec3f& v) { return unitNormal(v, kMinLength); }
 
 inline cv::Vec3f blendOne(const cv::Vec3f& b, cv::Vec3f d, NormalBlendMode mode, float s) {
   d = unit(cv::Vec3f(s * d[0], s * d[1], d[2]));

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "common/Vectors.h"
+
 namespace skg {
 namespace {
 
@@ -15,16 +17,6 @@ struct TriangleBasis {
   bool preserving = true;  // signed UV area > 0
   bool contributes = false;
 };
-
-glm::vec3 unitOr(const glm::vec3& v, const glm::vec3& fallback) {
-  const float len = glm::length(v);
-  return len > kMinLength && std::isfinite(len) ? v / len : fallback;
-}
-
-glm::vec3 orthogonalTo(const glm::vec3& n) {
-  const glm::vec3 a = std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
-  return glm::normalize(glm::cross(n, a));
-}
 
 TriangleBasis triangleBasis(const MeshData& m, const glm::uvec3& tri) {
   TriangleBasis b;
@@ -50,8 +42,8 @@ TriangleBasis triangleBasis(const MeshData& m, const glm::uvec3& tri) {
 float cornerAngle(const MeshData& m, const glm::uvec3& tri, int k, const glm::vec3& n) {
   const unsigned v = tri[k], a = tri[(k + 1) % 3], b = tri[(k + 2) % 3];
   glm::vec3 ea = m.positions[a] - m.positions[v], eb = m.positions[b] - m.positions[v];
-  ea = unitOr(ea - n * glm::dot(n, ea), glm::vec3(0));
-  eb = unitOr(eb - n * glm::dot(n, eb), glm::vec3(0));
+  ea = safeNormalize(ea - n * glm::dot(n, ea), glm::vec3(0));
+  eb = safeNormalize(eb - n * glm::dot(n, eb), glm::vec3(0));
   return std::acos(std::clamp(glm::dot(ea, eb), -1.0f, 1.0f));
 }
 
@@ -93,7 +85,7 @@ std::vector<glm::vec4> mikkTSpaceCornerTangents(const MeshData& m) {
   for (std::size_t v = 0; v < nv; ++v) {
     const unsigned first = start[v], count = start[v + 1] - first;
     if (!count) continue;
-    const glm::vec3 n = unitOr(m.normals[v], glm::vec3(0, 0, 1));
+    const glm::vec3 n = safeNormalize(m.normals[v], glm::vec3(0, 0, 1));
     parent.resize(count);
     std::iota(parent.begin(), parent.end(), 0);
     for (unsigned i = 0; i < count; ++i) {
@@ -111,7 +103,7 @@ std::vector<glm::vec4> mikkTSpaceCornerTangents(const MeshData& m) {
     for (unsigned i = 0; i < count; ++i) {
       const unsigned c = corners[first + i], f = c / 3;
       if (!basis[f].contributes) continue;
-      const glm::vec3 s = unitOr(basis[f].s - n * glm::dot(n, basis[f].s), glm::vec3(0));
+      const glm::vec3 s = safeNormalize(basis[f].s - n * glm::dot(n, basis[f].s), glm::vec3(0));
       const int root = findRoot(parent, i);
       sum[root] += s * cornerAngle(m, m.triangles[f], static_cast<int>(c % 3), n);
       ++size[root];
@@ -129,7 +121,7 @@ std::vector<glm::vec4> mikkTSpaceCornerTangents(const MeshData& m) {
       }
       const unsigned rootFace = corners[first + root] / 3;
       // Every member of a group has the orientation of its root's triangle.
-      out[c] = glm::vec4(unitOr(sum[root], fallback), basis[rootFace].preserving ? 1.0f : -1.0f);
+      out[c] = glm::vec4(safeNormalize(sum[root], fallback), basis[rootFace].preserving ? 1.0f : -1.0f);
     }
   }
   return out;

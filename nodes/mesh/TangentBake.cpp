@@ -3,23 +3,13 @@
 #include <cmath>
 
 #include "MikkTSpace.h"
+#include "common/Vectors.h"
 
 namespace skg {
 namespace {
 
 // Twice the signed UV area below this (in UV units squared) is degenerate.
 constexpr float kMinUvArea = 1e-12f;
-
-glm::vec3 safeNormalize(const glm::vec3& v, const glm::vec3& fallback) {
-  const float len = glm::length(v);
-  return len > 1e-20f && std::isfinite(len) ? v / len : fallback;
-}
-
-// Any unit vector orthogonal to n, for vertices no valid triangle reaches.
-glm::vec3 orthogonalTo(const glm::vec3& n) {
-  const glm::vec3 a = std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
-  return glm::normalize(glm::cross(n, a));
-}
 
 TangentFramesData allocate(std::size_t n, const char* basis) {
   TangentFramesData f;
