@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "common/Vectors.h"
 #include "graph_runtime/AtomicFile.h"
 #include "io/ImageFile.h"
 #include "io/NormalEncoding.h"
@@ -18,24 +19,6 @@ using nlohmann::json;
 
 constexpr int kFloat = 5126, kUint = 5125, kArrayBuffer = 34962, kElementBuffer = 34963;
 constexpr int kLinear = 9729, kLinearMipmapLinear = 9987, kClampToEdge = 33071;
-
-std::vector<unsigned char> baseColorPng(const cv::Mat& albedo) {
-  cv::Mat rgb;
-  if (albedo.channels() == 4) cv::cvtColor(albedo, rgb, cv::COLOR_RGBA2RGB);
-  else if (albedo.channels() == 3) rgb = albedo;
-  else throw std::runtime_error("the base colour must be RGB or RGBA");
-  ImageWriteOptions o;
-  o.bitDepth = BitDepth::U8;
-  o.colorSpace = ColorSpace::SRGB;
-  return encodeImage("basecolor.png", rgb, o);
-}
-
-std::vector<unsigned char> normalPng(const cv::Mat& normals, int bits) {
-  ImageWriteOptions o;
-  o.bitDepth = bits == 8 ? BitDepth::U8 : BitDepth::U16;
-  o.isData = true;
-  return encodeImage("normal.png", encodeNormals(normals, NormalConvention::OpenGL), o);
-}
 
 // The document and its binary chunk, before they are laid out as files.
 class GltfBuilder {
@@ -68,11 +51,33 @@ private:
   json views_ = json::array(), accessors_ = json::array();
 };
 
-void writeBytes(const std::filesystem::path& path, const void* data, std::size_t size, FileKind kind) {
-  writeFileAtomically(path, std::string_view(static_cast<const char*>(data), size), {kind});
+}  // namespace
+
+std::vector<unsigned char> baseColorPng(const cv::Mat& albedo) {
+  cv::Mat rgb;
+  if (albedo.channels() == 4) cv::cvtColor(albedo, rgb, cv::COLOR_RGBA2RGB);
+  else if (albedo.channels() == 3) rgb = albedo;
+  else throw std::runtime_error("the base colour must be RGB or RGBA");
+  ImageWriteOptions o;
+  o.bitDepth = BitDepth::U8;
+  o.colorSpace = ColorSpace::SRGB;
+  return encodeImage("basecolor.png", rgb, o);
 }
 
-}  // namespace
+std::vector<unsigned char> normalMapPng(const cv::Mat& normals, int bits) {
+  ImageWriteOptions o;
+  o.bitDepth = bits == 8 ? BitDepth::U8 : BitDepth::U16;
+  o.isData = true;
+  return encodeImage("normal.png", encodeNormals(normals, NormalConvention::OpenGL), o);
+}
+
+std::string writeMaterialPng(const std::filesystem::path& folder, const std::string& stem, const std::string& suffix,
+                             const std::vector<unsigned char>& png, std::vector<std::filesystem::path>& written) {
+  const std::string name = stem + suffix + ".png";
+  writeFileAtomically(folder / name, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()), {FileKind::Png});
+  written.push_back(folder / name);
+  return name;
+}
 
 std::vector<std::filesystem::path> writeGltf(const std::filesystem::path& path, const MeshData& source, const GltfMaterialSpec& material) {
   const std::string ext = lowerExtension(path);
@@ -85,10 +90,7 @@ std::vector<std::filesystem::path> writeGltf(const std::filesystem::path& path, 
   GltfBuilder b;
   const std::size_t n = m.positions.size();
   std::vector<glm::vec3> normals(m.normals);
-  for (auto& v : normals) {
-    const float len = glm::length(v);
-    v = len > 1e-20f && std::isfinite(len) ? v / len : glm::vec3(0, 0, 1);
-  }
+  for (auto& v : normals) v = safeNormalize(v, glm::vec3(0, 0, 1));
   const MeshBounds box = meshBounds(m.positions);
   json attributes;
   attributes["POSITION"] = b.accessor(m.positions.data(), n * sizeof(glm::vec3), "VEC3", kFloat, n, kArrayBuffer,
@@ -110,10 +112,7 @@ std::vector<std::filesystem::path> writeGltf(const std::filesystem::path& path, 
     if (binary) {
       images.push_back({{"bufferView", b.view(png.data(), png.size(), 0)}, {"mimeType", "image/png"}});
     } else {
-      const std::string name = stem + suffix + ".png";
-      writeBytes(folder / name, png.data(), png.size(), FileKind::Png);
-      written.push_back(folder / name);
-      images.push_back({{"uri", name}});
+      images.push_back({{"uri", writeMaterialPng(folder, stem, suffix, png, written)}});
     }
     textures.push_back({{"sampler", 0}, {"source", images.size() - 1}});
     return textures.size() - 1;
@@ -121,7 +120,7 @@ std::vector<std::filesystem::path> writeGltf(const std::filesystem::path& path, 
   json pbr = {{"metallicFactor", 0.0}, {"roughnessFactor", material.roughness}};
   json mat = {{"name", material.name}};
   if (!material.baseColor.empty()) pbr["baseColorTexture"] = {{"index", addImage(baseColorPng(material.baseColor), "_basecolor")}};
-  if (!material.normal.empty()) mat["normalTexture"] = {{"index", addImage(normalPng(material.normal, material.normalBits), "_normal")}};
+  if (!material.normal.empty()) mat["normalTexture"] = {{"index", addImage(normalMapPng(material.normal, material.normalBits), "_normal")}};
   mat["pbrMetallicRoughness"] = pbr;
   json doc = {{"asset", {{"version", "2.0"}, {"generator", "SkinGraph"}}},
               {"scene", 0},
@@ -145,11 +144,11 @@ std::vector<std::filesystem::path> writeGltf(const std::filesystem::path& path, 
 
   if (!binary) {
     const std::string binName = stem + ".bin";
-    writeBytes(folder / binName, bin.data(), bin.size(), FileKind::Any);
+    writeFileAtomically(folder / binName, std::string_view(reinterpret_cast<const char*>(bin.data()), bin.size()), {FileKind::Any});
     written.push_back(folder / binName);
     doc["buffers"] = {{{"byteLength", bin.size()}, {"uri", binName}}};
     const std::string text = doc.dump(1);
-    writeBytes(path, text.data(), text.size(), FileKind::Json);
+    writeFileAtomically(path, text, {FileKind::Json});
     written.push_back(path);
     return written;
   }

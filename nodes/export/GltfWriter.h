@@ -35,6 +35,16 @@ struct GltfMaterialSpec {
   float specularFactor = 1.0f;  // written as KHR_materials_specular when below 1
 };
 
+// The material's images as PNG bytes, as every SaveMesh format stores them:
+// the base colour as 8-bit sRGB RGB (alpha dropped), the tangent-space map as
+// (n + 1) / 2 in OpenGL Y at `bits` (8 or 16) per channel.
+std::vector<unsigned char> baseColorPng(const cv::Mat& albedo);
+std::vector<unsigned char> normalMapPng(const cv::Mat& normals, int bits);
+// Writes "<stem><suffix>.png" into `folder` (beside a .gltf or an .obj),
+// appends it to `written` and returns its name.
+std::string writeMaterialPng(const std::filesystem::path& folder, const std::string& stem, const std::string& suffix,
+                             const std::vector<unsigned char>& png, std::vector<std::filesystem::path>& written);
+
 // Writes `path` (.glb or .gltf, by extension) and, for .gltf, its
 // "<stem>.bin", "<stem>_basecolor.png" and "<stem>_normal.png". Returns every
 // file written. Throws std::runtime_error naming the file.

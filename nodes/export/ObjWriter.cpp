@@ -5,8 +5,6 @@
 #include <string>
 
 #include "graph_runtime/AtomicFile.h"
-#include "io/ImageFile.h"
-#include "io/NormalEncoding.h"
 
 namespace skg {
 namespace {
@@ -31,26 +29,9 @@ std::vector<std::filesystem::path> writeObj(const std::filesystem::path& path, c
   mtl += "Kd 1 1 1\nKs 0.04 0.04 0.04\nPm 0\nPr ";
   appendFloat(mtl, material.roughness);
   mtl += "\n";
-  if (!material.baseColor.empty()) {
-    cv::Mat rgb = material.baseColor;
-    if (rgb.channels() == 4) {
-      std::vector<cv::Mat> ch;
-      cv::split(rgb, ch);
-      ch.pop_back();
-      cv::merge(ch, rgb);
-    }
-    const std::string name = stem + "_basecolor.png";
-    writeImageFile(folder / name, rgb, {BitDepth::U8, ColorSpace::SRGB});
-    written.push_back(folder / name);
-    mtl += "map_Kd " + name + "\n";
-  }
+  if (!material.baseColor.empty()) mtl += "map_Kd " + writeMaterialPng(folder, stem, "_basecolor", baseColorPng(material.baseColor), written) + "\n";
   if (!material.normal.empty()) {
-    const std::string name = stem + "_normal.png";
-    ImageWriteOptions o;
-    o.bitDepth = material.normalBits == 8 ? BitDepth::U8 : BitDepth::U16;
-    o.isData = true;
-    writeImageFile(folder / name, encodeNormals(material.normal, NormalConvention::OpenGL), o);
-    written.push_back(folder / name);
+    const std::string name = writeMaterialPng(folder, stem, "_normal", normalMapPng(material.normal, material.normalBits), written);
     // `norm` (the PBR extension) and `map_Bump -bm 1` (what Blender's importer reads as a normal map).
     mtl += "norm " + name + "\nmap_Bump -bm 1 " + name + "\n";
   }
