@@ -22,6 +22,7 @@ target_link_libraries(skingraph-cook PRIVATE skingraph_cook_lib skingraph_warnin
 find_package(Qt6 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets)
 add_library(skingraph_editor_lib STATIC
   editor/CookScheduler.cpp
+  editor/ThreadMailbox.cpp
   editor/actions/ExportOutput.cpp
   editor/actions/OutputActions.cpp
   editor/actions/OutputCook.cpp

@@ -5,6 +5,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "nodes/common/Parallel.h"
+
 namespace skg {
 
 LobeTable tabulateLobes(const LafortuneBrdf& brdf, int size) {
@@ -12,7 +14,7 @@ LobeTable tabulateLobes(const LafortuneBrdf& brdf, int size) {
   t.size = size;
   t.log2Rgba.assign(std::size_t(size) * size * 4, 0.0f);
   const float step = 2.0f / float(size - 1);
-  cv::parallel_for_(cv::Range(0, size), [&](const cv::Range& rows) {
+  skg::parallelFor(cv::Range(0, size), [&](const cv::Range& rows) {
     for (int r = rows.start; r < rows.end; ++r) {
       const float mirror = -1.0f + step * float(r);
       float* out = &t.log2Rgba[std::size_t(r) * size * 4];

@@ -1,7 +1,5 @@
 #include "CookScheduler.h"
 
-#include <QMetaObject>
-
 #include "EditorModel.h"
 #include "graph_runtime/Proxy.h"
 
@@ -11,7 +9,7 @@ CookScheduler::CookScheduler(EditorModel& model, std::size_t cacheBytes, QObject
     : QObject(parent), model_(model), cache_(cacheBytes), evaluator_(cache_, nullptr, &board_) {
   // Statuses are written by TBB workers; the node badges are updated on the UI thread.
   board_.setListener([this](const std::string& node, const NodeStatus&) {
-    QMetaObject::invokeMethod(this, [this, node] { Q_EMIT statusChanged(node); }, Qt::QueuedConnection);
+    mailbox_.post([this, node] { Q_EMIT statusChanged(node); });
   });
   connect(&model_, &EditorModel::dirtied, this, &CookScheduler::onDirtied);
   connect(&model_, &EditorModel::graphReset, this, [this] {
@@ -163,12 +161,9 @@ void CookScheduler::workerLoop() {
         std::lock_guard lock(mutex_);
         ++undelivered_;
       }
-      QMetaObject::invokeMethod(
-          this,
-          [this, generation, stage, results = r.results, computed = r.computed] {
-            deliver(generation, stage, results, computed);
-          },
-          Qt::QueuedConnection);
+      mailbox_.post([this, generation, stage, results = r.results, computed = r.computed] {
+        deliver(generation, stage, results, computed);
+      });
     }
     {
       std::lock_guard lock(mutex_);
@@ -176,9 +171,9 @@ void CookScheduler::workerLoop() {
       runningVisits_.clear();
       runningCancel_.reset();
     }
-    QMetaObject::invokeMethod(this, [this] {
+    mailbox_.post([this] {
       if (!busy()) Q_EMIT idle();
-    }, Qt::QueuedConnection);
+    });
   }
 }
 

@@ -25,6 +25,7 @@
 #include <QObject>
 #include <QTimer>
 
+#include "ThreadMailbox.h"
 #include "graph_runtime/Evaluator.h"
 
 namespace skg {
@@ -78,6 +79,7 @@ private:
                int computed);
 
   EditorModel& model_;
+  ThreadMailbox mailbox_{this};  // worker -> UI thread (results, statuses, idle)
   MemoryCache cache_;
   StatusBoard board_;
   Evaluator evaluator_;

@@ -1,9 +1,7 @@
 #include "GraphScene.h"
 
-#include <QCoreApplication>
 #include <QGraphicsSceneMouseEvent>
 #include <QPointer>
-#include <QThreadPool>
 #include <QPen>
 
 #include "CookScheduler.h"
@@ -11,6 +9,7 @@
 #include "FrameItem.h"
 #include "LinkItem.h"
 #include "NodeItem.h"
+#include "ThreadMailbox.h"
 #include "ValueDisplay.h"
 
 namespace skg {
@@ -149,18 +148,19 @@ void GraphScene::updateThumbnail(const std::string& id) {
   if (!r || std::size_t(item->thumbnailOutput()) >= r->outputs.size()) return;
   // Shrinking a 4096x2048 map takes tens of milliseconds: done on a pool
   // thread, so results arriving never stall the UI. The value is shared and
-  // immutable; only qApp and (on the UI thread) a guarded pointer are touched.
+  // immutable; only the application mailbox and (on the UI thread) a guarded pointer are touched.
   ValuePtr value = r->outputs[std::size_t(item->thumbnailOutput())];
   const bool proxy = scheduler_.isProxy(id);
   QPointer<GraphScene> scene(this);
-  QThreadPool::globalInstance()->start([scene, id, r, value, proxy] {
+  ThreadMailbox* ui = applicationMailbox();
+  runOnThreadPool([ui, scene, id, r, value, proxy] {
     DisplayOptions o;
     o.maxSide = 192;
     QImage picture = displayImage(*value, o);
-    QMetaObject::invokeMethod(qApp, [scene, id, r, picture = std::move(picture), proxy] {
+    ui->post([scene, id, r, picture = std::move(picture), proxy] {
       if (!scene || scene->scheduler_.result(id) != r) return;  // gone, or a newer result is on its way
       if (NodeItem* n = scene->nodeItem(id)) n->setThumbnail(picture, proxy);
-    }, Qt::QueuedConnection);
+    });
   });
 }
 

@@ -10,6 +10,7 @@
 
 #include "common/SplitMix.h"
 #include "io/ImageFile.h"
+#include "nodes/common/Parallel.h"
 
 namespace skg {
 namespace {
@@ -67,7 +68,7 @@ cv::Mat voronoiLabels(const std::vector<NamedPoint>& points, const std::vector<s
   for (std::size_t i = 0; i < points.size(); ++i)
     label[i] = static_cast<int>(std::find(names.begin(), names.end(), points[i].name) - names.begin());
   cv::Mat out(size, CV_32SC1);
-  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+  skg::parallelFor(cv::Range(0, size.height), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       int* row = out.ptr<int>(y);
       const unsigned char* u = used.empty() ? nullptr : used.ptr<unsigned char>(y);
@@ -98,7 +99,7 @@ cv::Mat voronoiLabels(const std::vector<NamedPoint>& points, const std::vector<s
 cv::Mat curveLabels(const cv::Mat& labels, std::uint64_t seed, double amplitude, double wavelength) {
   cv::Mat out(labels.size(), CV_32SC1);
   const double f = 1.0 / std::max(1.0, wavelength);
-  cv::parallel_for_(cv::Range(0, labels.rows), [&](const cv::Range& rows) {
+  skg::parallelFor(cv::Range(0, labels.rows), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y)
       for (int x = 0; x < labels.cols; ++x) {
         const int own = labels.at<int>(y, x);

@@ -5,6 +5,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "nodes/common/Parallel.h"
+
 namespace skg {
 
 cv::Mat flattenNormals(const cv::Mat& normals, const cv::Mat& mask, int block) {
@@ -24,7 +26,7 @@ cv::Mat flattenNormals(const cv::Mat& normals, const cv::Mat& mask, int block) {
   // With a constant border the window sum of the normals points the same way
   // as their mean: normalising it is enough, no count is needed.
   cv::Mat out(normals.size(), CV_32FC3);
-  cv::parallel_for_(cv::Range(0, normals.rows), [&](const cv::Range& rows) {
+  skg::parallelFor(cv::Range(0, normals.rows), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       const cv::Vec3f* n = normals.ptr<cv::Vec3f>(y);
       const cv::Vec3f* s = sum.ptr<cv::Vec3f>(y);

@@ -1,6 +1,7 @@
 #include "PhotometricStereo.h"
 
 #include "RobustPixel.h"
+#include "nodes/common/Parallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -53,7 +54,7 @@ bool solveSym3(const double a[6], const double b[3], double g[3]) {
 void fitColourAlbedo(const PhotoSetValue& p, PhotometricResult& r, const std::vector<cv::Mat>* used) {
   const int n = static_cast<int>(p.images().size());
   r.albedo = cv::Mat(p.size(), CV_32FC3, cv::Scalar::all(0));
-  cv::parallel_for_(cv::Range(0, p.size().height), [&](const cv::Range& rows) {
+  skg::parallelFor(cv::Range(0, p.size().height), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       const cv::Vec3f* nrm = r.normals.ptr<cv::Vec3f>(y);
       const unsigned char* m = r.mask.ptr<unsigned char>(y);
@@ -116,7 +117,7 @@ PhotometricResult leastSquaresDirectional(const PhotoSetValue& p, const std::vec
   // the chunk's inputs in L1 while every light is added.
   constexpr int kChunk = 256;
   const float invN = 1.0f / float(n);
-  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+  skg::parallelFor(cv::Range(0, size.height), [&](const cv::Range& rows) {
     alignas(64) float bx[kChunk], by[kChunk], bz[kChunk], ss[kChunk];
     for (int y = rows.start; y < rows.end; ++y) {
       const unsigned char* mkRow = r.mask.ptr<unsigned char>(y);
@@ -231,7 +232,7 @@ PhotometricResult perPixelSolve(const PhotoSetValue& p, const std::vector<cv::Ma
   r.normals = cv::Mat(p.size(), CV_32FC3, cv::Scalar(0, 0, 1));
   r.albedo = cv::Mat(p.size(), CV_32FC1, cv::Scalar(0));
   r.residual = cv::Mat(p.size(), CV_32FC1, cv::Scalar(0));
-  cv::parallel_for_(cv::Range(0, p.size().height), [&](const cv::Range& rows) {
+  skg::parallelFor(cv::Range(0, p.size().height), [&](const cv::Range& rows) {
     PixelSamples s;
     for (int y = rows.start; y < rows.end; ++y) {
       unsigned char* mk = r.mask.ptr<unsigned char>(y);
@@ -292,7 +293,7 @@ PhotometricResult robustDirectional(const PhotoSetValue& p, const std::vector<cv
   r.normals = cv::Mat(p.size(), CV_32FC3);
   r.albedo = cv::Mat(p.size(), CV_32FC1);
   r.residual = cv::Mat(p.size(), CV_32FC1);
-  cv::parallel_for_(cv::Range(0, p.size().height), [&](const cv::Range& rows) {
+  skg::parallelFor(cv::Range(0, p.size().height), [&](const cv::Range& rows) {
     float I[SubsetInverses::kMaxLights];
     std::vector<const float*> src(n);
     for (int y = rows.start; y < rows.end; ++y) {

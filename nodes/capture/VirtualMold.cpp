@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/SplitMix.h"
+#include "nodes/common/Parallel.h"
 
 namespace skg {
 namespace {
@@ -97,7 +98,7 @@ cv::Mat moldHeight(const MoldOptions& o) {
   const double s = o.scale;
   const int n = o.size;
   cv::Mat h(n, n, CV_32FC1);
-  cv::parallel_for_(cv::Range(0, n), [&](const cv::Range& rows) {
+  skg::parallelFor(cv::Range(0, n), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       float* row = h.ptr<float>(y);
       for (int x = 0; x < n; ++x) {
@@ -185,7 +186,7 @@ std::vector<cv::Mat> photographMold(const cv::Mat& height, const cv::Mat& normal
     double hmin, hmax;
     cv::minMaxLoc(height, &hmin, &hmax);
     const int maxSteps = lxy > 1e-6f ? static_cast<int>(std::ceil((hmax - hmin) / rise)) + 1 : 0;
-    cv::parallel_for_(cv::Range(0, hgt), [&](const cv::Range& rows) {
+    skg::parallelFor(cv::Range(0, hgt), [&](const cv::Range& rows) {
       for (int y = rows.start; y < rows.end; ++y)
         for (int x = 0; x < w; ++x) {
           const cv::Vec3f nv = normals.at<cv::Vec3f>(y, x);

@@ -9,6 +9,7 @@
 
 #include "common/NormalMaps.h"
 #include "common/Vectors.h"
+#include "nodes/common/Parallel.h"
 
 namespace skg {
 namespace {
@@ -100,7 +101,7 @@ void dilateNormals(cv::Mat& normals, cv::Mat& coverage, int rings) {
     coverage.copyTo(previous);
     // Texels covered before this ring are only read, uncovered ones only
     // written, so the normals are updated in place.
-    cv::parallel_for_(cv::Range(0, normals.rows), [&](const cv::Range& r) {
+    skg::parallelFor(cv::Range(0, normals.rows), [&](const cv::Range& r) {
       for (int y = r.start; y < r.end; ++y) {
         const std::uint8_t* prevRow = previous.ptr<std::uint8_t>(y);
         for (int x = 0; x < normals.cols; ++x) {
@@ -154,7 +155,7 @@ TangentSpaceBakeResult bakeTangentSpaceNormals(const TangentMesh& mesh, const Ta
     for (int b = b0; b <= b1; ++b) inBand[b].push_back(static_cast<std::uint32_t>(f));
   }
   const BakeContext ctx{mesh, paper, detail, r.normals, r.coverage};
-  cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
+  skg::parallelFor(cv::Range(0, bands), [&](const cv::Range& range) {
     for (int b = range.start; b < range.end; ++b)
       for (std::uint32_t f : inBand[b]) rasterise(ctx, f, b * kBandRows, std::min(H, (b + 1) * kBandRows));
   });

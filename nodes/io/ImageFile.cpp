@@ -13,6 +13,7 @@
 
 #include "graph_runtime/AtomicFile.h"
 #include "graph_runtime/CostLimits.h"
+#include "nodes/common/Parallel.h"
 
 namespace skg {
 namespace {
@@ -32,7 +33,7 @@ void applyToColour(cv::Mat& image, F f) {
   CV_Assert(image.depth() == CV_32F);
   const int ch = image.channels();
   const int colour = ch == 4 ? 3 : ch == 2 ? 1 : ch;
-  cv::parallel_for_(cv::Range(0, image.rows), [&](const cv::Range& r) {
+  skg::parallelFor(cv::Range(0, image.rows), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y) {
       float* p = image.ptr<float>(y);
       for (int x = 0; x < image.cols; ++x)

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "nodes/common/Parallel.h"
+
 namespace skg {
 namespace {
 
@@ -10,7 +12,7 @@ cv::Mat mapToNormals(const cv::Mat& src, F f) {
   CV_Assert(src.depth() == CV_32F && src.channels() >= 3);
   cv::Mat out(src.size(), CV_32FC3);
   const int ch = src.channels();
-  cv::parallel_for_(cv::Range(0, src.rows), [&](const cv::Range& r) {
+  skg::parallelFor(cv::Range(0, src.rows), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y) {
       const float* s = src.ptr<float>(y);
       cv::Vec3f* d = out.ptr<cv::Vec3f>(y);

@@ -8,6 +8,8 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "nodes/common/Parallel.h"
+
 namespace skg {
 namespace {
 
@@ -25,7 +27,7 @@ cv::Mat integrateSlopes(const cv::Mat& p, const cv::Mat& q, const cv::Mat& mask)
   cv::Mat div(He, We, CV_32F, cv::Scalar(0));
   // gx(r, c) = h(r, c + 1) - h(r, c); gy(r, c) = h(r + 1, c) - h(r, c) with
   // rows growing downward (y up, so the row slope is -q).
-  cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& range) {
+  skg::parallelFor(cv::Range(0, H), [&](const cv::Range& range) {
     for (int r = range.start; r < range.end; ++r) {
       const float* pr = p.ptr<float>(r);
       const float* qr = q.ptr<float>(r);
@@ -48,7 +50,7 @@ cv::Mat integrateSlopes(const cv::Mat& p, const cv::Mat& q, const cv::Mat& mask)
   std::vector<float> cx(We), cy(He);
   for (int k = 0; k < We; ++k) cx[k] = static_cast<float>(2.0 * std::cos(kPi * k / We) - 2.0);
   for (int l = 0; l < He; ++l) cy[l] = static_cast<float>(2.0 * std::cos(kPi * l / He) - 2.0);
-  cv::parallel_for_(cv::Range(0, He), [&](const cv::Range& range) {
+  skg::parallelFor(cv::Range(0, He), [&](const cv::Range& range) {
     for (int l = range.start; l < range.end; ++l) {
       float* s = spectrum.ptr<float>(l);
       for (int k = 0; k < We; ++k) {
@@ -91,7 +93,7 @@ HeightMaps heightFromNormals(const cv::Mat& normals, const cv::Mat& mask, const 
   if (!(o.texelMm > 0) || !std::isfinite(o.texelMm)) throw std::invalid_argument("the texel size must be positive");
   cv::Mat p(normals.size(), CV_32F), q(normals.size(), CV_32F);
   const float scale = static_cast<float>(o.texelMm);
-  cv::parallel_for_(cv::Range(0, normals.rows), [&](const cv::Range& range) {
+  skg::parallelFor(cv::Range(0, normals.rows), [&](const cv::Range& range) {
     for (int r = range.start; r < range.end; ++r) {
       const cv::Vec3f* n = normals.ptr<cv::Vec3f>(r);
       float* pr = p.ptr<float>(r);

@@ -8,6 +8,8 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "nodes/common/Parallel.h"
+
 namespace skg {
 namespace {
 
@@ -29,7 +31,7 @@ cv::Mat mixByMask(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask) {
   const cv::Mat bb = fitTo(b, a.size());
   cv::Mat out(a.size(), a.type());
   const int ch = a.channels();
-  cv::parallel_for_(cv::Range(0, a.rows), [&](const cv::Range& r) {
+  skg::parallelFor(cv::Range(0, a.rows), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y) {
       const float *pa = a.ptr<float>(y), *pb = bb.ptr<float>(y), *pm = m.ptr<float>(y);
       float* po = out.ptr<float>(y);
@@ -49,7 +51,7 @@ cv::Mat applyLevels(const cv::Mat& image, const Levels& l) {
   const int ch = image.channels(), colour = ch == 4 ? 3 : ch;
   const float scale = static_cast<float>(1.0 / (l.inHigh - l.inLow)), inv = static_cast<float>(1.0 / l.gamma);
   const float lo = static_cast<float>(l.inLow), oLo = static_cast<float>(l.outLow), oSpan = static_cast<float>(l.outHigh - l.outLow);
-  cv::parallel_for_(cv::Range(0, out.rows), [&](const cv::Range& r) {
+  skg::parallelFor(cv::Range(0, out.rows), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y) {
       float* p = out.ptr<float>(y);
       for (int x = 0; x < out.cols; ++x)

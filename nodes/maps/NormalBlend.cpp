@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/NormalMaps.h"
+#include "nodes/common/Parallel.h"
 
 namespace skg {
 namespace {
@@ -39,7 +40,7 @@ cv::Mat blendNormals(const cv::Mat& base, const cv::Mat& detail, NormalBlendMode
   if (!weight.empty() && (weight.type() != CV_32FC1 || weight.size() != base.size()))
     throw std::invalid_argument("the weight must be one float channel the size of the maps");
   cv::Mat out(base.size(), CV_32FC3);
-  cv::parallel_for_(cv::Range(0, base.rows), [&](const cv::Range& r) {
+  skg::parallelFor(cv::Range(0, base.rows), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y) {
       const cv::Vec3f* b = base.ptr<cv::Vec3f>(y);
       const cv::Vec3f* d = detail.ptr<cv::Vec3f>(y);
@@ -54,7 +55,7 @@ cv::Mat blendNormals(const cv::Mat& base, const cv::Mat& detail, NormalBlendMode
 cv::Mat scaleNormalStrength(const cv::Mat& normals, float s) {
   if (normals.type() != CV_32FC3) throw std::invalid_argument("normals must be float32 xyz");
   cv::Mat out(normals.size(), CV_32FC3);
-  cv::parallel_for_(cv::Range(0, normals.rows), [&](const cv::Range& r) {
+  skg::parallelFor(cv::Range(0, normals.rows), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y) {
       const cv::Vec3f* n = normals.ptr<cv::Vec3f>(y);
       cv::Vec3f* o = out.ptr<cv::Vec3f>(y);

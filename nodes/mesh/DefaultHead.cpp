@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/SplitMix.h"
+#include "nodes/common/Parallel.h"
 
 namespace skg {
 namespace {
@@ -155,7 +156,7 @@ cv::Mat makeHeadAlbedo(int width, int height, std::uint64_t seed) {
     const double sx = tx * tx * (3 - 2 * tx), sy = ty * ty * (3 - 2 * ty);
     return (at(fx, fy) * (1 - sx) + at(fx + 1, fy) * sx) * (1 - sy) + (at(fx, fy + 1) * (1 - sx) + at(fx + 1, fy + 1) * sx) * sy;
   };
-  cv::parallel_for_(cv::Range(0, height), [&](const cv::Range& rows) {
+  skg::parallelFor(cv::Range(0, height), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y)
       for (int x = 0; x < width; ++x) {
         // Row 0 is the top of the image: v = 1 - (y + 0.5) / height.

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/SplitMix.h"
+#include "nodes/common/Parallel.h"
 
 namespace skg {
 namespace {
@@ -171,7 +172,7 @@ private:
   cv::Point choose(const std::vector<cv::Point>& cand, const std::vector<int>& offs, const std::vector<float>& target, SplitMix& rng) const {
     std::vector<float> err(cand.size());
     const int n = static_cast<int>(offs.size());
-    cv::parallel_for_(cv::Range(0, static_cast<int>(cand.size())), [&](const cv::Range& r) {
+    skg::parallelFor(cv::Range(0, static_cast<int>(cand.size())), [&](const cv::Range& r) {
       for (int c = r.start; c < r.end; ++c) {
         const cv::Point s = cand[c];
         float e = 0;

@@ -10,6 +10,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "nodes/common/Parallel.h"
+
 namespace skg {
 namespace {
 
@@ -341,7 +343,7 @@ double neighborhoodMatchError(const cv::Mat& exemplar, const cv::Mat& output, in
   for (int y = 0; y < exemplar.rows; ++y)
     for (int x = 0; x < exemplar.cols; ++x) gather(exemplar, nullptr, x, y, off, false, C.ptr<float>(y * exemplar.cols + x));
   std::vector<double> rowSum(output.rows, 0.0);
-  cv::parallel_for_(cv::Range(0, output.rows), [&](const cv::Range& r) {
+  skg::parallelFor(cv::Range(0, output.rows), [&](const cv::Range& r) {
     std::vector<float> q(dims);
     for (int y = r.start; y < r.end; ++y)
       for (int x = 0; x < output.cols; ++x) {

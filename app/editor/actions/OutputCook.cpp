@@ -54,8 +54,7 @@ std::string OutputCook::start(std::unique_ptr<Graph> snapshot, std::vector<std::
     // Nodes are counted as they finish, served from the cache or computed.
     options.onNodeDone = [this, done, total](const std::string& node, const NodeStatus&) {
       const int n = ++*done;
-      QMetaObject::invokeMethod(this, [this, n, total, node = QString::fromStdString(node)] { Q_EMIT progress(n, total, node); },
-                                Qt::QueuedConnection);
+      mailbox_.post([this, n, total, node = QString::fromStdString(node)] { Q_EMIT progress(n, total, node); });
     };
     OutputCookSummary s;
     try {
@@ -73,11 +72,11 @@ std::string OutputCook::start(std::unique_ptr<Graph> snapshot, std::vector<std::
     } catch (const std::exception& e) {
       s.failures.push_back(e.what());
     }
-    QMetaObject::invokeMethod(this, [this, s] {
+    mailbox_.post([this, s] {
       summary_ = s;
       running_ = false;
       Q_EMIT finished();
-    }, Qt::QueuedConnection);
+    });
   });
   return {};
 }

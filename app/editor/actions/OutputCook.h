@@ -15,6 +15,7 @@
 #include <QObject>
 #include <QString>
 
+#include "app/editor/ThreadMailbox.h"
 #include "graph_runtime/Evaluator.h"
 
 namespace skg {
@@ -48,6 +49,7 @@ Q_SIGNALS:
 
 private:
   MemoryCache& cache_;
+  ThreadMailbox mailbox_{this};  // worker -> UI thread (progress, the summary)
   std::thread worker_;
   std::shared_ptr<CancelToken> cancel_;
   bool running_ = false;
