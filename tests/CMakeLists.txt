@@ -86,3 +86,8 @@ set_target_properties(test_editor PROPERTIES CROSSCOMPILING_EMULATOR
   "${CMAKE_CURRENT_SOURCE_DIR}/app/editor/run-under-xvfb.sh")
 gtest_discover_tests(test_editor DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 ENVIRONMENT "QT_QPA_PLATFORM=xcb" RESOURCE_LOCK xvfb)
+
+# Not a test: scripts/tsan.sh runs it to show that a race in a kernel's loop is reported.
+add_executable(tsan_canary sanitizers/tsan_canary.cpp)
+target_include_directories(tsan_canary PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(tsan_canary PRIVATE opencv_core skingraph_warnings)

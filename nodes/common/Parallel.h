@@ -13,25 +13,41 @@
 // so two stripes writing the same pixel are still reported. Without
 // ThreadSanitizer this is cv::parallel_for_ itself.
 
+#include <type_traits>
+
 #include <opencv2/core.hpp>
 
 #include "graph_runtime/ThreadHandoff.h"
 
 namespace skg {
 
+// The loop body is a ParallelLoopBody on the caller's stack rather than the
+// lambda overload: that one wraps the body in a std::function which OpenCV
+// destroys before it returns, after the stripes' last release but before the
+// caller's acquire, so the stripes' reads of it would be reported.
+template <class Body>
+class HandedOffLoop final : public cv::ParallelLoopBody {
+public:
+  explicit HandedOffLoop(Body& body) : body_(body) {}
+  void operator()(const cv::Range& stripe) const override {
+    handoffAcquire(&started_);
+    body_(stripe);
+    handoffRelease(&finished_);
+  }
+  void run(const cv::Range& range, double nstripes) const {
+    handoffRelease(&started_);
+    cv::parallel_for_(range, *this, nstripes);
+    handoffAcquire(&finished_);
+  }
+
+private:
+  Body& body_;
+  const char started_ = 0, finished_ = 0;  // their addresses name the two edges
+};
+
 template <class Body>
 void parallelFor(const cv::Range& range, Body&& body, double nstripes = -1.0) {
-  const char started = 0, finished = 0;  // their addresses name the two edges
-  handoffRelease(&started);
-  cv::parallel_for_(
-      range,
-      [&](const cv::Range& stripe) {
-        handoffAcquire(&started);
-        body(stripe);
-        handoffRelease(&finished);
-      },
-      nstripes);
-  handoffAcquire(&finished);
+  HandedOffLoop<std::remove_reference_t<Body>>(body).run(range, nstripes);
 }
 
 }  // namespace skg
