@@ -28,7 +28,7 @@ asan="detect_leaks=1:halt_on_error=1:detect_stack_use_after_return=0"
 # frames under the unwinder's lock, and the process deadlocks. They run with
 # fast unwinding; the others with full stacks, which leak suppressions need
 # (Debian's libstdc++ has no frame pointers).
-rendering='Presets\.(FullFace|LeePerrySmith)|ProcessResources|Preview\.'
+rendering='Presets\.(FullFace|LeePerrySmith)|ProcessResources|Preview\.|TwoCooksOfTheDefaultGraph'
 editor='^(EditorFiles|EditorWindow|EditorOutputs)\.'
 exclude="$editor|_NOT_BUILT\$"
 if [ $quick = 1 ]; then

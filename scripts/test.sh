@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite, as CI runs it (.ci/run):
 #  1. set up and build (scripts/build.sh), every test through ctest;
-#  2. ThreadSanitizer: the runtime's tests (scripts/tsan.sh, build-tsan/);
+#  2. ThreadSanitizer: a canary that must be reported, the runtime's, the
+#     cook's and the editor scheduler's tests (scripts/tsan.sh, build-tsan/);
 #  3. AddressSanitizer + UndefinedBehaviorSanitizer with leak detection: the
 #     non-GUI suite minus its long soaks (scripts/sanitize.sh --quick,
 #     build-sanitize/);

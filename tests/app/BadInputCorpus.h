@@ -19,6 +19,7 @@ struct BadInputCase {
 
 struct CorpusTally {
   int tried = 0, clean = 0, accepted = 0, wrongExit = 0, crashed = 0, hung = 0, unnamed = 0, wrote = 0, leftBehind = 0;
+  int leaked = 0;  // LeakSanitizer reports (in the sanitize preset, where the cook is instrumented)
   std::vector<std::string> failures;  // one line per case that was not a clean error
   std::string summary(const std::string& category) const;
 };

@@ -56,6 +56,11 @@ void judge(const Running& r, int status, bool hung, CorpusTally& t) {
   ++t.tried;
   if (hung) return fail(t.hung, "still running after the time limit (killed)");
   if (WIFSIGNALED(status)) return fail(t.crashed, "killed by signal " + std::to_string(WTERMSIG(status)));
+  // In the sanitize preset the cook is instrumented: a report is a finding
+  // whatever the exit code (a leak found at exit can leave the expected 1).
+  if (output.find("LeakSanitizer: detected memory leaks") != std::string::npos) return fail(t.leaked, "leaked");
+  if (output.find("ERROR: AddressSanitizer") != std::string::npos || output.find(": runtime error: ") != std::string::npos)
+    return fail(t.crashed, "sanitizer report");
   const int code = WEXITSTATUS(status);
   if (code == 0) return fail(t.accepted, "accepted (exit 0)");
   if (code != 1 && code != 2) return fail(t.crashed, "exit " + std::to_string(code));
@@ -71,9 +76,9 @@ void judge(const Running& r, int status, bool hung, CorpusTally& t) {
 std::string CorpusTally::summary(const std::string& category) const {
   char buf[320];
   std::snprintf(buf, sizeof buf,
-                "%-13s tried %3d  clean error %3d  crash %d  hang %d  accepted %d  wrong exit %d  culprit unnamed %d  "
-                "wrote output %d  process left %d",
-                category.c_str(), tried, clean, crashed, hung, accepted, wrongExit, unnamed, wrote, leftBehind);
+                "%-13s tried %3d  clean error %3d  crash %d  hang %d  leak %d  accepted %d  wrong exit %d  "
+                "culprit unnamed %d  wrote output %d  process left %d",
+                category.c_str(), tried, clean, crashed, hung, leaked, accepted, wrongExit, unnamed, wrote, leftBehind);
   return buf;
 }
 
