@@ -1,6 +1,7 @@
 # skingraph-cook: the headless executor (no Qt, no display).
 add_library(skingraph_cook_lib STATIC
   cook/CookCommandLine.cpp
+  cook/CookInputs.cpp
   cook/CookReport.cpp
   cook/CookRunner.cpp
   cook/CookSignals.cpp

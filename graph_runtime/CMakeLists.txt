@@ -37,3 +37,14 @@ target_include_directories(skingraph_runtime SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS
 target_link_libraries(skingraph_runtime
   PUBLIC opencv_core nlohmann_json::nlohmann_json glm::glm TBB::tbb
   PRIVATE skingraph_warnings)
+
+# The build's version and git describe (graph_runtime/Version.h), regenerated
+# at every build by cmake/VersionInfo.cmake; rewritten only when it changes.
+set(SKINGRAPH_VERSION_CPP ${CMAKE_CURRENT_BINARY_DIR}/VersionInfo.cpp)
+add_custom_target(skingraph_version_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${SKINGRAPH_VERSION_CPP}
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/VersionInfo.cmake
+  BYPRODUCTS ${SKINGRAPH_VERSION_CPP}
+  COMMENT "SkinGraph version")
+target_sources(skingraph_runtime PRIVATE ${SKINGRAPH_VERSION_CPP})
+add_dependencies(skingraph_runtime skingraph_version_info)

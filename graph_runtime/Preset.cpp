@@ -115,13 +115,16 @@ std::map<std::string, std::string> insertPreset(Graph& graph, const Graph& prese
 }
 
 std::vector<std::filesystem::path> presetSearchPath(const std::filesystem::path& installDir) {
-  std::vector<std::filesystem::path> path{installDir};
+  // A studio's folders come first, so that a preset of theirs overrides a
+  // shipped one of the same name (which findPresets reports as shadowed).
+  std::vector<std::filesystem::path> path;
   if (const char* env = std::getenv("SKINGRAPH_PRESET_PATH"); env && *env) {
     std::stringstream ss(env);
     std::string dir;
     while (std::getline(ss, dir, ':'))
       if (!dir.empty()) path.emplace_back(dir);
   }
+  path.push_back(installDir);
   return path;
 }
 

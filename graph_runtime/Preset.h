@@ -66,8 +66,9 @@ struct PresetEntry {
   std::vector<std::filesystem::path> shadowing;  // other files with the same name, later on the path
 };
 
-// The search path: `installDir`, then SKINGRAPH_PRESET_PATH's folders;
-// presets are *.json files directly inside a folder or its regions/ subfolder.
+// The search path: SKINGRAPH_PRESET_PATH's folders (a studio's), then
+// `installDir` (the shipped presets); the first file of a name wins. Presets
+// are *.json files directly inside a folder or its regions/ subfolder.
 std::vector<std::filesystem::path> presetSearchPath(const std::filesystem::path& installDir);
 std::vector<PresetEntry> findPresets(const std::vector<std::filesystem::path>& searchPath);
 

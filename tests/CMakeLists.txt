@@ -60,6 +60,7 @@ skingraph_test(test_preview
 skingraph_test(test_app
   SOURCES
     app/test_cook_cli.cpp
+    app/test_cook_pipeline.cpp
     app/test_presets.cpp
     app/test_output_safety.cpp
     app/test_bad_input_corpus.cpp
@@ -68,6 +69,7 @@ skingraph_test(test_app
     app/BadInputCorpusFiles.cpp
   LIBS skingraph_nodes)
 add_dependencies(test_app skingraph-cook)
+target_compile_definitions(test_app PRIVATE SKINGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The editor's GUI tests drive the real window under xvfb-run (xcb platform).
 find_package(Qt6 REQUIRED COMPONENTS Test)

@@ -34,14 +34,20 @@ ParamOverride parseSet(const std::string& text) {
 }  // namespace
 
 std::string cookUsage() {
-  return "usage: skingraph-cook GRAPH.json [options]\n"
-         "       skingraph-cook --list-nodes\n"
+  return "usage: skingraph-cook GRAPH.json|PRESET [options]\n"
+         "       skingraph-cook --list-nodes | --list-presets | --version\n"
          "\n"
-         "Cooks every sink node (SaveImage...) of a SkinGraph graph, headless.\n"
+         "Cooks every sink node (SaveImage...) of a SkinGraph graph, headless. A name that is not a\n"
+         "file (e.g. nose) is a preset on the search path (SKINGRAPH_PRESET_PATH, then the shipped ones).\n"
+         "Paths inside a graph file are relative to its folder; paths on the command line (--set of a\n"
+         "file parameter, --params, --output-dir, --report, --cache-dir) to the working folder.\n"
          "\n"
          "  --set NODE.PARAM=VALUE  override a parameter (repeatable); the value is parsed by the\n"
          "                          parameter's type: 1.5, true, name, 0.2,0.3, #ff8800 or JSON\n"
          "  --set NAME=VALUE        set a preset's exposed parameter\n"
+         "  --params FILE.json      overrides as one JSON object: {\"NODE.PARAM\": value, \"NAME\": value};\n"
+         "                          applied before the --set ones (repeatable)\n"
+         "  --only NODE[,NODE...]   cook just these nodes and what they need (default: every sink)\n"
          "  --output-dir DIR        folder the outputs go to (created if needed; default: the working folder);\n"
          "                          a graph's output paths must stay inside it\n"
          "  --allow-outside-output  let the graph's output paths be absolute or leave --output-dir with '..'\n"
@@ -57,6 +63,7 @@ std::string cookUsage() {
          "  --list-nodes            print every node type as JSON and exit\n"
          "  --list-presets          list the presets on the search path (presets/, then SKINGRAPH_PRESET_PATH)\n"
          "  --quiet                 no progress lines\n"
+         "  --version               print the version and exit\n"
          "\n"
          "exit codes: 0 every sink cooked, 1 a node failed or the report could not be written,\n"
          "            2 invalid graph or command line, 130/143 interrupted (SIGINT/SIGTERM)\n";
@@ -79,6 +86,7 @@ double parsePositive(const std::string& flag, const std::string& text, double ma
 
 CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
   CookCommandLine cl;
+  cl.args = args;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&](const std::string& flag) -> std::string {
@@ -98,13 +106,27 @@ CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
     };
     std::string v;
     if (a == "--help" || a == "-h") cl.help = true;
+    else if (a == "--version") cl.version = true;
     else if (a == "--list-nodes") cl.listNodes = true;
     else if (a == "--list-presets") cl.listPresets = true;
     else if (a == "--quiet" || a == "-q") cl.quiet = true;
     else if (a == "--allow-outside-output") cl.allowOutsideOutput = true;
     else if (a == "--stamp") cl.stamp = true;
     else if (inlineOr("--set", v)) cl.overrides.push_back(parseSet(v));
-    else if (inlineOr("--output-dir", v)) cl.outputDir = v;
+    else if (inlineOr("--params", v)) {
+      if (v.empty()) throw std::invalid_argument("--params needs a file name");
+      cl.paramsFiles.emplace_back(v);
+    } else if (inlineOr("--only", v)) {
+      std::size_t start = 0;
+      for (;;) {
+        const std::size_t comma = v.find(',', start);
+        const std::string id = v.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (id.empty()) throw std::invalid_argument("--only: expected NODE[,NODE...], got '" + v + "'");
+        cl.only.push_back(id);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+      }
+    } else if (inlineOr("--output-dir", v)) cl.outputDir = v;
     else if (inlineOr("--report", v)) cl.reportPath = v;
     else if (inlineOr("--cache-dir", v)) cl.cacheDir = v;
     else if (inlineOr("--threads", v)) cl.threads = static_cast<int>(parseCount("--threads", v, 1, 1024));
@@ -119,8 +141,18 @@ CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
     else if (cl.graph.empty()) cl.graph = a;
     else throw std::invalid_argument("only one graph file can be cooked at a time (got '" + cl.graph.string() + "' and '" + a + "')");
   }
-  if (!cl.help && !cl.listNodes && !cl.listPresets && cl.graph.empty()) throw std::invalid_argument("no graph file given");
+  if (!cl.help && !cl.version && !cl.listNodes && !cl.listPresets && cl.graph.empty())
+    throw std::invalid_argument("no graph file given");
   return cl;
+}
+
+std::filesystem::path reportPathOf(const std::vector<std::string>& args) {
+  std::filesystem::path path;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--report" && i + 1 < args.size()) path = args[++i];
+    else if (args[i].rfind("--report=", 0) == 0) path = args[i].substr(9);
+  }
+  return path;
 }
 
 }  // namespace skg

@@ -12,11 +12,15 @@ namespace skg {
 
 struct ParamOverride {
   std::string node, param, text;  // from --set NODE.PARAM=TEXT; node empty: an exposed parameter
+  std::string from = "--set";     // where it came from: "--set" or "--params FILE"
 };
 
 struct CookCommandLine {
-  std::filesystem::path graph;
+  std::vector<std::string> args;      // as given, for the report's provenance
+  std::filesystem::path graph;        // a graph file, or the name of a preset on the search path
   std::vector<ParamOverride> overrides;
+  std::vector<std::filesystem::path> paramsFiles;  // --params: applied before every --set
+  std::vector<std::string> only;      // --only: cook just these nodes (default: every sink)
   std::filesystem::path outputDir;
   std::filesystem::path reportPath;
   std::filesystem::path cacheDir;
@@ -27,6 +31,7 @@ struct CookCommandLine {
   bool listNodes = false;
   bool listPresets = false;
   bool help = false;
+  bool version = false;
   bool quiet = false;
   bool allowOutsideOutput = false;  // sinks may write outside --output-dir (graph_runtime/OutputPaths.h)
   bool stamp = false;               // output files record date and host (off: identical bytes every run)
@@ -34,6 +39,9 @@ struct CookCommandLine {
 
 // Throws std::invalid_argument with a message that names the bad argument.
 CookCommandLine parseCookCommandLine(const std::vector<std::string>& args);
+// The --report path of a command line that may not parse (so that an invalid
+// one still gets its report), or empty.
+std::filesystem::path reportPathOf(const std::vector<std::string>& args);
 std::string cookUsage();
 
 }  // namespace skg

@@ -1,6 +1,60 @@
 #include "CookReport.h"
 
+#include <ctime>
+#include <fstream>
+#include <iterator>
+
+#include "graph_runtime/AtomicFile.h"
+#include "graph_runtime/GraphFile.h"
+#include "graph_runtime/Hash.h"
+#include "graph_runtime/Version.h"
+
 namespace skg {
+namespace {
+
+// ISO 8601 in UTC with milliseconds: 2026-12-15T14:23:40.123Z.
+std::string isoUtc(std::chrono::system_clock::time_point t) {
+  const std::time_t seconds = std::chrono::system_clock::to_time_t(t);
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);
+  char buf[40];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &utc);
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(t.time_since_epoch()).count() % 1000;
+  char out[48];
+  std::snprintf(out, sizeof out, "%s.%03dZ", buf, static_cast<int>(ms));
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json graphFileHash(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec) || std::filesystem::file_size(file, ec) > kMaxGraphFileBytes) return nullptr;
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return nullptr;
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  Hasher h;
+  h.append(std::string_view(bytes));
+  return h.finish().hex();
+}
+
+nlohmann::json provenanceJson(const CookProvenance& p) {
+  nlohmann::json overrides = nlohmann::json::array();
+  for (const ParamOverride& o : p.overrides)
+    overrides.push_back({{"node", o.node.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.node)},
+                         {"param", o.param},
+                         {"value", o.text},
+                         {"from", o.from}});
+  return {{"skingraph", {{"version", std::string(skingraphVersion())}, {"git", std::string(skingraphGitDescribe())}}},
+          {"command_line", p.args},
+          {"graph", p.graph.string()},
+          {"graph_hash", graphFileHash(p.graph)},
+          {"overrides", overrides},
+          {"host", hostName()},
+          {"started", isoUtc(p.started)},
+          {"ended", isoUtc(std::chrono::system_clock::now())},
+          {"threads", p.threads}};
+}
 
 std::string reportStatusOf(const NodeStatus& s) {
   if (s.state == NodeState::Error) return "error";

@@ -9,10 +9,12 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include "CookInputs.h"
 #include "CookReport.h"
 #include "CookSignals.h"
 #include "graph_runtime/JsonText.h"
 #include "graph_runtime/Runtime.h"
+#include "graph_runtime/Version.h"
 
 namespace skg {
 namespace {
@@ -33,8 +35,10 @@ bool writeReport(const CookCommandLine& cl, nlohmann::json report, std::ostream&
 
 // The report of a cook that never started: what was wrong with the graph or
 // the command line.
-nlohmann::json invalidCookReport(const CookCommandLine& cl, const std::string& message) {
-  return {{"graph", cl.graph.string()}, {"ok", false}, {"exit_code", kCookInvalid}, {"error", message}, {"nodes", nlohmann::json::object()}};
+nlohmann::json invalidCookReport(const std::filesystem::path& graph, const std::string& message, const CookProvenance& provenance) {
+  return {{"graph", graph.string()},         {"ok", false},
+          {"exit_code", kCookInvalid},       {"error", message},
+          {"nodes", nlohmann::json::object()}, {"provenance", provenanceJson(provenance)}};
 }
 
 // Every preset on the search path with its exposed parameters; same-named
@@ -69,9 +73,25 @@ int listPresets(const NodeRegistry& registry, std::ostream& out, std::ostream& e
 
 }  // namespace
 
+int reportInvalidCommandLine(const std::vector<std::string>& args, const std::string& message, std::ostream& err) {
+  CookCommandLine cl;
+  cl.reportPath = reportPathOf(args);
+  CookProvenance provenance;
+  provenance.args = args;
+  writeReport(cl, invalidCookReport({}, "command line: " + message, provenance), err);
+  return kCookInvalid;
+}
+
 int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostream& out, std::ostream& err) {
+  CookProvenance provenance;
+  provenance.args = cl.args;
+  provenance.graph = cl.graph;
   if (cl.help) {
     out << cookUsage();
+    return kCookOk;
+  }
+  if (cl.version) {
+    out << "skingraph-cook " << skingraphVersionLine() << "\n";
     return kCookOk;
   }
   if (cl.listNodes) {
@@ -85,40 +105,35 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   std::vector<std::string> sinks;
   std::set<std::string> used;  // the sinks and everything upstream of them
   try {
-    loaded.emplace(loadGraph(cl.graph, registry));
-    const PresetInfo preset = presetInfo(*loaded, cl.graph.string());
-    for (const ParamOverride& o : cl.overrides) {
-      if (o.node.empty()) {
-        try {
-          setExposed(*loaded, preset, o.param, o.text);
-        } catch (const ParamError& e) {
-          throw GraphError("--set " + o.param + ": " + e.what());
-        }
-        continue;
-      }
-      if (!loaded->hasNode(o.node)) throw GraphError("--set " + o.node + "." + o.param + ": no node '" + o.node + "' in the graph");
-      try {
-        loaded->setParamText(o.node, o.param, o.text);
-      } catch (const GraphError& e) {
-        throw GraphError("--set " + o.node + "." + o.param + ": " + e.what());
-      }
-    }
+    provenance.graph = resolveGraphArgument(cl.graph, SKINGRAPH_PRESET_DIR, err);
+    loaded.emplace(loadGraph(provenance.graph, registry));
+    const PresetInfo preset = presetInfo(*loaded, provenance.graph.string());
+    for (const auto& file : cl.paramsFiles)
+      for (ParamOverride& o : readParamsFile(file)) provenance.overrides.push_back(std::move(o));
+    provenance.overrides.insert(provenance.overrides.end(), cl.overrides.begin(), cl.overrides.end());
+    applyOverrides(*loaded, preset, provenance.overrides);
     if (cl.proxy < 1.0) loaded.emplace(proxyGraph(*loaded, cl.proxy));
     sinks = loaded->sinks();
-    if (sinks.empty()) throw GraphError(cl.graph.string() + ": the graph has no sink node (SaveImage...) to cook");
+    if (!cl.only.empty()) {
+      for (const std::string& id : cl.only)
+        if (!loaded->hasNode(id)) throw GraphError("--only: no node '" + id + "' in " + provenance.graph.string());
+      sinks = cl.only;
+    }
+    if (sinks.empty()) throw GraphError(provenance.graph.string() + ": the graph has no sink node (SaveImage...) to cook");
     used = loaded->upstream(sinks);
     std::string problems;
     for (const std::string& p : loaded->validate(used)) problems += "\n  " + p;
     for (const std::string& p : outputPathProblems(*loaded, used, outputs)) problems += "\n  " + p;
-    if (!problems.empty()) throw GraphError(cl.graph.string() + ": the graph cannot be cooked:" + problems);
+    if (!problems.empty()) throw GraphError(provenance.graph.string() + ": the graph cannot be cooked:" + problems);
   } catch (const GraphError& e) {
     err << "skingraph-cook: " << e.what() << "\n";
-    writeReport(cl, invalidCookReport(cl, e.what()), err);
+    writeReport(cl, invalidCookReport(provenance.graph, e.what(), provenance), err);
     return kCookInvalid;
   }
   const Graph& graph = *loaded;
 
   const int threads = cl.threads > 0 ? cl.threads : tbb::info::default_concurrency();
+  provenance.threads = threads;
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
   cv::setNumThreads(threads);
 
@@ -128,6 +143,7 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
       disk = std::make_unique<DiskCache>(cl.cacheDir);
     } catch (const std::exception& e) {
       err << "skingraph-cook: --cache-dir: " << e.what() << "\n";
+      writeReport(cl, invalidCookReport(provenance.graph, std::string("--cache-dir: ") + e.what(), provenance), err);
       return kCookInvalid;
     }
   }
@@ -136,6 +152,7 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
     std::filesystem::create_directories(cl.outputDir, ec);
     if (ec) {
       err << "skingraph-cook: --output-dir " << cl.outputDir.string() << ": " << ec.message() << "\n";
+      writeReport(cl, invalidCookReport(provenance.graph, "--output-dir " + cl.outputDir.string() + ": " + ec.message(), provenance), err);
       return kCookInvalid;
     }
   }
@@ -170,11 +187,13 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
     signal = signals.received();
   } catch (const GraphError& e) {
     err << "skingraph-cook: " << e.what() << "\n";
-    writeReport(cl, invalidCookReport(cl, e.what()), err);
+    writeReport(cl, invalidCookReport(provenance.graph, e.what(), provenance), err);
     return kCookInvalid;
   }
   int code = signal ? 128 + signal : result.ok ? kCookOk : kCookNodeFailed;
-  if (!writeReport(cl, makeCookReport(graph, cl.graph, result, code, threads, cache.stats()), err) && code == kCookOk)
+  nlohmann::json report = makeCookReport(graph, provenance.graph, result, code, threads, cache.stats());
+  report["provenance"] = provenanceJson(provenance);
+  if (!writeReport(cl, std::move(report), err) && code == kCookOk)
     code = kCookNodeFailed;
   if (signal) err << "skingraph-cook: interrupted by signal " << signal << ": the cook was cancelled\n";
 

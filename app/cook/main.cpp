@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
     cl = skg::parseCookCommandLine(args);
   } catch (const std::invalid_argument& e) {
     std::cerr << "skingraph-cook: " << e.what() << "\n\n" << skg::cookUsage();
-    return skg::kCookInvalid;
+    return skg::reportInvalidCommandLine(args, e.what(), std::cerr);
   }
   skg::NodeRegistry registry;
   skg::registerBuiltinNodes(registry);

@@ -26,11 +26,12 @@ void prepareEditorProcess() {
 }
 
 std::string editorUsage() {
-  return "usage: skingraph [GRAPH.json] [--select NODE] [--screenshot FILE.png [--timeout SECONDS]]\n"
+  return "usage: skingraph [GRAPH.json] [--select NODE] [--screenshot FILE.png [--timeout SECONDS]] [--version]\n"
          "  Opens the node editor on GRAPH.json (default: presets/full_face.json).\n"
          "  --screenshot FILE.png  cook until the preview is complete, save the whole window, exit\n"
          "  --timeout SECONDS      give up waiting after this long (exit 1; default 600)\n"
-         "  --select NODE          select a node at start (the inspector and the 2D viewer show it)\n";
+         "  --select NODE          select a node at start (the inspector and the 2D viewer show it)\n"
+         "  --version              print the version and exit (needs no display)\n";
 }
 
 EditorCommandLine parseEditorCommandLine(const std::vector<std::string>& args) {
@@ -42,6 +43,7 @@ EditorCommandLine parseEditorCommandLine(const std::vector<std::string>& args) {
       return args[++i];
     };
     if (a == "-h" || a == "--help") cl.help = true;
+    else if (a == "--version") cl.version = true;
     else if (a == "--screenshot") cl.screenshot = value("a file name");
     else if (a == "--select") cl.select = value("a node id");
     else if (a == "--timeout") {

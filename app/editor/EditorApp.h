@@ -20,6 +20,7 @@ struct EditorCommandLine {
   double timeoutSeconds = 600;       // --timeout for --screenshot
   std::string select;                // --select NODE: selected at start (inspector and 2D viewer show it)
   bool help = false;
+  bool version = false;
 };
 // Throws std::invalid_argument with a message naming the bad argument.
 EditorCommandLine parseEditorCommandLine(const std::vector<std::string>& args);

@@ -11,6 +11,7 @@
 #include "GraphView.h"
 #include "MainWindow.h"
 #include "ProcessResources.h"
+#include "graph_runtime/Version.h"
 
 namespace {
 
@@ -62,9 +63,14 @@ int main(int argc, char** argv) {
     std::cout << skg::editorUsage();
     return 0;
   }
+  if (cl.version) {
+    std::cout << "skingraph " << skg::skingraphVersionLine() << "\n";
+    return 0;
+  }
   skg::prepareEditorProcess();
   QApplication app(argc, argv);
   QApplication::setApplicationName("SkinGraph");
+  QApplication::setApplicationVersion(QString::fromStdString(skg::skingraphVersionLine()));
   const int code = runEditor(app, cl);
   // The window and its cook threads are gone: stop the GL session and
   // OpenEXR's workers before static teardown (nodes/ProcessResources.h).

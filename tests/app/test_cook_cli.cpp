@@ -4,35 +4,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "CookCliFixture.h"
 #include "io/ImageFile.h"
 #include "support/TestPaths.h"
 
 using namespace skg;
 using nlohmann::json;
-
-namespace {
-
-struct CookCli : ::testing::Test {
-  void SetUp() override {
-    cv::Mat img(16, 16, CV_32FC3);
-    cv::randu(img, 0.0f, 1.0f);
-    writeImageFile(dir / "albedo.exr", img, ImageWriteOptions{BitDepth::Float, ColorSpace::Linear, false});
-    writeGraph("graph.json", R"({"format":"skingraph","version":2,"nodes":[
-      {"id":"load","type":"LoadImage","params":{"path":"albedo.exr"}},
-      {"id":"save","type":"SaveImage","params":{"path":"albedo.png"}},
-      {"id":"save_exr","type":"SaveImage","params":{"path":"albedo_copy.exr"}}],
-     "links":[{"from":"load.image","to":"save.image"},{"from":"load.image","to":"save_exr.image"}]})");
-  }
-  void writeGraph(const std::string& name, const std::string& text) { std::ofstream(dir / name) << text; }
-  test::CommandResult cook(const std::string& args) {
-    return test::runCommand(test::cookExecutable().string() + " " + args);
-  }
-  json report(const std::string& name = "report.json") { return json::parse(test::readText(dir / name)); }
-  std::string d(const std::string& name) const { return "'" + (dir / name).string() + "'"; }
-  test::TempDir dir;
-};
-
-}  // namespace
 
 TEST_F(CookCli, CooksEverySinkAndReportsPerNode) {
   const auto r = cook(d("graph.json") + " --output-dir " + d("out") + " --report " + d("report.json"));

@@ -126,7 +126,9 @@ TEST(Presets, SameNamedPresetsOnTheSearchPathAreReportedNotShadowedSilently) {
   const auto r = test::runCommand("SKINGRAPH_PRESET_PATH=" + studio.path().string() + " " + test::cookExecutable().string() + " --list-presets");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("studio_cheek"), std::string::npos) << "presets from SKINGRAPH_PRESET_PATH are found";
-  EXPECT_NE(r.output.find("also named 'nose': " + (studio / "nose.json").string()), std::string::npos) << r.output;
+  // The studio's folder comes first: its nose overrides the shipped one, which is listed as unused.
+  EXPECT_NE(r.output.find("nose  " + (studio / "nose.json").string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("also named 'nose': " + (test::presets() / "regions" / "nose.json").string()), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("warning: two presets named 'nose'"), std::string::npos) << r.output;
 }
 

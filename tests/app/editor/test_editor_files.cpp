@@ -265,6 +265,15 @@ TEST(EditorFiles, CommandLineIsParsedWithClearErrors) {
   EXPECT_THROW(parseEditorCommandLine({"--bogus"}), std::invalid_argument);
   EXPECT_THROW(parseEditorCommandLine({"--timeout", "soon"}), std::invalid_argument);
   EXPECT_THROW(parseEditorCommandLine({"a.json", "b.json"}), std::invalid_argument);
+  EXPECT_TRUE(parseEditorCommandLine({"--version"}).version);
+}
+
+TEST(EditorFiles, VersionIsPrintedWithoutADisplay) {
+  // No X server to connect to: a QApplication on xcb would abort, so this
+  // also shows that --version starts none.
+  const auto r = runCommand("env -u DISPLAY -u WAYLAND_DISPLAY QT_QPA_PLATFORM=xcb " + std::string(SKINGRAPH_EDITOR_EXE) + " --version");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(r.output.rfind("skingraph 0.", 0), 0u) << r.output;
 }
 
 TEST(EditorFiles, ScreenshotCommandCooksAndSavesTheWholeWindow) {
