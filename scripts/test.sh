@@ -8,7 +8,8 @@
 #     build-sanitize/);
 #  4. the five libFuzzer targets, 20 s each on their seed corpora
 #     (scripts/fuzz.sh, the same instrumented tree).
-# Steps 2-4 have their own builds (about 15 minutes cold on 2 cores);
+# Steps 2-4 have their own builds (with them, about 21 minutes cold on 2
+# cores; the whole command about 39 minutes, docs/benchmarks.md);
 # SKINGRAPH_SANITIZERS=0 skips them for a quick local run.
 # Extra arguments go to ctest (e.g. -R MikkTSpace).
 set -euo pipefail
