@@ -2,6 +2,7 @@
 add_library(skingraph_cook_lib STATIC
   cook/CookCommandLine.cpp
   cook/CookInputs.cpp
+  cook/CookProgress.cpp
   cook/CookReport.cpp
   cook/CookRunner.cpp
   cook/CookSignals.cpp

@@ -63,6 +63,10 @@ std::string cookUsage() {
          "  --list-nodes            print every node type as JSON and exit\n"
          "  --list-presets          list the presets on the search path (presets/, then SKINGRAPH_PRESET_PATH)\n"
          "  --quiet                 no progress lines\n"
+         "  --progress FORMAT       text (default): every --progress-interval, a line per node still\n"
+         "                          computing (percent, elapsed, time left); json: only JSON lines on\n"
+         "                          stdout (progress, done and finished events) for wrappers; none\n"
+         "  --progress-interval S   seconds between progress lines (default 2)\n"
          "  --version               print the version and exit\n"
          "\n"
          "exit codes: 0 every sink cooked, 1 a node failed or the report could not be written,\n"
@@ -126,6 +130,12 @@ CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
         if (comma == std::string::npos) break;
         start = comma + 1;
       }
+    } else if (inlineOr("--progress", v)) {
+      if (v != "text" && v != "json" && v != "none")
+        throw std::invalid_argument("--progress: expected text, json or none, got '" + v + "'");
+      cl.progress = v;
+    } else if (inlineOr("--progress-interval", v)) {
+      cl.progressInterval = parsePositive("--progress-interval", v, 3600.0, "a number of seconds");
     } else if (inlineOr("--output-dir", v)) cl.outputDir = v;
     else if (inlineOr("--report", v)) cl.reportPath = v;
     else if (inlineOr("--cache-dir", v)) cl.cacheDir = v;

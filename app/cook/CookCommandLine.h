@@ -33,6 +33,8 @@ struct CookCommandLine {
   bool help = false;
   bool version = false;
   bool quiet = false;
+  std::string progress = "text";  // --progress text|json|none (CookProgress.h)
+  double progressInterval = 2.0;  // --progress-interval: seconds between progress ticks
   bool allowOutsideOutput = false;  // sinks may write outside --output-dir (graph_runtime/OutputPaths.h)
   bool stamp = false;               // output files record date and host (off: identical bytes every run)
 };

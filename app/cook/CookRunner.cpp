@@ -10,6 +10,7 @@
 #include <tbb/info.h>
 
 #include "CookInputs.h"
+#include "CookProgress.h"
 #include "CookReport.h"
 #include "CookSignals.h"
 #include "graph_runtime/JsonText.h"
@@ -158,7 +159,8 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   }
 
   MemoryCache cache(cl.cacheMB * 1024 * 1024);
-  Evaluator evaluator(cache, disk.get());
+  StatusBoard board;  // the kernels' progress, for CookProgress
+  Evaluator evaluator(cache, disk.get(), &board);
   CookOptions options;
   options.threads = threads;
   options.outputs = outputs;
@@ -167,10 +169,16 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   const std::size_t total = used.size();
   std::mutex printMutex;
   std::size_t done = 0;
+  // JSON progress makes stdout machine-readable: no human lines then.
+  const bool json = cl.progress == "json";
+  const bool textLines = !cl.quiet && !json;
+  const ProgressFormat format = json ? ProgressFormat::Json : textLines && cl.progress == "text" ? ProgressFormat::Text : ProgressFormat::None;
+  CookProgress progress(board, out, printMutex, format, cl.progressInterval);
   options.onNodeDone = [&](const std::string& id, const NodeStatus& s) {
+    progress.nodeDone(id, s);
     std::lock_guard lock(printMutex);
     ++done;
-    if (cl.quiet) return;
+    if (!textLines) return;
     const int width = static_cast<int>(std::to_string(total).size());
     out << "[" << std::setw(width) << done << "/" << total << "] " << std::left << std::setw(18) << id << std::right << " "
         << std::left << std::setw(18) << graph.node(id).type->name << std::right << " " << reportStatusOf(s);
@@ -184,6 +192,7 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   try {
     const CookSignalGuard signals(options.cancel);
     result = evaluator.cook(graph, sinks, options);
+    progress.stop();
     signal = signals.received();
   } catch (const GraphError& e) {
     err << "skingraph-cook: " << e.what() << "\n";
@@ -199,7 +208,13 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
 
   for (const auto& [id, s] : result.nodes)
     if (s.state == NodeState::Error) err << "skingraph-cook: node '" << id << "' (" << graph.node(id).type->name << ") failed: " << s.message << "\n";
-  if (!cl.quiet) {
+  if (json) {
+    std::lock_guard lock(printMutex);
+    out << nlohmann::json{{"event", "finished"}, {"exit_code", code}, {"seconds", result.seconds}, {"computed", result.computed},
+                          {"cached", result.fromCache}}
+               .dump()
+        << std::endl;
+  } else if (!cl.quiet) {
     out << (result.ok ? "cooked " : "FAILED: cooked ") << result.computed << " node(s), " << result.fromCache << " from cache, in "
         << std::fixed << std::setprecision(2) << result.seconds << " s\n";
     std::size_t nFiles = 0;

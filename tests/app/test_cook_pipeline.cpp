@@ -2,6 +2,7 @@
 // --only, presets by name and by override, and a report with provenance for
 // every outcome.
 #include <regex>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -173,4 +174,44 @@ TEST_F(CookCli, EveryOutcomeWritesAReportWithItsProvenance) {
   r = cook(d("failing.json") + " --output-dir " + d("out3") + " --report " + d("failed.json"));
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_EQ(report("failed.json")["provenance"]["graph"], (dir / "failing.json").string());
+}
+
+TEST_F(CookCli, LongNodesReportProgressAsTextLinesOrAsJsonEvents) {
+  // The nose preset's growth reports its fraction; a short interval sees it.
+  auto r = cook("nose --output-dir " + d("text") + " --progress-interval 0.05");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const std::regex line(R"(  \.\.\. grow (\d+)%, \d+\.\d s, about \d+\.\d s left)");
+  EXPECT_TRUE(std::regex_search(r.output, line)) << r.output;
+
+  r = test::runCommand(test::cookExecutable().string() + " nose --output-dir " + d("json") +
+                       " --progress json --progress-interval 0.05 2>/dev/null");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  std::istringstream lines(r.output);
+  std::string text;
+  int progress = 0, done = 0, finished = 0;
+  double lastFraction = -1.0;
+  while (std::getline(lines, text)) {
+    json e;
+    ASSERT_NO_THROW(e = json::parse(text)) << "every stdout line is one JSON object: " << text;
+    const std::string event = e.at("event");
+    if (event == "progress" && e["node"] == "grow") {
+      ++progress;
+      const double f = e["fraction"];
+      EXPECT_GE(f, lastFraction) << "the fraction never goes back";
+      lastFraction = f;
+      EXPECT_GE(e["elapsed"].get<double>(), 0.0);
+    }
+    if (event == "done") ++done;
+    if (event == "finished") {
+      ++finished;
+      EXPECT_EQ(e["exit_code"], 0);
+    }
+  }
+  EXPECT_GT(progress, 0) << r.output;
+  EXPECT_EQ(done, 6) << "one done event per node";
+  EXPECT_EQ(finished, 1);
+
+  r = cook(d("graph.json") + " --progress yaml");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("--progress: expected text, json or none"), std::string::npos) << r.output;
 }
