@@ -18,9 +18,10 @@ TEST_F(CookCli, VersionNamesTheReleaseAndTheCheckout) {
   const auto r = cook("--version");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(^skingraph-cook \d+\.\d+\.\d+( \(git [0-9a-zA-Z.\-]+\))?\n$)"))) << r.output;
-  // Built from this checkout, the build says which commit.
-  if (std::filesystem::exists(std::filesystem::path(SKINGRAPH_SOURCE_DIR) / ".git")) {
-    EXPECT_NE(r.output.find("(git "), std::string::npos) << r.output;
+  // Built from a checkout that git can read here, the build says which commit.
+  const auto describe = test::runCommand("git -C '" + std::string(SKINGRAPH_SOURCE_DIR) + "' describe --always --tags 2>/dev/null");
+  if (describe.exitCode == 0 && !describe.output.empty()) {
+    EXPECT_NE(r.output.find("(git " + describe.output.substr(0, 7)), std::string::npos) << r.output << " vs " << describe.output;
   }
 }
 
