@@ -195,8 +195,8 @@ void MainWindow::buildMenus() {
   rebuildRecentMenu();
   file->addAction("&Save", QKeySequence::Save, this, &MainWindow::save);
   file->addAction("Save &As…", QKeySequence::SaveAs, this, [this] {
-    const QString f = QFileDialog::getSaveFileName(this, "Save graph as", QString(), "SkinGraph graphs (*.json)");
-    if (!f.isEmpty()) saveTo(f.toStdString());
+    const fs::path f = askSavePath();
+    if (!f.empty()) saveTo(f);
   });
   file->addSeparator();
   outputs_->addToFileMenu(file);
@@ -244,7 +244,9 @@ void MainWindow::reportError(const QString& title, const QString& text) {
 
 void MainWindow::updateTitle() {
   const fs::path& p = model_->path();
-  setWindowTitle(QString("%1[*] — SkinGraph").arg(p.empty() ? QString("untitled") : QString::fromStdString(p.filename().string())));
+  setWindowTitle(QString("%1[*]%2 — SkinGraph")
+                     .arg(p.empty() ? QString("untitled") : QString::fromStdString(p.filename().string()))
+                     .arg(isReadOnly() ? " [read-only preset]" : ""));
   setWindowModified(model_->isModified());
 }
 
@@ -286,7 +288,35 @@ bool MainWindow::openFile(const fs::path& path) {
   }
 }
 
+bool MainWindow::isShippedPreset(const fs::path& path) const {
+  if (options_.presetDir.empty() || path.empty()) return false;
+  std::error_code ec;
+  const fs::path dir = fs::weakly_canonical(options_.presetDir, ec);
+  const fs::path file = fs::weakly_canonical(path, ec);
+  if (ec || dir.empty()) return false;
+  auto d = dir.begin(), f = file.begin();
+  for (; d != dir.end() && f != file.end(); ++d, ++f)
+    if (*d != *f) return false;
+  return d == dir.end() && f != file.end();
+}
+
+bool MainWindow::isReadOnly() const { return isShippedPreset(model_->path()); }
+
+fs::path MainWindow::askSavePath() {
+  if (savePathChooser_) return savePathChooser_();
+  const QString f = QFileDialog::getSaveFileName(this, isReadOnly() ? "Save a copy of the preset as" : "Save graph as", QString(),
+                                                 "SkinGraph graphs (*.json)");
+  return f.toStdString();
+}
+
 bool MainWindow::saveTo(const fs::path& path) {
+  // Shipped presets are shared by every graph and every artist: an edit is
+  // saved as a new file, never over them.
+  if (isShippedPreset(path)) {
+    reportError("Save", QString::fromStdString(path.string() +
+                                               " is a shipped preset and read-only; save the graph under another name (File > Save As)"));
+    return false;
+  }
   try {
     const fs::path previousAutosave = autosaveFile();
     model_->setPath(path);
@@ -304,9 +334,9 @@ bool MainWindow::saveTo(const fs::path& path) {
 }
 
 bool MainWindow::save() {
-  if (model_->path().empty()) {
-    const QString f = QFileDialog::getSaveFileName(this, "Save graph", QString(), "SkinGraph graphs (*.json)");
-    return !f.isEmpty() && saveTo(f.toStdString());
+  if (model_->path().empty() || isReadOnly()) {
+    const fs::path f = askSavePath();
+    return !f.empty() && saveTo(f);
   }
   return saveTo(model_->path());
 }

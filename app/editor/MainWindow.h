@@ -5,6 +5,7 @@
 // and the views together; it owns no computation itself.
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 
 #include <QMainWindow>
@@ -45,8 +46,14 @@ public:
 
   // File operations; each returns false (with the reason shown) when it did not happen.
   bool openFile(const std::filesystem::path& path);
-  bool saveTo(const std::filesystem::path& path);
-  bool save();
+  bool saveTo(const std::filesystem::path& path);  // refuses a shipped preset's file
+  bool save();  // a new or read-only document asks for a file first
+  // True while the document is a shipped preset (a file under the preset
+  // folder): Save asks for a new file, and the title says so.
+  bool isReadOnly() const;
+  // Who answers "save as which file?" (default: a file dialog; tests answer
+  // themselves). An empty path cancels.
+  void setSavePathChooser(std::function<std::filesystem::path()> chooser) { savePathChooser_ = std::move(chooser); }
   void newDocument();
   void autosaveNow();
   std::filesystem::path autosaveFile() const;
@@ -105,6 +112,9 @@ private:
   QMenu* recentMenu_ = nullptr;
   QMenu* presetMenu_ = nullptr;
   QTimer autosaveTimer_;
+  std::function<std::filesystem::path()> savePathChooser_;
+  std::filesystem::path askSavePath();
+  bool isShippedPreset(const std::filesystem::path& path) const;
   QString lastMessage_;
   std::string windowTag_;
   bool autosaveCurrent_ = true;  // the autosave file (if any) holds the document as it is

@@ -75,6 +75,47 @@ TEST(EditorFiles, SaveWritesTheGraphAndClearsTheModifiedMark) {
   EXPECT_TRUE(text.contains("writable.json")) << text.toStdString();
 }
 
+TEST(EditorFiles, AShippedPresetOpensReadOnlyAndSaveAsksForANewFile) {
+  AutosaveFolder autosave;
+  TempDir dir;
+  const auto shipped = presets() / "regions" / "nose.json";
+  const std::string before = readText(shipped);
+  auto w = openWindow(shipped);
+  EXPECT_TRUE(w->isReadOnly());
+  EXPECT_TRUE(w->windowTitle().contains("read-only")) << w->windowTitle().toStdString();
+  int asked = 0;
+  w->setSavePathChooser([&] {
+    ++asked;
+    return dir / "my_nose.json";
+  });
+  w->model().setParam("grow", "seed", ParamValue(99));
+  ASSERT_TRUE(w->save());
+  EXPECT_EQ(asked, 1) << "Save asks for a new file";
+  EXPECT_EQ(readText(shipped), before) << "the shipped preset is untouched";
+  EXPECT_EQ(loadGraph(dir / "my_nose.json", editorRegistry()).node("grow").params.getInt("seed"), 99);
+  EXPECT_EQ(w->model().path(), dir / "my_nose.json");
+  EXPECT_FALSE(w->isReadOnly()) << "the copy is the document now";
+  EXPECT_FALSE(w->windowTitle().contains("read-only"));
+  w->model().setParam("grow", "seed", ParamValue(100));
+  ASSERT_TRUE(w->save());
+  EXPECT_EQ(asked, 1) << "the copy saves in place";
+
+  // Saving onto a shipped file by name is refused, with the reason.
+  QString text;
+  answerNextMessageBox(QMessageBox::Ok, &text);
+  EXPECT_FALSE(w->saveTo(shipped));
+  EXPECT_TRUE(text.contains("read-only")) << text.toStdString();
+  EXPECT_EQ(readText(shipped), before);
+
+  // Cancelling the question saves nothing and keeps the edit.
+  ASSERT_TRUE(w->openFile(shipped));
+  w->model().setParam("grow", "seed", ParamValue(7));
+  w->setSavePathChooser([] { return std::filesystem::path(); });
+  EXPECT_FALSE(w->save());
+  EXPECT_TRUE(w->model().isModified());
+  EXPECT_EQ(readText(shipped), before);
+}
+
 namespace {
 // A graph large enough that each save takes long enough to be killed in it.
 Graph bigGraph() {
