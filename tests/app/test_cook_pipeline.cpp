@@ -178,14 +178,15 @@ TEST_F(CookCli, EveryOutcomeWritesAReportWithItsProvenance) {
 }
 
 TEST_F(CookCli, LongNodesReportProgressAsTextLinesOrAsJsonEvents) {
-  // The nose preset's growth reports its fraction; a short interval sees it.
-  auto r = cook("nose --output-dir " + d("text") + " --progress-interval 0.05");
+  // The nose preset's growth reports its fraction; a short interval sees it
+  // (at half size it grows in about 0.2 s here, 20 ticks).
+  auto r = cook("nose --proxy 0.5 --output-dir " + d("text") + " --progress-interval 0.01");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const std::regex line(R"(  \.\.\. grow (\d+)%, \d+\.\d s, about \d+\.\d s left)");
   EXPECT_TRUE(std::regex_search(r.output, line)) << r.output;
 
-  r = test::runCommand(test::cookExecutable().string() + " nose --output-dir " + d("json") +
-                       " --progress json --progress-interval 0.05 2>/dev/null");
+  r = test::runCommand(test::cookExecutable().string() + " nose --proxy 0.5 --output-dir " + d("json") +
+                       " --progress json --progress-interval 0.01 2>/dev/null");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   std::istringstream lines(r.output);
   std::string text;
