@@ -193,6 +193,9 @@ TEST_F(CookCli, LongNodesReportProgressAsTextLinesOrAsJsonEvents) {
   int progress = 0, done = 0, finished = 0;
   double lastFraction = -1.0;
   while (std::getline(lines, text)) {
+    // Under ThreadSanitizer the runtime's own symbolizer can print a line of
+    // its diagnostics on the process's stdout; that is not the cook's output.
+    if (text.rfind("LLVMSymbolizer:", 0) == 0) continue;
     json e;
     ASSERT_NO_THROW(e = json::parse(text)) << "every stdout line is one JSON object: " << text;
     const std::string event = e.at("event");
