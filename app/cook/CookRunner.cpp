@@ -36,8 +36,8 @@ bool writeReport(const CookCommandLine& cl, nlohmann::json report, std::ostream&
 
 // The report of a cook that never started: what was wrong with the graph or
 // the command line.
-nlohmann::json invalidCookReport(const std::filesystem::path& graph, const std::string& message, const CookProvenance& provenance) {
-  return {{"graph", graph.string()},         {"ok", false},
+nlohmann::json invalidCookReport(const std::string& message, const CookProvenance& provenance) {
+  return {{"graph", provenance.graph.string()}, {"ok", false},
           {"exit_code", kCookInvalid},       {"error", message},
           {"nodes", nlohmann::json::object()}, {"provenance", provenanceJson(provenance)}};
 }
@@ -79,7 +79,7 @@ int reportInvalidCommandLine(const std::vector<std::string>& args, const std::st
   cl.reportPath = reportPathOf(args);
   CookProvenance provenance;
   provenance.args = args;
-  writeReport(cl, invalidCookReport({}, "command line: " + message, provenance), err);
+  writeReport(cl, invalidCookReport("command line: " + message, provenance), err);
   return kCookInvalid;
 }
 
@@ -100,6 +100,12 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
     return kCookOk;
   }
   if (cl.listPresets) return listPresets(registry, out, err);
+  // A cook that cannot start (or stops as invalid): the message, the report, exit 2.
+  auto invalid = [&](const std::string& message) {
+    err << "skingraph-cook: " << message << "\n";
+    writeReport(cl, invalidCookReport(message, provenance), err);
+    return kCookInvalid;
+  };
 
   const OutputPolicy outputs{cl.outputDir, cl.allowOutsideOutput, cl.stamp};
   std::optional<Graph> loaded;
@@ -127,9 +133,7 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
     for (const std::string& p : outputPathProblems(*loaded, used, outputs)) problems += "\n  " + p;
     if (!problems.empty()) throw GraphError(provenance.graph.string() + ": the graph cannot be cooked:" + problems);
   } catch (const GraphError& e) {
-    err << "skingraph-cook: " << e.what() << "\n";
-    writeReport(cl, invalidCookReport(provenance.graph, e.what(), provenance), err);
-    return kCookInvalid;
+    return invalid(e.what());
   }
   const Graph& graph = *loaded;
 
@@ -143,19 +147,13 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
     try {
       disk = std::make_unique<DiskCache>(cl.cacheDir);
     } catch (const std::exception& e) {
-      err << "skingraph-cook: --cache-dir: " << e.what() << "\n";
-      writeReport(cl, invalidCookReport(provenance.graph, std::string("--cache-dir: ") + e.what(), provenance), err);
-      return kCookInvalid;
+      return invalid(std::string("--cache-dir: ") + e.what());
     }
   }
   if (!cl.outputDir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(cl.outputDir, ec);
-    if (ec) {
-      err << "skingraph-cook: --output-dir " << cl.outputDir.string() << ": " << ec.message() << "\n";
-      writeReport(cl, invalidCookReport(provenance.graph, "--output-dir " + cl.outputDir.string() + ": " + ec.message(), provenance), err);
-      return kCookInvalid;
-    }
+    if (ec) return invalid("--output-dir " + cl.outputDir.string() + ": " + ec.message());
   }
 
   MemoryCache cache(cl.cacheMB * 1024 * 1024);
@@ -195,9 +193,7 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
     progress.stop();
     signal = signals.received();
   } catch (const GraphError& e) {
-    err << "skingraph-cook: " << e.what() << "\n";
-    writeReport(cl, invalidCookReport(provenance.graph, e.what(), provenance), err);
-    return kCookInvalid;
+    return invalid(e.what());
   }
   int code = signal ? 128 + signal : result.ok ? kCookOk : kCookNodeFailed;
   nlohmann::json report = makeCookReport(graph, provenance.graph, result, code, threads, cache.stats());
