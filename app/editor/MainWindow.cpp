@@ -294,10 +294,8 @@ bool MainWindow::isShippedPreset(const fs::path& path) const {
   const fs::path dir = fs::weakly_canonical(options_.presetDir, ec);
   const fs::path file = fs::weakly_canonical(path, ec);
   if (ec || dir.empty()) return false;
-  auto d = dir.begin(), f = file.begin();
-  for (; d != dir.end() && f != file.end(); ++d, ++f)
-    if (*d != *f) return false;
-  return d == dir.end() && f != file.end();
+  const fs::path inside = file.lexically_relative(dir);  // as OutputPaths checks its sandbox
+  return !inside.empty() && inside != "." && *inside.begin() != "..";
 }
 
 bool MainWindow::isReadOnly() const { return isShippedPreset(model_->path()); }
