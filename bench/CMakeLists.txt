@@ -25,3 +25,8 @@ target_compile_definitions(bench_editor PRIVATE SKINGRAPH_PRESETS="${SKINGRAPH_P
 
 add_executable(bench_maps bench_maps.cpp)
 target_link_libraries(bench_maps PRIVATE skingraph_nodes benchmark::benchmark skingraph_warnings)
+
+add_executable(bench_cook bench_cook.cpp)
+target_link_libraries(bench_cook PRIVATE skingraph_cook_lib benchmark::benchmark skingraph_warnings)
+target_compile_definitions(bench_cook PRIVATE SKINGRAPH_PRESETS="${SKINGRAPH_PRESET_DIR}" SKINGRAPH_COOK="$<TARGET_FILE:skingraph-cook>")
+add_dependencies(bench_cook skingraph-cook)

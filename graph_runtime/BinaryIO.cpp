@@ -4,9 +4,26 @@
 
 namespace skg {
 
+namespace {
+constexpr std::size_t kStreamChunk = 256 * 1024;
+}
+
 void BinaryWriter::bytes(const void* data, std::size_t size) {
   const auto* p = static_cast<const unsigned char*>(data);
+  if (sink_ && buffer_.size() + size > kStreamChunk) {
+    flush();
+    if (size >= kStreamChunk) {
+      sink_(p, size);
+      return;
+    }
+  }
   buffer_.insert(buffer_.end(), p, p + size);
+}
+
+void BinaryWriter::flush() {
+  if (!sink_ || buffer_.empty()) return;
+  sink_(buffer_.data(), buffer_.size());
+  buffer_.clear();
 }
 
 void BinaryWriter::str(const std::string& s) {
@@ -20,7 +37,8 @@ void BinaryWriter::mat(const cv::Mat& m) {
   u32(static_cast<std::uint32_t>(m.type()));
   if (m.empty()) return;
   const std::size_t rowBytes = m.cols * m.elemSize();
-  for (int y = 0; y < m.rows; ++y) bytes(m.ptr(y), rowBytes);
+  if (m.isContinuous()) bytes(m.data, rowBytes * m.rows);
+  else for (int y = 0; y < m.rows; ++y) bytes(m.ptr(y), rowBytes);
 }
 
 void BinaryReader::bytes(void* out, std::size_t size) {

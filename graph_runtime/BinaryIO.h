@@ -4,6 +4,7 @@
 // reading garbage.
 
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -15,6 +16,14 @@ namespace skg {
 
 class BinaryWriter {
 public:
+  // Streams what is written to `sink` instead of keeping it: small writes are
+  // gathered into chunks, large ones (image rows) passed straight through, so
+  // a cache entry of a 4096x2048 map is never copied whole. Call flush() at the end.
+  using Sink = std::function<void(const unsigned char* data, std::size_t size)>;
+  BinaryWriter() = default;
+  explicit BinaryWriter(Sink sink) : sink_(std::move(sink)) {}
+  void flush();
+
   void bytes(const void* data, std::size_t size);
   void u32(std::uint32_t v) { bytes(&v, sizeof v); }
   void u64(std::uint64_t v) { bytes(&v, sizeof v); }
@@ -26,9 +35,10 @@ public:
     u64(v.size());
     bytes(v.data(), v.size() * sizeof(T));
   }
-  const std::vector<unsigned char>& buffer() const { return buffer_; }
+  const std::vector<unsigned char>& buffer() const { return buffer_; }  // empty when streaming
 
 private:
+  Sink sink_;
   std::vector<unsigned char> buffer_;
 };
 

@@ -5,6 +5,7 @@ add_library(skingraph_runtime STATIC
   BinaryIO.cpp
   ComputeContext.cpp
   DiskCache.cpp
+  SinkLedger.cpp
   Evaluator.cpp
   Graph.cpp
   GraphFile.cpp

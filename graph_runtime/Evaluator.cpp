@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string_view>
 #include <unordered_map>
@@ -52,7 +53,8 @@ struct PlanNode {
 // stack is not.
 class Planner {
 public:
-  Planner(const Graph& g, const std::filesystem::path& outputDir) : graph_(g), outputDir_(outputDir) {}
+  Planner(const Graph& g, const std::filesystem::path& outputDir, FingerprintMode mode)
+      : graph_(g), outputDir_(outputDir), mode_(mode) {}
 
   int visit(const std::string& root) {
     if (auto it = index_.find(root); it != index_.end()) return it->second;
@@ -95,7 +97,7 @@ private:
     }
     PlanNode p;
     p.node = &n;
-    p.hash = hashNode(n, hashes, graph_.baseDir, outputDir_);
+    p.hash = hashNode(n, hashes, graph_.baseDir, outputDir_, mode_);
     p.inputs = std::move(inputs);
     index_.emplace(id, static_cast<int>(plan.size()));
     plan.push_back(std::move(p));
@@ -103,6 +105,7 @@ private:
 
   const Graph& graph_;
   const std::filesystem::path& outputDir_;
+  FingerprintMode mode_;
   std::unordered_map<std::string, int> index_;
 };
 
@@ -118,7 +121,7 @@ std::string missingRequiredInput(const GraphNode& n) {
 class CookRun {
 public:
   CookRun(const Graph& g, const CookOptions& o, MemoryCache& cache, DiskCache* disk, StatusBoard* board)
-      : graph_(g), options_(o), cache_(cache), disk_(disk), board_(board), planner_(g, o.outputs.root) {}
+      : graph_(g), options_(o), cache_(cache), disk_(disk), board_(board), planner_(g, o.outputs.root, o.fingerprint) {}
 
   CookResult run(const std::vector<std::string>& targets) {
     const auto t0 = Clock::now();
@@ -130,6 +133,8 @@ public:
     plan_ = &planner_.plan;
     for (int i : targetIdx) (*plan_)[i].target = true;
     for (int i : targetIdx) need(i);
+    if (options_.onPlanned)
+      options_.onPlanned(static_cast<std::size_t>(std::count_if(plan_->begin(), plan_->end(), [](const PlanNode& p) { return p.needed; })));
     link();
     execute();
 
@@ -139,6 +144,7 @@ public:
       result.nodes[p.node->id] = p.status;
       if (p.status.source == ResultSource::Computed) ++result.computed;
       if (p.status.source == ResultSource::MemoryCache || p.status.source == ResultSource::DiskCache) ++result.fromCache;
+      if (p.status.source == ResultSource::UpToDate) ++result.upToDate;
       if (p.status.message == "cancelled") result.cancelled = true;
     }
     result.ok = true;
@@ -172,6 +178,15 @@ private:
     if (const std::string missing = missingRequiredInput(*p.node); !missing.empty()) {
       finalize(p, NodeState::Error, ResultSource::None, missing);
       return;
+    }
+    if (p.node->type->sink && disk_ && options_.skipUpToDateSinks) {
+      if (std::optional<SinkRecord> done = disk_->sinks().upToDate(p.hash)) {
+        p.status.filesWritten = std::move(done->files);
+        p.status.report = std::move(done->report);
+        p.result = std::make_shared<CachedResult>();  // a sink has no outputs
+        finalize(p, NodeState::Clean, ResultSource::UpToDate, {});
+        return;
+      }
     }
     if (!p.node->type->sink) {
       if (CachedResultPtr r = cache_.find(p.hash)) {
@@ -279,7 +294,9 @@ private:
     result->outputs = ctx.outputs();
     if (!n.type->sink) {
       cache_.insert(p.hash, result);
-      if (disk_) disk_->store(p.hash, *result);
+      if (disk_) disk_->storeInBackground(p.hash, result);
+    } else if (disk_) {
+      disk_->sinks().record(p.hash, {p.status.filesWritten, p.status.report});
     }
     p.result = std::move(result);
     finalize(p, NodeState::Clean, ResultSource::Computed, {});
@@ -340,9 +357,9 @@ CookResult Evaluator::cook(const Graph& graph, const std::vector<std::string>& t
   return run.run(targets);
 }
 
-Hash128 Evaluator::hashOf(const Graph& graph, const std::string& node) const {
+Hash128 Evaluator::hashOf(const Graph& graph, const std::string& node, FingerprintMode mode) const {
   const std::filesystem::path none;
-  Planner planner(graph, none);
+  Planner planner(graph, none, mode);
   return planner.plan[planner.visit(node)].hash;
 }
 

@@ -14,6 +14,7 @@
 #include "DiskCache.h"
 #include "Graph.h"
 #include "MemoryCache.h"
+#include "NodeHash.h"
 #include "NodeStatus.h"
 
 namespace skg {
@@ -26,6 +27,13 @@ struct CookOptions {
   OutputPolicy outputs;
   std::shared_ptr<CancelToken> cancel;   // optional; cancel() stops the cook promptly
   CostLimits limits;                     // per node (CostLimits.h): estimates beyond them fail the node
+  // With a disk cache: a sink whose files still hold what its hash would write
+  // (SinkLedger.h) is not cooked again, and nothing upstream of it is needed.
+  bool skipUpToDateSinks = false;
+  FingerprintMode fingerprint = FingerprintMode::Stat;  // how read files enter hashes (NodeHash.h)
+  // Called once before any node runs with the number of nodes this cook will
+  // visit (cached and up-to-date ones stop the walk upstream).
+  std::function<void(std::size_t visited)> onPlanned;
   // Called on a worker thread as each node reaches a final state in this cook.
   std::function<void(const std::string& node, const NodeStatus&)> onNodeDone;
 };
@@ -39,6 +47,7 @@ struct CookResult {
   bool cancelled = false;
   int computed = 0;        // kernels run
   int fromCache = 0;       // results served from the memory or disk cache
+  int upToDate = 0;        // sinks whose files were already written (skipUpToDateSinks)
   double seconds = 0.0;
 };
 
@@ -54,7 +63,7 @@ public:
   CookResult cook(const Graph& graph, const std::vector<std::string>& targets, const CookOptions& options = {});
 
   // The identity of a node's outputs for the graph as it is (files included).
-  Hash128 hashOf(const Graph& graph, const std::string& node) const;
+  Hash128 hashOf(const Graph& graph, const std::string& node, FingerprintMode mode = FingerprintMode::Stat) const;
 
 private:
   MemoryCache& cache_;

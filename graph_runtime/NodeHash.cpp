@@ -1,13 +1,33 @@
 #include "NodeHash.h"
 
 #include <algorithm>
+#include <fstream>
 
 #include "ComputeContext.h"
 
 namespace skg {
 namespace {
 
-void fingerprintEntry(Hasher& h, const std::filesystem::path& p) {
+// A regular file's bytes, read in chunks (an input can be a 100 MB photo set).
+// An unreadable file hashes as such: the node's own read reports the error.
+void appendContent(Hasher& h, const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) {
+    h.append(std::string_view("unreadable"));
+    return;
+  }
+  std::vector<char> chunk(1 << 20);
+  std::uint64_t total = 0;
+  while (in) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    h.append(chunk.data(), got);
+    total += got;
+  }
+  h.append(total);
+}
+
+void fingerprintEntry(Hasher& h, const std::filesystem::path& p, FingerprintMode mode) {
   std::error_code ec;
   const auto st = std::filesystem::status(p, ec);
   if (ec || !std::filesystem::exists(st)) {
@@ -15,6 +35,10 @@ void fingerprintEntry(Hasher& h, const std::filesystem::path& p) {
     return;
   }
   h.append(static_cast<std::uint64_t>(std::filesystem::is_directory(st) ? 1 : 0));
+  if (mode == FingerprintMode::Content) {
+    if (std::filesystem::is_regular_file(st)) appendContent(h, p);
+    return;
+  }
   const auto size = std::filesystem::is_regular_file(st) ? std::filesystem::file_size(p, ec) : 0;
   h.append(static_cast<std::uint64_t>(ec ? 0 : size));
   const auto mtime = std::filesystem::last_write_time(p, ec);
@@ -23,11 +47,15 @@ void fingerprintEntry(Hasher& h, const std::filesystem::path& p) {
 
 }  // namespace
 
-void fingerprintPath(Hasher& h, const std::filesystem::path& path, bool folder) {
+void fingerprintPath(Hasher& h, const std::filesystem::path& path, bool folder, FingerprintMode mode) {
   std::error_code ec;
-  const std::filesystem::path abs = std::filesystem::absolute(path, ec);
-  h.append(std::string_view((ec ? path : abs).string()));
-  fingerprintEntry(h, path);
+  if (mode == FingerprintMode::Stat) {
+    const std::filesystem::path abs = std::filesystem::absolute(path, ec);
+    h.append(std::string_view((ec ? path : abs).string()));
+  } else {
+    h.append(std::string_view("content"));
+  }
+  fingerprintEntry(h, path, mode);
   if (!folder && !std::filesystem::is_directory(path, ec)) return;
   // A folder parameter may name a file inside the folder (a lights.json):
   // the files beside it are inputs too.
@@ -38,20 +66,27 @@ void fingerprintPath(Hasher& h, const std::filesystem::path& path, bool folder) 
   h.append(static_cast<std::uint64_t>(entries.size()));
   for (const auto& e : entries) {
     h.append(std::string_view(e.filename().string()));
-    fingerprintEntry(h, e);
+    fingerprintEntry(h, e, mode);
   }
 }
 
 Hash128 hashNode(const GraphNode& node, const std::vector<InputHash>& inputs, const std::filesystem::path& baseDir,
-                 const std::filesystem::path& outputDir) {
+                 const std::filesystem::path& outputDir, FingerprintMode mode) {
   Hasher h;
   h.append(std::string_view("skingraph-node"));
   h.append(std::string_view(node.type->name));
   h.append(static_cast<std::int64_t>(node.type->version));
   for (const auto& [name, value] : node.params.values()) {
     h.append(std::string_view(name));
-    hashParam(h, value);
     const ParamSpec* spec = node.type->findParam(name);
+    const bool readFile = spec && spec->type == ParamType::FilePath && spec->fileRole != FileRole::Write;
+    if (readFile && mode == FingerprintMode::Content) {
+      // Where the file is mounted is not what it holds: only its name (the
+      // extension picks a reader) and, below, its bytes.
+      h.append(std::string_view(std::filesystem::path(std::get<std::string>(value)).filename().string()));
+    } else {
+      hashParam(h, value);
+    }
     if (!spec || spec->type != ParamType::FilePath) continue;
     const std::string& path = std::get<std::string>(value);
     if (path.empty()) continue;
@@ -59,7 +94,7 @@ Hash128 hashNode(const GraphNode& node, const std::vector<InputHash>& inputs, co
       std::error_code ec;
       h.append(std::string_view(std::filesystem::absolute(resolveAgainst(outputDir, path), ec).string()));
     } else {
-      fingerprintPath(h, resolveAgainst(baseDir, path), spec->fileRole == FileRole::ReadFolder);
+      fingerprintPath(h, resolveAgainst(baseDir, path), spec->fileRole == FileRole::ReadFolder, mode);
     }
   }
   // Inputs in a canonical order, so link insertion order does not matter.

@@ -14,14 +14,23 @@ struct InputHash {
   Hash128 sourceHash;
 };
 
+// How files read by a node enter its hash.
+//  - Stat (default): absolute path, size and modification time. Cheap (one
+//    stat per file), and what a single machine needs.
+//  - Content: the bytes of each file, not its path or time. Machines that
+//    mount the same data at different paths (a farm, a studio's workstations)
+//    then share cache entries; a copied or touched file with the same bytes
+//    keeps its hash. Costs a read of every input file per cook.
+enum class FingerprintMode { Stat, Content };
+
 // Type name and version, every parameter (with files fingerprinted by their
 // role), and the hashes of the nodes feeding each input with their port names.
 Hash128 hashNode(const GraphNode& node, const std::vector<InputHash>& inputs, const std::filesystem::path& baseDir,
-                 const std::filesystem::path& outputDir);
+                 const std::filesystem::path& outputDir, FingerprintMode mode = FingerprintMode::Stat);
 
-// Path, size and modification time of a file; a folder by its entries' names,
-// sizes and times (not recursive; a file named as a folder parameter brings
-// the entries of its own folder); a missing path hashes as missing.
-void fingerprintPath(Hasher& h, const std::filesystem::path& path, bool folder);
+// A file by its fingerprint (see FingerprintMode); a folder by its entries'
+// names and fingerprints (not recursive; a file named as a folder parameter
+// brings the entries of its own folder); a missing path hashes as missing.
+void fingerprintPath(Hasher& h, const std::filesystem::path& path, bool folder, FingerprintMode mode = FingerprintMode::Stat);
 
 }  // namespace skg

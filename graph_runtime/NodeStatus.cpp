@@ -18,6 +18,7 @@ std::string_view resultSourceName(ResultSource s) {
     case ResultSource::Computed: return "computed";
     case ResultSource::MemoryCache: return "memory";
     case ResultSource::DiskCache: return "disk";
+    case ResultSource::UpToDate: return "up to date";
   }
   return "?";
 }

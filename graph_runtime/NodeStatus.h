@@ -21,7 +21,8 @@ enum class NodeState {
   Error,      // its computation failed, or an input it needs failed; see message
 };
 
-enum class ResultSource { None, Computed, MemoryCache, DiskCache };
+// UpToDate: a sink whose files already held what it would write (SinkLedger.h).
+enum class ResultSource { None, Computed, MemoryCache, DiskCache, UpToDate };
 
 std::string_view nodeStateName(NodeState s);
 std::string_view resultSourceName(ResultSource s);

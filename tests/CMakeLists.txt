@@ -25,6 +25,7 @@ skingraph_test(test_graph_runtime
     graph_runtime/test_graph.cpp
     graph_runtime/test_evaluator.cpp
     graph_runtime/test_caches.cpp
+    graph_runtime/test_disk_cache_limits.cpp
     graph_runtime/test_graph_file.cpp
     graph_runtime/test_preset.cpp
     graph_runtime/test_proxy.cpp

@@ -57,7 +57,13 @@ std::string cookUsage() {
          "  --threads N             worker threads (default: all cores)\n"
          "  --proxy SCALE           quick look: every output size, patch, margin... scaled by SCALE in (0,1]\n"
          "  --cache-mb N            in-memory result cache budget in MiB (default 4096)\n"
-         "  --cache-dir DIR         on-disk result cache, reused across runs\n"
+         "  --cache-dir DIR         on-disk result cache, reused across runs and processes; a sink whose\n"
+         "                          files already hold what it would write is not cooked again\n"
+         "  --cache-max-gb G        size limit of --cache-dir, least recently used entries evicted (default 10)\n"
+         "  --force                 cook every sink, even those whose files are up to date\n"
+         "  --fingerprint MODE      how input files enter the cache keys: stat (default: path, size, time)\n"
+         "                          or content (their bytes: machines mounting the data at other paths\n"
+         "                          share entries)\n"
          "  --max-seconds S         refuse a node whose estimated computation exceeds S seconds (default 3600)\n"
          "  --max-memory-gb G       refuse a node whose estimated memory exceeds G GiB (default 3/4 of RAM)\n"
          "  --list-nodes            print every node type as JSON and exit\n"
@@ -116,6 +122,7 @@ CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
     else if (a == "--quiet" || a == "-q") cl.quiet = true;
     else if (a == "--allow-outside-output") cl.allowOutsideOutput = true;
     else if (a == "--stamp") cl.stamp = true;
+    else if (a == "--force") cl.force = true;
     else if (inlineOr("--set", v)) cl.overrides.push_back(parseSet(v));
     else if (inlineOr("--params", v)) {
       if (v.empty()) throw std::invalid_argument("--params needs a file name");
@@ -139,6 +146,11 @@ CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
     } else if (inlineOr("--output-dir", v)) cl.outputDir = v;
     else if (inlineOr("--report", v)) cl.reportPath = v;
     else if (inlineOr("--cache-dir", v)) cl.cacheDir = v;
+    else if (inlineOr("--cache-max-gb", v)) cl.cacheMaxGB = parsePositive("--cache-max-gb", v, 1e6, "a size in GiB");
+    else if (inlineOr("--fingerprint", v)) {
+      if (v != "stat" && v != "content") throw std::invalid_argument("--fingerprint: expected stat or content, got '" + v + "'");
+      cl.fingerprintContent = v == "content";
+    }
     else if (inlineOr("--threads", v)) cl.threads = static_cast<int>(parseCount("--threads", v, 1, 1024));
     else if (inlineOr("--proxy", v)) {
       cl.proxy = parsePositive("--proxy", v, 1.0, "a scale", " (e.g. 0.25)");

@@ -24,6 +24,9 @@ struct CookCommandLine {
   std::filesystem::path outputDir;
   std::filesystem::path reportPath;
   std::filesystem::path cacheDir;
+  double cacheMaxGB = 10.0;           // --cache-max-gb: the disk cache's size limit (DiskCache.h)
+  bool force = false;                 // --force: cook every sink, even one whose files are up to date
+  bool fingerprintContent = false;    // --fingerprint content (graph_runtime/NodeHash.h)
   int threads = 0;
   double proxy = 1.0;  // --proxy: every resolution parameter scaled (graph_runtime/Proxy.h)
   std::size_t cacheMB = 4096;

@@ -60,6 +60,7 @@ std::string reportStatusOf(const NodeStatus& s) {
   if (s.state == NodeState::Error) return "error";
   if (s.state == NodeState::Dirty) return "cancelled";
   if (s.source == ResultSource::MemoryCache || s.source == ResultSource::DiskCache) return "cached";
+  if (s.source == ResultSource::UpToDate) return "up-to-date";
   return "computed";
 }
 
@@ -96,6 +97,7 @@ nlohmann::json makeCookReport(const Graph& graph, const std::filesystem::path& g
           {"threads", threads},
           {"computed", result.computed},
           {"cached", result.fromCache},
+          {"up_to_date", result.upToDate},
           {"files", files},
           {"memory_cache", {{"entries", cacheStats.entries}, {"bytes", cacheStats.bytes}, {"budget", cacheStats.budget}}},
           {"nodes", nodes}};

@@ -145,7 +145,7 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   std::unique_ptr<DiskCache> disk;
   if (!cl.cacheDir.empty()) {
     try {
-      disk = std::make_unique<DiskCache>(cl.cacheDir);
+      disk = std::make_unique<DiskCache>(cl.cacheDir, static_cast<std::uint64_t>(cl.cacheMaxGB * double(1ull << 30)));
     } catch (const std::exception& e) {
       return invalid(std::string("--cache-dir: ") + e.what());
     }
@@ -164,7 +164,9 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   options.outputs = outputs;
   options.limits = cl.limits;
   options.cancel = std::make_shared<CancelToken>();
-  const std::size_t total = used.size();
+  options.skipUpToDateSinks = !cl.force;
+  options.fingerprint = cl.fingerprintContent ? FingerprintMode::Content : FingerprintMode::Stat;
+  std::size_t total = used.size();  // until the cook says how many it visits
   std::mutex printMutex;
   std::size_t done = 0;
   // JSON progress makes stdout machine-readable: no human lines then.
@@ -172,6 +174,10 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   const bool textLines = !cl.quiet && !json;
   const ProgressFormat format = json ? ProgressFormat::Json : textLines && cl.progress == "text" ? ProgressFormat::Text : ProgressFormat::None;
   CookProgress progress(board, out, printMutex, format, cl.progressInterval);
+  options.onPlanned = [&](std::size_t visited) {
+    std::lock_guard lock(printMutex);
+    total = visited;
+  };
   options.onNodeDone = [&](const std::string& id, const NodeStatus& s) {
     progress.nodeDone(id, s);
     std::lock_guard lock(printMutex);
@@ -190,6 +196,7 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   try {
     const CookSignalGuard signals(options.cancel);
     result = evaluator.cook(graph, sinks, options);
+    if (disk) disk->flush();  // a job's results are in the shared cache before it reports
     progress.stop();
     signal = signals.received();
   } catch (const GraphError& e) {
@@ -207,18 +214,23 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   if (json) {
     std::lock_guard lock(printMutex);
     out << nlohmann::json{{"event", "finished"}, {"exit_code", code}, {"seconds", result.seconds}, {"computed", result.computed},
-                          {"cached", result.fromCache}}
+                          {"cached", result.fromCache}, {"up_to_date", result.upToDate}}
                .dump()
         << std::endl;
   } else if (!cl.quiet) {
-    out << (result.ok ? "cooked " : "FAILED: cooked ") << result.computed << " node(s), " << result.fromCache << " from cache, in "
-        << std::fixed << std::setprecision(2) << result.seconds << " s\n";
-    std::size_t nFiles = 0;
-    for (const auto& [id, s] : result.nodes)
-      for (const auto& f : s.filesWritten) {
-        if (nFiles++ == 0) out << "wrote:\n";
-        out << "  " << f << "\n";
+    out << (result.ok ? "cooked " : "FAILED: cooked ") << result.computed << " node(s), " << result.fromCache << " from cache, ";
+    if (result.upToDate) out << result.upToDate << " sink(s) up to date, ";
+    out << "in " << std::fixed << std::setprecision(2) << result.seconds << " s\n";
+    for (const bool upToDate : {false, true}) {
+      std::size_t nFiles = 0;
+      for (const auto& [id, s] : result.nodes) {
+        if ((s.source == ResultSource::UpToDate) != upToDate) continue;
+        for (const auto& f : s.filesWritten) {
+          if (nFiles++ == 0) out << (upToDate ? "up to date (not rewritten):\n" : "wrote:\n");
+          out << "  " << f << "\n";
+        }
       }
+    }
     if (!cl.reportPath.empty()) out << "report: " << cl.reportPath.string() << "\n";
   }
   return code;
