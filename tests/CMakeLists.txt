@@ -62,6 +62,7 @@ skingraph_test(test_app
   SOURCES
     app/test_cook_cli.cpp
     app/test_cook_pipeline.cpp
+    app/test_cook_cache.cpp
     app/test_presets.cpp
     app/test_output_safety.cpp
     app/test_bad_input_corpus.cpp
