@@ -57,6 +57,8 @@ add_subdirectory(preview)
 add_subdirectory(nodes)
 add_subdirectory(app)
 
+include(cmake/Packaging.cmake)
+
 if(SKINGRAPH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

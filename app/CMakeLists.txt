@@ -9,8 +9,6 @@ add_library(skingraph_cook_lib STATIC
 )
 target_include_directories(skingraph_cook_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cook)
 target_link_libraries(skingraph_cook_lib PUBLIC skingraph_nodes skingraph_runtime PRIVATE skingraph_warnings)
-# Until an install step exists, the presets are found in the source tree.
-target_compile_definitions(skingraph_cook_lib PRIVATE SKINGRAPH_PRESET_DIR="${SKINGRAPH_PRESET_DIR}")
 
 # The mesh importer's own process (nodes/mesh/MeshImportProcess.h).
 add_executable(skingraph-mesh-import meshimport/main.cpp)
@@ -55,4 +53,3 @@ target_compile_definitions(skingraph_editor_lib PUBLIC QT_NO_KEYWORDS)
 
 add_executable(skingraph editor/main.cpp)
 target_link_libraries(skingraph PRIVATE skingraph_editor_lib skingraph_warnings)
-target_compile_definitions(skingraph PRIVATE SKINGRAPH_PRESET_DIR="${SKINGRAPH_PRESET_DIR}")

@@ -6,6 +6,7 @@ add_library(skingraph_runtime STATIC
   ComputeContext.cpp
   DiskCache.cpp
   SinkLedger.cpp
+  InstallLayout.cpp
   Evaluator.cpp
   Graph.cpp
   GraphFile.cpp
@@ -49,3 +50,8 @@ add_custom_target(skingraph_version_info
   COMMENT "SkinGraph version")
 target_sources(skingraph_runtime PRIVATE ${SKINGRAPH_VERSION_CPP})
 add_dependencies(skingraph_runtime skingraph_version_info)
+
+# A build-tree binary finds the source tree's presets; an installed one its
+# prefix's (InstallLayout.h).
+set_source_files_properties(InstallLayout.cpp PROPERTIES COMPILE_DEFINITIONS
+  "SKINGRAPH_BUILD_DIR=\"${CMAKE_BINARY_DIR}\";SKINGRAPH_SOURCE_PRESET_DIR=\"${SKINGRAPH_PRESET_DIR}\"")

@@ -75,6 +75,7 @@
 #include "Graph.h"
 #include "GraphFile.h"
 #include "Hash.h"
+#include "InstallLayout.h"
 #include "JsonText.h"
 #include "OutputPaths.h"
 #include "MemoryCache.h"

@@ -63,6 +63,7 @@ skingraph_test(test_app
     app/test_cook_cli.cpp
     app/test_cook_pipeline.cpp
     app/test_cook_cache.cpp
+    app/test_install.cpp
     app/test_presets.cpp
     app/test_output_safety.cpp
     app/test_bad_input_corpus.cpp
@@ -71,7 +72,10 @@ skingraph_test(test_app
     app/BadInputCorpusFiles.cpp
   LIBS skingraph_nodes)
 add_dependencies(test_app skingraph-cook)
-target_compile_definitions(test_app PRIVATE SKINGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(test_app PRIVATE SKINGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SKINGRAPH_BUILD_ROOT="${CMAKE_BINARY_DIR}"
+  SKINGRAPH_PRESETS="${SKINGRAPH_PRESET_DIR}")
+# The install tests install every program.
+add_dependencies(test_app skingraph skingraph-mesh-import)
 
 # The editor's GUI tests drive the real window under xvfb-run (xcb platform).
 find_package(Qt6 REQUIRED COMPONENTS Test)

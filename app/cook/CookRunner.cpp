@@ -45,7 +45,7 @@ nlohmann::json invalidCookReport(const std::string& message, const CookProvenanc
 // Every preset on the search path with its exposed parameters; same-named
 // presets are listed and warned about, never shadowed silently.
 int listPresets(const NodeRegistry& registry, std::ostream& out, std::ostream& err) {
-  for (const PresetEntry& p : findPresets(presetSearchPath(SKINGRAPH_PRESET_DIR))) {
+  for (const PresetEntry& p : findPresets(presetSearchPath(shippedPresetDir()))) {
     out << p.name << "  " << p.path.string() << "\n";
     for (const auto& other : p.shadowing) {
       out << "  also named '" << p.name << "': " << other.string() << " (not used: the first on the search path wins)\n";
@@ -112,7 +112,7 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   std::vector<std::string> sinks;
   std::set<std::string> used;  // the sinks and everything upstream of them
   try {
-    provenance.graph = resolveGraphArgument(cl.graph, SKINGRAPH_PRESET_DIR, err);
+    provenance.graph = resolveGraphArgument(cl.graph, shippedPresetDir(), err);
     loaded.emplace(loadGraph(provenance.graph, registry));
     const PresetInfo preset = presetInfo(*loaded, provenance.graph.string());
     for (const auto& file : cl.paramsFiles)

@@ -11,6 +11,7 @@
 #include "GraphView.h"
 #include "MainWindow.h"
 #include "ProcessResources.h"
+#include "graph_runtime/InstallLayout.h"
 #include "graph_runtime/Version.h"
 
 namespace {
@@ -20,7 +21,7 @@ int runEditor(QApplication& app, const skg::EditorCommandLine& cl) {
   skg::NodeRegistry registry;
   skg::registerBuiltinNodes(registry);
   skg::EditorOptions options;
-  options.presetDir = SKINGRAPH_PRESET_DIR;
+  options.presetDir = skg::shippedPresetDir();
   options.offerRecovery = cl.screenshot.empty();
   options.batch = !cl.screenshot.empty();
   if (const char* mb = std::getenv("SKINGRAPH_CACHE_MB")) options.cacheBytes = std::size_t(std::atoll(mb)) << 20;
