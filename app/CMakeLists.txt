@@ -6,8 +6,12 @@ add_library(skingraph_cook_lib STATIC
   cook/CookReport.cpp
   cook/CookRunner.cpp
   cook/CookSignals.cpp
+  dispatch/FarmDispatch.cpp
+  dispatch/FarmPlan.cpp
+  dispatch/LocalBackend.cpp
+  dispatch/SlurmBackend.cpp
 )
-target_include_directories(skingraph_cook_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cook)
+target_include_directories(skingraph_cook_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cook ${CMAKE_CURRENT_SOURCE_DIR}/dispatch)
 target_link_libraries(skingraph_cook_lib PUBLIC skingraph_nodes skingraph_runtime PRIVATE skingraph_warnings)
 
 # The mesh importer's own process (nodes/mesh/MeshImportProcess.h).

@@ -357,9 +357,9 @@ CookResult Evaluator::cook(const Graph& graph, const std::vector<std::string>& t
   return run.run(targets);
 }
 
-Hash128 Evaluator::hashOf(const Graph& graph, const std::string& node, FingerprintMode mode) const {
-  const std::filesystem::path none;
-  Planner planner(graph, none, mode);
+Hash128 Evaluator::hashOf(const Graph& graph, const std::string& node, FingerprintMode mode,
+                          const std::filesystem::path& outputRoot) const {
+  Planner planner(graph, outputRoot, mode);
   return planner.plan[planner.visit(node)].hash;
 }
 

@@ -63,7 +63,9 @@ public:
   CookResult cook(const Graph& graph, const std::vector<std::string>& targets, const CookOptions& options = {});
 
   // The identity of a node's outputs for the graph as it is (files included).
-  Hash128 hashOf(const Graph& graph, const std::string& node, FingerprintMode mode = FingerprintMode::Stat) const;
+  // `outputRoot`: where relative Write paths go (CookOptions::outputs.root).
+  Hash128 hashOf(const Graph& graph, const std::string& node, FingerprintMode mode = FingerprintMode::Stat,
+                 const std::filesystem::path& outputRoot = {}) const;
 
 private:
   MemoryCache& cache_;

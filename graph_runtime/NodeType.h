@@ -60,6 +60,9 @@ struct NodeTypeInfo {
   // Sinks write files; they are what `skingraph-cook` cooks, and their results
   // are never served from a cache (the files may have been removed since).
   bool sink = false;
+  // Expensive: its time grows with the output size (synthesis, splines,
+  // renders). A farm cook gives it a job of its own (app/dispatch/FarmPlan.h).
+  bool farmJob = false;
   ParamUpgrader upgradeParams;  // may be empty when version == 1
   // Inputs older versions of the type had and this one has not: links into
   // them in a graph file are dropped on load (the type's doc says why), so

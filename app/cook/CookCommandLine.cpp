@@ -75,6 +75,17 @@ std::string cookUsage() {
          "  --progress-interval S   seconds between progress lines (default 2)\n"
          "  --version               print the version and exit\n"
          "\n"
+         "farm cooks (docs/farm.md):\n"
+         "  --dispatch slurm|local  split the cook into jobs (one per expensive node, a prep job, a final\n"
+         "                          sinks job) sharing --cache-dir (default OUTPUT/.skingraph-cache); slurm:\n"
+         "                          sbatch with afterok dependencies; local: background processes\n"
+         "  --partition P           Slurm partition\n"
+         "  --sbatch-arg ARG        passed to every sbatch (repeatable): --account=..., --time=...\n"
+         "  --wedge NODE.PARAM=v1,v2,...  cook every variant (repeatable: the cross product) into\n"
+         "                          OUTPUT/<variant>/, as one job array after a job for the shared nodes\n"
+         "  --resume                do not run the jobs whose results the cache already holds\n"
+         "  --local-jobs N          with --dispatch local: jobs run at once (default 1)\n"
+         "\n"
          "exit codes: 0 every sink cooked, 1 a node failed or the report could not be written,\n"
          "            2 invalid graph or command line, 130/143 interrupted (SIGINT/SIGTERM)\n";
 }
@@ -123,6 +134,14 @@ CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
     else if (a == "--allow-outside-output") cl.allowOutsideOutput = true;
     else if (a == "--stamp") cl.stamp = true;
     else if (a == "--force") cl.force = true;
+    else if (a == "--resume") cl.resume = true;
+    else if (inlineOr("--dispatch", v)) {
+      if (v != "slurm" && v != "local") throw std::invalid_argument("--dispatch: expected slurm or local, got '" + v + "'");
+      cl.dispatch = v;
+    } else if (inlineOr("--partition", v)) cl.partition = v;
+    else if (inlineOr("--sbatch-arg", v)) cl.sbatchArgs.push_back(v);
+    else if (inlineOr("--wedge", v)) cl.wedges.push_back(v);
+    else if (inlineOr("--local-jobs", v)) cl.localJobs = static_cast<int>(parseCount("--local-jobs", v, 1, 256));
     else if (inlineOr("--set", v)) cl.overrides.push_back(parseSet(v));
     else if (inlineOr("--params", v)) {
       if (v.empty()) throw std::invalid_argument("--params needs a file name");
@@ -146,6 +165,7 @@ CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
     } else if (inlineOr("--output-dir", v)) cl.outputDir = v;
     else if (inlineOr("--report", v)) cl.reportPath = v;
     else if (inlineOr("--cache-dir", v)) cl.cacheDir = v;
+    else if (inlineOr("--expect-graph-hash", v)) cl.expectGraphHash = v;
     else if (inlineOr("--cache-max-gb", v)) cl.cacheMaxGB = parsePositive("--cache-max-gb", v, 1e6, "a size in GiB");
     else if (inlineOr("--fingerprint", v)) {
       if (v != "stat" && v != "content") throw std::invalid_argument("--fingerprint: expected stat or content, got '" + v + "'");
@@ -165,6 +185,10 @@ CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
   }
   if (!cl.help && !cl.version && !cl.listNodes && !cl.listPresets && cl.graph.empty())
     throw std::invalid_argument("no graph file given");
+  if (cl.dispatch.empty()) {
+    if (!cl.wedges.empty()) throw std::invalid_argument("--wedge needs --dispatch slurm or --dispatch local");
+    if (cl.resume) throw std::invalid_argument("--resume needs --dispatch slurm or --dispatch local");
+  }
   return cl;
 }
 

@@ -27,6 +27,13 @@ struct CookCommandLine {
   double cacheMaxGB = 10.0;           // --cache-max-gb: the disk cache's size limit (DiskCache.h)
   bool force = false;                 // --force: cook every sink, even one whose files are up to date
   bool fingerprintContent = false;    // --fingerprint content (graph_runtime/NodeHash.h)
+  std::string dispatch;               // --dispatch slurm|local: a farm cook (app/dispatch/FarmDispatch.h)
+  std::string partition;              // --partition (Slurm)
+  std::vector<std::string> sbatchArgs;  // --sbatch-arg: passed to every sbatch
+  std::vector<std::string> wedges;    // --wedge NODE.PARAM=v1,v2,...
+  bool resume = false;                // --resume: jobs whose results the cache holds are not run
+  int localJobs = 1;                  // --local-jobs: processes at once with --dispatch local
+  std::string expectGraphHash;        // --expect-graph-hash: a farm job refuses a graph file edited since planning
   int threads = 0;
   double proxy = 1.0;  // --proxy: every resolution parameter scaled (graph_runtime/Proxy.h)
   std::size_t cacheMB = 4096;

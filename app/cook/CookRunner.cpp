@@ -74,6 +74,34 @@ int listPresets(const NodeRegistry& registry, std::ostream& out, std::ostream& e
 
 }  // namespace
 
+PreparedCook prepareCook(const CookCommandLine& cl, const NodeRegistry& registry, CookProvenance& provenance, std::ostream& err) {
+  PreparedCook p{Graph(registry), {}, {}, OutputPolicy{cl.outputDir, cl.allowOutsideOutput, cl.stamp}};
+  provenance.graph = resolveGraphArgument(cl.graph, shippedPresetDir(), err);
+  p.graph = loadGraph(provenance.graph, registry);
+  const PresetInfo preset = presetInfo(p.graph, provenance.graph.string());
+  for (const auto& file : cl.paramsFiles)
+    for (ParamOverride& o : readParamsFile(file)) provenance.overrides.push_back(std::move(o));
+  provenance.overrides.insert(provenance.overrides.end(), cl.overrides.begin(), cl.overrides.end());
+  applyOverrides(p.graph, preset, provenance.overrides);
+  if (cl.proxy < 1.0) p.graph = proxyGraph(p.graph, cl.proxy);
+  if (!cl.expectGraphHash.empty() && graphFileHash(provenance.graph) != cl.expectGraphHash)
+    throw GraphError(provenance.graph.string() + " changed since the farm cook was planned (its content hash is no longer " +
+                     cl.expectGraphHash + "): resubmit the cook");
+  p.sinks = p.graph.sinks();
+  if (!cl.only.empty()) {
+    for (const std::string& id : cl.only)
+      if (!p.graph.hasNode(id)) throw GraphError("--only: no node '" + id + "' in " + provenance.graph.string());
+    p.sinks = cl.only;
+  }
+  if (p.sinks.empty()) throw GraphError(provenance.graph.string() + ": the graph has no sink node (SaveImage...) to cook");
+  p.used = p.graph.upstream(p.sinks);
+  std::string problems;
+  for (const std::string& problem : p.graph.validate(p.used)) problems += "\n  " + problem;
+  for (const std::string& problem : outputPathProblems(p.graph, p.used, p.outputs)) problems += "\n  " + problem;
+  if (!problems.empty()) throw GraphError(provenance.graph.string() + ": the graph cannot be cooked:" + problems);
+  return p;
+}
+
 int reportInvalidCommandLine(const std::vector<std::string>& args, const std::string& message, std::ostream& err) {
   CookCommandLine cl;
   cl.reportPath = reportPathOf(args);
@@ -107,35 +135,16 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
     return kCookInvalid;
   };
 
-  const OutputPolicy outputs{cl.outputDir, cl.allowOutsideOutput, cl.stamp};
-  std::optional<Graph> loaded;
-  std::vector<std::string> sinks;
-  std::set<std::string> used;  // the sinks and everything upstream of them
+  std::optional<PreparedCook> prepared;
   try {
-    provenance.graph = resolveGraphArgument(cl.graph, shippedPresetDir(), err);
-    loaded.emplace(loadGraph(provenance.graph, registry));
-    const PresetInfo preset = presetInfo(*loaded, provenance.graph.string());
-    for (const auto& file : cl.paramsFiles)
-      for (ParamOverride& o : readParamsFile(file)) provenance.overrides.push_back(std::move(o));
-    provenance.overrides.insert(provenance.overrides.end(), cl.overrides.begin(), cl.overrides.end());
-    applyOverrides(*loaded, preset, provenance.overrides);
-    if (cl.proxy < 1.0) loaded.emplace(proxyGraph(*loaded, cl.proxy));
-    sinks = loaded->sinks();
-    if (!cl.only.empty()) {
-      for (const std::string& id : cl.only)
-        if (!loaded->hasNode(id)) throw GraphError("--only: no node '" + id + "' in " + provenance.graph.string());
-      sinks = cl.only;
-    }
-    if (sinks.empty()) throw GraphError(provenance.graph.string() + ": the graph has no sink node (SaveImage...) to cook");
-    used = loaded->upstream(sinks);
-    std::string problems;
-    for (const std::string& p : loaded->validate(used)) problems += "\n  " + p;
-    for (const std::string& p : outputPathProblems(*loaded, used, outputs)) problems += "\n  " + p;
-    if (!problems.empty()) throw GraphError(provenance.graph.string() + ": the graph cannot be cooked:" + problems);
+    prepared.emplace(prepareCook(cl, registry, provenance, err));
   } catch (const GraphError& e) {
     return invalid(e.what());
   }
-  const Graph& graph = *loaded;
+  const Graph& graph = prepared->graph;
+  const std::vector<std::string>& sinks = prepared->sinks;
+  const std::set<std::string>& used = prepared->used;
+  const OutputPolicy& outputs = prepared->outputs;
 
   const int threads = cl.threads > 0 ? cl.threads : tbb::info::default_concurrency();
   provenance.threads = threads;

@@ -1,14 +1,29 @@
 #pragma once
 #include <iosfwd>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "CookCommandLine.h"
+#include "CookReport.h"
+#include "graph_runtime/Graph.h"
 #include "graph_runtime/NodeRegistry.h"
+#include "graph_runtime/OutputPaths.h"
 
 namespace skg {
 
 enum CookExit { kCookOk = 0, kCookNodeFailed = 1, kCookInvalid = 2 };
+
+// A graph ready to cook: loaded (a preset name resolved), overridden
+// (--params, then --set), proxied, its sinks chosen (--only) and validated.
+struct PreparedCook {
+  Graph graph;
+  std::vector<std::string> sinks;
+  std::set<std::string> used;  // the sinks and everything upstream of them
+  OutputPolicy outputs;
+};
+// Throws GraphError naming what is wrong; fills provenance's graph and overrides.
+PreparedCook prepareCook(const CookCommandLine& cl, const NodeRegistry& registry, CookProvenance& provenance, std::ostream& err);
 
 // Loads, overrides, validates and cooks the graph; prints progress to `out`
 // and problems to `err`; writes the report. Returns the process exit code.

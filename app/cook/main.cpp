@@ -5,6 +5,7 @@
 
 #include "BuiltinNodes.h"
 #include "CookRunner.h"
+#include "FarmDispatch.h"
 #include "ProcessResources.h"
 #include "graph_runtime/Memory.h"
 
@@ -20,7 +21,8 @@ int main(int argc, char** argv) {
   }
   skg::NodeRegistry registry;
   skg::registerBuiltinNodes(registry);
-  const int code = skg::runCook(cl, registry, std::cout, std::cerr);
+  const int code = cl.dispatch.empty() ? skg::runCook(cl, registry, std::cout, std::cerr)
+                                       : skg::runDispatch(cl, registry, std::cout, std::cerr);
   skg::releaseProcessResources();
   std::cout.flush();
   std::cerr.flush();

@@ -13,6 +13,7 @@ NodeTypeInfo makeCurveSplineNode() {
   NodeTypeInfo t;
   t.name = "CurveSpline";
   t.category = "Assembly";
+  t.farmJob = true;
   t.doc = "Joins one grown normal map per region into the face map: boundaries become random curves, hidden by a Burt-Adelson multiresolution spline.";
   t.inputs = {
       {"labels", {ValueType::LabelMap}, true, false, "the regions (RegionMask)"},

@@ -40,6 +40,7 @@ NodeTypeInfo makeLafortuneViewNode() {
   NodeTypeInfo t;
   t.name = "LafortuneView";
   t.category = "Render";
+  t.farmJob = true;
   t.doc = "Renders the mesh with texture-space bump mapping and the 3-lobe Lafortune skin BRDF (OpenGL, headless).";
   t.inputs = {
       {"mesh", {ValueType::Mesh}, true, false, "the head"},

@@ -47,6 +47,7 @@ NodeTypeInfo makeSynthesizeNode() {
   NodeTypeInfo t;
   t.name = "Synthesize";
   t.category = "Synthesis";
+  t.farmJob = true;
   t.doc = "Grows a small captured normal map into a large one with the same pores, cells and furrows, without repetition.";
   t.inputs = {
       {"exemplar", {ValueType::NormalMap}, true, false, "the captured normal map (its mask, if any, is respected)"},
