@@ -8,7 +8,8 @@
 #   scripts/sanitize.sh --quick  the bounded subset CI runs: the non-GUI tests
 #                                except the long soaks (the bad-input corpus's
 #                                hundreds of processes, 50-round races, the
-#                                synthesis quality sweeps)
+#                                synthesis quality sweeps, the farm cooks of the
+#                                default graph and the install tests)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -28,11 +29,11 @@ asan="detect_leaks=1:halt_on_error=1:detect_stack_use_after_return=0"
 # frames under the unwinder's lock, and the process deadlocks. They run with
 # fast unwinding; the others with full stacks, which leak suppressions need
 # (Debian's libstdc++ has no frame pointers).
-rendering='Presets\.(FullFace|LeePerrySmith)|ProcessResources|Preview\.|TwoCooksOfTheDefaultGraph'
+rendering='Presets\.(FullFace|LeePerrySmith)|ProcessResources|Preview\.|TwoCooksOfTheDefaultGraph|LocalDispatch\.|SlurmCluster\.|Install\.'
 editor='^(EditorFiles|EditorWindow|EditorOutputs)\.'
 exclude="$editor|_NOT_BUILT\$"
 if [ $quick = 1 ]; then
-  exclude="$exclude|^BadInputCorpus\.|ParallelCooksOfOnePath|FiveCooksSharing|PatchSynthesis\.Faithful|EveryRegionPreset|AHundredThousandNode|TwoCooksOfTheDefaultGraph|AKillDuringASave"
+  exclude="$exclude|^BadInputCorpus\.|ParallelCooksOfOnePath|FiveCooksSharing|PatchSynthesis\.Faithful|EveryRegionPreset|AHundredThousandNode|TwoCooksOfTheDefaultGraph|AKillDuringASave|LocalDispatch\.|SlurmCluster\.|Install\."
 fi
 cd build-sanitize
 status=0

@@ -64,13 +64,16 @@ skingraph_test(test_app
     app/test_cook_pipeline.cpp
     app/test_cook_cache.cpp
     app/test_install.cpp
+    app/dispatch/test_farm_plan.cpp
+    app/dispatch/test_farm_local.cpp
+    app/dispatch/test_farm_slurm.cpp
     app/test_presets.cpp
     app/test_output_safety.cpp
     app/test_bad_input_corpus.cpp
     app/BadInputCorpusRunner.cpp
     app/BadInputCorpusGraphs.cpp
     app/BadInputCorpusFiles.cpp
-  LIBS skingraph_nodes)
+  LIBS skingraph_nodes skingraph_cook_lib)
 add_dependencies(test_app skingraph-cook)
 target_compile_definitions(test_app PRIVATE SKINGRAPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SKINGRAPH_BUILD_ROOT="${CMAKE_BINARY_DIR}"
   SKINGRAPH_PRESETS="${SKINGRAPH_PRESET_DIR}")
