@@ -45,6 +45,7 @@ struct CookCommandLine {
   bool quiet = false;
   std::string progress = "text";  // --progress text|json|none (CookProgress.h)
   double progressInterval = 2.0;  // --progress-interval: seconds between progress ticks
+  bool terminal = false;          // stdout is a terminal (set by main): text progress is drawn live
   bool allowOutsideOutput = false;  // sinks may write outside --output-dir (graph_runtime/OutputPaths.h)
   bool stamp = false;               // output files record date and host (off: identical bytes every run)
 };

@@ -1,5 +1,6 @@
 #include "CookProgress.h"
 
+#include <algorithm>
 #include <iomanip>
 #include <sstream>
 
@@ -20,7 +21,8 @@ std::string seconds(double s) {
 
 CookProgress::CookProgress(StatusBoard& board, std::ostream& out, std::mutex& outMutex, ProgressFormat format,
                            double intervalSeconds)
-    : board_(board), out_(out), outMutex_(outMutex), format_(format), interval_(intervalSeconds) {
+    : board_(board), out_(out), outMutex_(outMutex), format_(format),
+      interval_(format == ProgressFormat::Live ? std::min(intervalSeconds, 0.2) : intervalSeconds) {
   if (format_ == ProgressFormat::None) return;
   board_.setListener([this](const std::string& node, const NodeStatus& s) {
     std::lock_guard lock(mutex_);
@@ -40,6 +42,14 @@ void CookProgress::stop() {
   }
   wake_.notify_all();
   if (ticker_.joinable()) ticker_.join();
+  std::lock_guard lock(outMutex_);
+  clearLive();
+  out_ << std::flush;
+}
+
+void CookProgress::clearLive() {
+  // Up one line and erase it, for each live line drawn.
+  for (; liveLines_ > 0; --liveLines_) out_ << "\033[A\r\033[K";
 }
 
 void CookProgress::run() {
@@ -57,6 +67,7 @@ void CookProgress::tick() {
   for (auto& [id, s] : board_.all())
     if (s.state == NodeState::Computing) computing.emplace(id, std::move(s));
   std::ostringstream lines;
+  int count = 0;
   {
     std::lock_guard lock(mutex_);
     for (const auto& [id, s] : computing) {
@@ -75,13 +86,18 @@ void CookProgress::tick() {
               << "\n";
       } else {
         // A kernel that reports no fraction is shown as running, with its time.
+        ++count;
         lines << "  ... " << id << " " << (known ? std::to_string(static_cast<int>(f * 100.0)) + "%" : std::string("running")) << ", "
               << seconds(elapsed) << (known ? ", about " + seconds(eta) + " left" : std::string()) << "\n";
       }
     }
   }
-  if (lines.tellp() <= 0) return;
   std::lock_guard lock(outMutex_);
+  if (format_ == ProgressFormat::Live) {
+    clearLive();
+    liveLines_ = count;
+  }
+  if (lines.tellp() <= 0) return;
   out_ << lines.str() << std::flush;
 }
 

@@ -9,6 +9,9 @@
 //     UIs: {"event":"progress","node":...,"fraction":...,"elapsed":...,
 //     "eta":...} at every tick, and {"event":"done","node":...,"status":...,
 //     "seconds":...} as each node finishes.
+//   - live (text on a terminal): one line per node computing, rewritten in
+//     place every 0.2 s (percent, elapsed, time left); the per-node lines
+//     and the summary scroll above it.
 // The per-node "[3/48] node type computed 1.2 s" lines stay as they are.
 
 #include <chrono>
@@ -23,7 +26,7 @@
 
 namespace skg {
 
-enum class ProgressFormat { Text, Json, None };
+enum class ProgressFormat { Text, Live, Json, None };
 
 class CookProgress {
 public:
@@ -38,6 +41,10 @@ public:
   void stop();
   // A node reached its final state (called from the cook's onNodeDone).
   void nodeDone(const std::string& node, const NodeStatus& status);
+  // Live format: erases the live lines so that a line can be printed in
+  // their place (they are redrawn at the next tick). Call with the output
+  // mutex held; a no-op in the other formats.
+  void clearLive();
 
 private:
   void run();
@@ -49,6 +56,7 @@ private:
   ProgressFormat format_;
   std::chrono::duration<double> interval_;
   std::map<std::string, std::chrono::steady_clock::time_point> started_;  // computing nodes, since when
+  int liveLines_ = 0;  // live lines on screen (guarded by outMutex_)
   std::mutex mutex_;
   std::condition_variable wake_;
   bool stop_ = false;

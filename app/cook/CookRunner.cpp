@@ -181,7 +181,10 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   // JSON progress makes stdout machine-readable: no human lines then.
   const bool json = cl.progress == "json";
   const bool textLines = !cl.quiet && !json;
-  const ProgressFormat format = json ? ProgressFormat::Json : textLines && cl.progress == "text" ? ProgressFormat::Text : ProgressFormat::None;
+  const ProgressFormat format = json                                   ? ProgressFormat::Json
+                                : !textLines || cl.progress != "text" ? ProgressFormat::None
+                                : cl.terminal                         ? ProgressFormat::Live
+                                                                      : ProgressFormat::Text;
   CookProgress progress(board, out, printMutex, format, cl.progressInterval);
   options.onPlanned = [&](std::size_t visited) {
     std::lock_guard lock(printMutex);
@@ -192,6 +195,7 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
     std::lock_guard lock(printMutex);
     ++done;
     if (!textLines) return;
+    progress.clearLive();  // the line goes above the live ones
     const int width = static_cast<int>(std::to_string(total).size());
     out << "[" << std::setw(width) << done << "/" << total << "] " << std::left << std::setw(18) << id << std::right << " "
         << std::left << std::setw(18) << graph.node(id).type->name << std::right << " " << reportStatusOf(s);

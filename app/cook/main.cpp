@@ -2,6 +2,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <string>
+
+#include <unistd.h>
 
 #include "BuiltinNodes.h"
 #include "CookRunner.h"
@@ -19,6 +22,9 @@ int main(int argc, char** argv) {
     std::cerr << "skingraph-cook: " << e.what() << "\n\n" << skg::cookUsage();
     return skg::reportInvalidCommandLine(args, e.what(), std::cerr);
   }
+  // A terminal gets live progress lines; a log or a pipe gets timed lines.
+  const char* term = std::getenv("TERM");
+  cl.terminal = ::isatty(STDOUT_FILENO) && !(term && std::string(term) == "dumb");
   skg::NodeRegistry registry;
   skg::registerBuiltinNodes(registry);
   const int code = cl.dispatch.empty() ? skg::runCook(cl, registry, std::cout, std::cerr)

@@ -220,3 +220,19 @@ TEST_F(CookCli, LongNodesReportProgressAsTextLinesOrAsJsonEvents) {
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.output.find("--progress: expected text, json or none"), std::string::npos) << r.output;
 }
+
+TEST_F(CookCli, OnATerminalRunningNodesAreDrawnInPlace) {
+  if (test::runCommand("command -v script").exitCode != 0) GTEST_SKIP() << "script (bsdutils) is absent";
+  const std::string cookLine = test::cookExecutable().string() + " nose --proxy 0.5 --output-dir " + d("out");
+  // script(1) gives the cook a pseudo-terminal as stdout.
+  const auto tty = test::runCommand("script -qec \"" + cookLine + "\" /dev/null");
+  ASSERT_EQ(tty.exitCode, 0) << tty.output;
+  EXPECT_NE(tty.output.find("  ... stats running"), std::string::npos) << tty.output;
+  EXPECT_NE(tty.output.find("\033[A\r\033[K"), std::string::npos) << "live lines are erased and redrawn";
+  EXPECT_NE(tty.output.find("[6/6] stats"), std::string::npos);
+  EXPECT_EQ(tty.output.find("\033[A", tty.output.find("cooked ")), std::string::npos) << "nothing is drawn after the summary";
+  const auto piped = test::runCommand(cookLine + " --progress-interval 0.05 | cat");
+  ASSERT_EQ(piped.exitCode, 0) << piped.output;
+  EXPECT_EQ(piped.output.find('\033'), std::string::npos) << "a pipe gets plain lines";
+  EXPECT_NE(piped.output.find("  ... "), std::string::npos) << piped.output;
+}
