@@ -20,6 +20,12 @@ PACKAGES=(
   # (its glTF importer needs numpy)
   nodejs
   blender python3-numpy
+  # the farm tests start a one-node Slurm cluster on localhost (scripts/slurm-local.sh);
+  # the install test validates the .desktop file and builds the .deb (dpkg-shlibdeps)
+  slurm-wlm munge
+  desktop-file-utils dpkg-dev
+  # script(1), which gives the cook a terminal in the live-progress test
+  bsdutils
 )
 
 missing=()
