@@ -28,5 +28,5 @@ target_link_libraries(bench_maps PRIVATE skingraph_nodes benchmark::benchmark sk
 
 add_executable(bench_cook bench_cook.cpp)
 target_link_libraries(bench_cook PRIVATE skingraph_cook_lib benchmark::benchmark skingraph_warnings)
-target_compile_definitions(bench_cook PRIVATE SKINGRAPH_PRESETS="${SKINGRAPH_PRESET_DIR}" SKINGRAPH_COOK="$<TARGET_FILE:skingraph-cook>")
+target_compile_definitions(bench_cook PRIVATE SKINGRAPH_PRESETS="${SKINGRAPH_PRESET_DIR}" SKINGRAPH_COOK="$<TARGET_FILE:skingraph-cook>" SKINGRAPH_SOURCE="${CMAKE_SOURCE_DIR}")
 add_dependencies(bench_cook skingraph-cook)

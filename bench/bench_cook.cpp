@@ -5,6 +5,8 @@
 //   bench_cook --benchmark_filter=ColdCook        a cold cook without and with --cache-dir (target <= 1.15x)
 //   bench_cook --benchmark_filter=UnchangedRecook re-cook with a warm --cache-dir, in-process and as the
 //                                                 skingraph-cook process a pipeline runs (target <= 0.5 s)
+//   bench_cook --benchmark_filter=Wedge           4 default-face variants at proxy 0.5: sequential cooks,
+//                                                 --dispatch local and --dispatch slurm (a local cluster)
 #include "BenchMain.h"
 
 #include <unistd.h>
@@ -103,6 +105,55 @@ void BM_UnchangedRecookProcess(benchmark::State& state) {
     if (std::system(command.c_str()) != 0) throw std::runtime_error("re-cook failed: " + command);
 }
 
+// A wedge of 4 default-face variants (the nose's seed) at proxy 0.5: four
+// plain cooks one after another, then the farm plan (a common job, a 4-task
+// array) through local processes and through Slurm on this machine.
+const char* const kSeeds[] = {"8", "11", "12", "13"};
+
+std::string cookLine(const std::string& args) {
+  return std::string(SKINGRAPH_COOK) + " " SKINGRAPH_PRESETS "/full_face.json --quiet --proxy 0.5 " + args + " > /dev/null";
+}
+
+void run(const std::string& command) {
+  if (std::system(command.c_str()) != 0) throw std::runtime_error("failed: " + command);
+}
+
+void BM_WedgeSequential(benchmark::State& state) {
+  for (auto _ : state) {
+    state.PauseTiming();
+    const fs::path out = scratch("wedge-seq");
+    state.ResumeTiming();
+    for (const char* seed : kSeeds)
+      run(cookLine("--set grow_nose.seed=" + std::string(seed) + " --output-dir " + (out / seed).string()));
+  }
+}
+
+void BM_WedgeDispatch(benchmark::State& state) {
+  const bool slurm = state.range(0) != 0;
+  const fs::path cluster = scratch("cluster");
+  if (slurm) {
+    const std::string start = "bash " SKINGRAPH_SOURCE "/scripts/slurm-local.sh start " + cluster.string() + " > /dev/null";
+    const int rc = std::system(start.c_str());
+    if (rc != 0) {
+      state.SkipWithError("no local Slurm cluster (scripts/slurm-local.sh: slurm-wlm and munge)");
+      return;
+    }
+    ::setenv("SLURM_CONF", (cluster / "slurm.conf").c_str(), 1);
+  }
+  for (auto _ : state) {
+    state.PauseTiming();
+    const fs::path out = scratch("wedge-farm");
+    state.ResumeTiming();
+    run(cookLine(std::string("--dispatch ") + (slurm ? "slurm" : "local") + " --wedge grow_nose.seed=8,11,12,13 --output-dir " +
+                 out.string()));
+  }
+  state.SetLabel(slurm ? "--dispatch slurm" : "--dispatch local");
+  if (slurm) {
+    std::system(("bash " SKINGRAPH_SOURCE "/scripts/slurm-local.sh stop " + cluster.string()).c_str());
+    ::unsetenv("SLURM_CONF");
+  }
+}
+
 }  // namespace
 
 BENCHMARK(BM_DiskCacheStore)->Unit(benchmark::kMillisecond)->Iterations(5);
@@ -110,5 +161,7 @@ BENCHMARK(BM_DiskCacheLoad)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_ColdCook)->Arg(0)->Arg(1)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_UnchangedRecook)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_UnchangedRecookProcess)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_WedgeSequential)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_WedgeDispatch)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1);
 
 SKINGRAPH_BENCHMARK_MAIN()

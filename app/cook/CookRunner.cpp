@@ -1,5 +1,7 @@
 #include "CookRunner.h"
 
+#include <sys/resource.h>
+
 #include <iomanip>
 #include <iostream>
 #include <mutex>
@@ -218,6 +220,9 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   int code = signal ? 128 + signal : result.ok ? kCookOk : kCookNodeFailed;
   nlohmann::json report = makeCookReport(graph, provenance.graph, result, code, threads, cache.stats());
   report["provenance"] = provenanceJson(provenance);
+  // What a farm job must ask its scheduler for (docs/farm.md).
+  rusage usage{};
+  if (::getrusage(RUSAGE_SELF, &usage) == 0) report["peak_memory_bytes"] = static_cast<std::int64_t>(usage.ru_maxrss) * 1024;
   if (!writeReport(cl, std::move(report), err) && code == kCookOk)
     code = kCookNodeFailed;
   if (signal) err << "skingraph-cook: interrupted by signal " << signal << ": the cook was cancelled\n";
