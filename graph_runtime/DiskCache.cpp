@@ -178,8 +178,9 @@ void DiskCache::store(const Hash128& key, const CachedResult& result) {
     file.write({reinterpret_cast<const char*>(trailer.buffer().data()), trailer.buffer().size()});
     file.commit();
     written = header.buffer().size() + payloadSize + trailer.buffer().size();
-  } catch (const std::runtime_error&) {
-    // A cache that cannot be written costs only speed.
+  } catch (const std::exception&) {
+    // A cache that cannot be written (a full disk, no memory for a buffer)
+    // costs only speed; and this runs on the writer thread, which nothing may end.
     return;
   }
   noteStored(written);

@@ -33,6 +33,19 @@ ParamOverride parseSet(const std::string& text) {
 
 }  // namespace
 
+std::vector<std::string> splitCommaList(const std::string& text, const std::string& emptyItemMessage) {
+  std::vector<std::string> items;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', start);
+    std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (item.empty()) throw std::invalid_argument(emptyItemMessage);
+    items.push_back(std::move(item));
+    if (comma == std::string::npos) return items;
+    start = comma + 1;
+  }
+}
+
 std::string cookUsage() {
   return "usage: skingraph-cook GRAPH.json|PRESET [options]\n"
          "       skingraph-cook --list-nodes | --list-presets | --version\n"
@@ -147,15 +160,7 @@ CookCommandLine parseCookCommandLine(const std::vector<std::string>& args) {
       if (v.empty()) throw std::invalid_argument("--params needs a file name");
       cl.paramsFiles.emplace_back(v);
     } else if (inlineOr("--only", v)) {
-      std::size_t start = 0;
-      for (;;) {
-        const std::size_t comma = v.find(',', start);
-        const std::string id = v.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-        if (id.empty()) throw std::invalid_argument("--only: expected NODE[,NODE...], got '" + v + "'");
-        cl.only.push_back(id);
-        if (comma == std::string::npos) break;
-        start = comma + 1;
-      }
+      cl.only = splitCommaList(v, "--only: expected NODE[,NODE...], got '" + v + "'");
     } else if (inlineOr("--progress", v)) {
       if (v != "text" && v != "json" && v != "none")
         throw std::invalid_argument("--progress: expected text, json or none, got '" + v + "'");

@@ -56,5 +56,7 @@ CookCommandLine parseCookCommandLine(const std::vector<std::string>& args);
 // one still gets its report), or empty.
 std::filesystem::path reportPathOf(const std::vector<std::string>& args);
 std::string cookUsage();
+// "a,b,c" as its items; throws std::invalid_argument(emptyItemMessage) for an empty one ("a,,b", "").
+std::vector<std::string> splitCommaList(const std::string& text, const std::string& emptyItemMessage);
 
 }  // namespace skg

@@ -57,6 +57,9 @@ public:
   virtual std::vector<FarmJobOutcome> run(const std::vector<FarmJobSpec>& jobs, const FarmRunOptions& options, std::ostream& out) = 0;
 };
 
+// `text` as one word for bash: in single quotes, a quote as '\''.
+std::string shellQuote(const std::string& text);
+
 std::unique_ptr<FarmBackend> makeLocalBackend();
 std::unique_ptr<FarmBackend> makeSlurmBackend();
 

@@ -45,12 +45,6 @@ std::vector<std::string> inheritedArgs(const std::vector<std::string>& args) {
   return out;
 }
 
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 std::string runName() {
   const std::time_t now = std::time(nullptr);
   std::tm tm{};

@@ -142,15 +142,7 @@ WedgeAxis parseWedge(const std::string& text) {
     axis.node = lhs.substr(0, dot);
     axis.param = lhs.substr(dot + 1);
   }
-  std::size_t start = eq + 1;
-  for (;;) {
-    const std::size_t comma = text.find(',', start);
-    const std::string v = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (v.empty()) throw std::invalid_argument("--wedge: an empty value in '" + text + "'");
-    axis.values.push_back(v);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
+  axis.values = splitCommaList(text.substr(eq + 1), "--wedge: an empty value in '" + text + "'");
   return axis;
 }
 

@@ -87,7 +87,7 @@ public:
       FarmTaskOutcome& task = outcomes[it->second.job].tasks[it->second.task];
       task.seconds = std::chrono::duration<double>(Clock::now() - it->second.started).count();
       if (WIFEXITED(status)) {
-        task.state = WEXITSTATUS(status) == 0 ? TaskState::Completed : TaskState::Failed;
+        task.state = WEXITSTATUS(status) == 0 ? TaskState::Completed : stopping ? TaskState::Cancelled : TaskState::Failed;
         task.detail = "exit code " + std::to_string(WEXITSTATUS(status));
       } else {
         task.state = stopping ? TaskState::Cancelled : TaskState::Failed;
@@ -142,6 +142,12 @@ bool FarmJobOutcome::ok() const {
   for (const FarmTaskOutcome& t : tasks)
     if (t.state != TaskState::Completed) return false;
   return true;
+}
+
+std::string shellQuote(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
 }
 
 std::unique_ptr<FarmBackend> makeLocalBackend() { return std::make_unique<LocalBackend>(); }

@@ -1,6 +1,8 @@
 #pragma once
 // What the farm-cook tests share: a plain local cook of the default graph at
 // proxy size to compare with, byte for byte, and reading a dispatch report.
+#include <sys/wait.h>
+
 #include <filesystem>
 #include <string>
 
@@ -41,6 +43,20 @@ inline const std::filesystem::path& plainFullFaceCook() {
 }
 
 inline nlohmann::json readJson(const std::filesystem::path& p) { return nlohmann::json::parse(readText(p)); }
+
+// The exit code of a spawned cook (spawnCook), once it has ended; -1 when it was killed.
+inline int waitForExit(int pid) {
+  int status = 0;
+  if (::waitpid(pid, &status, 0) != pid || !WIFEXITED(status)) return -1;
+  return WEXITSTATUS(status);
+}
+
+// The cook's command line for runCommand, each argument quoted.
+inline std::string cookCommand(const std::vector<std::string>& args) {
+  std::string line = cookExecutable().string();
+  for (const std::string& a : args) line += " '" + a + "'";
+  return line;
+}
 
 // The job entry named `name` in a dispatch report.
 inline nlohmann::json jobOf(const nlohmann::json& report, const std::string& name) {

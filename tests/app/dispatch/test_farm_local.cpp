@@ -3,7 +3,6 @@
 // reported with its log, and --resume finishes without recomputing what the
 // cache holds; a wedge cooks every variant into its own folder.
 #include <signal.h>
-#include <sys/wait.h>
 
 #include <chrono>
 #include <regex>
@@ -49,11 +48,9 @@ TEST(LocalDispatch, AKilledJobIsReportedAndResumeFinishesWithoutRecomputing) {
   }
   ASSERT_GT(victim, 0) << readText(log);
   ::kill(victim, SIGKILL);
-  int status = 0;
-  ASSERT_EQ(::waitpid(dispatcher, &status, 0), dispatcher);
+  const int code = waitForExit(dispatcher);
   const std::string out = readText(log);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 1) << out;
+  EXPECT_EQ(code, 1) << out;
   EXPECT_NE(out.find("farm job spline failed (killed by signal 9); log: "), std::string::npos) << out;
   EXPECT_NE(out.find("run again with --resume"), std::string::npos) << out;
   auto report = readJson(dir / "report.json");
@@ -61,12 +58,7 @@ TEST(LocalDispatch, AKilledJobIsReportedAndResumeFinishesWithoutRecomputing) {
   EXPECT_EQ(jobOf(report, "render")["task_results"][0]["state"], "never ran");
   EXPECT_EQ(jobOf(report, "sinks")["task_results"][0]["state"], "never ran");
 
-  std::vector<std::string> again = args;
-  again.push_back("--resume");
-  const std::string resumeLog = (dir / "resume.log").string();
-  std::string line = cookExecutable().string();
-  for (const std::string& a : again) line += " '" + a + "'";
-  const auto r = runCommand(line);
+  const auto r = runCommand(cookCommand(args) + " --resume");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   report = readJson(dir / "report.json");
   for (const char* done : {"prep", "grow_forehead", "grow_nose", "grow_cheek", "grow_chin"})

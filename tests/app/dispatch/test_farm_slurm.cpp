@@ -3,7 +3,6 @@
 // localhost with a generated slurm.conf). Skipped where slurm-wlm or munge
 // is not installed. The outputs must be a plain cook's, byte for byte.
 #include <signal.h>
-#include <sys/wait.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -108,19 +107,15 @@ TEST_F(SlurmCluster, AJobKilledMidWayIsReportedAndResumeCompletesTheCook) {
   }
   ASSERT_FALSE(victim.empty()) << readText(log);
   runCommand("scancel " + victim);
-  int status = 0;
-  ASSERT_EQ(::waitpid(dispatcher, &status, 0), dispatcher);
+  const int code = waitForExit(dispatcher);
   const std::string out = readText(log);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 1) << out;
+  EXPECT_EQ(code, 1) << out;
   EXPECT_NE(out.find("farm job spline cancelled"), std::string::npos) << out;
   auto report = readJson(dir / "report.json");
   EXPECT_EQ(jobOf(report, "sinks")["task_results"][0]["state"], "never ran") << out;
   EXPECT_TRUE(runCommand("squeue -h -n skg-sinks -o %i").output.empty()) << "the dependents are not left pending";
 
-  std::string line = cookExecutable().string();
-  for (const std::string& a : args) line += " '" + a + "'";
-  const auto r = runCommand(line + " --resume");
+  const auto r = runCommand(cookCommand(args) + " --resume");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   report = readJson(dir / "report.json");
   for (const char* done : {"prep", "grow_forehead", "grow_nose", "grow_cheek", "grow_chin"})
