@@ -323,8 +323,10 @@ std::string cachedGraph() {
 
 // Damages every entry of a cache folder a different way: flipped bytes,
 // truncation, garbage.
+// Damages every file of the cache folder, the sink ledger's records too
+// (they must then count as absent); returns how many result entries it damaged.
 int damageCacheEntries(const fs::path& cache) {
-  int n = 0;
+  int n = 0, entries = 0;
   for (const auto& e : fs::recursive_directory_iterator(cache)) {
     if (!e.is_regular_file()) continue;
     const fs::path p = e.path();
@@ -334,8 +336,9 @@ int damageCacheEntries(const fs::path& cache) {
     if (n % 3 == 2) bytes.assign(bytes.size(), 'x');
     test::writeBytes(p, bytes);
     ++n;
+    if (p.extension() == ".sgc") ++entries;
   }
-  return n;
+  return entries;
 }
 }  // namespace
 
