@@ -5,6 +5,8 @@ include(GNUInstallDirs)
 set(CMAKE_INSTALL_DOCDIR ${CMAKE_INSTALL_DATAROOTDIR}/doc/skingraph)  # Debian's name, not the project's
 
 install(TARGETS skingraph skingraph-cook skingraph-mesh-import RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Loaded at the first image read or write (nodes/io/ImageCodec.h), found relative to the binary.
+install(TARGETS skingraph_image_codec LIBRARY DESTINATION lib/skingraph)
 install(DIRECTORY ${SKINGRAPH_PRESET_DIR}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/skingraph/presets)
 install(FILES ${CMAKE_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -54,4 +54,4 @@ add_dependencies(skingraph_runtime skingraph_version_info)
 # A build-tree binary finds the source tree's presets; an installed one its
 # prefix's (InstallLayout.h).
 set_source_files_properties(InstallLayout.cpp PROPERTIES COMPILE_DEFINITIONS
-  "SKINGRAPH_BUILD_DIR=\"${CMAKE_BINARY_DIR}\";SKINGRAPH_SOURCE_PRESET_DIR=\"${SKINGRAPH_PRESET_DIR}\"")
+  "SKINGRAPH_BUILD_DIR=\"${CMAKE_BINARY_DIR}\";SKINGRAPH_SOURCE_PRESET_DIR=\"${SKINGRAPH_PRESET_DIR}\";SKINGRAPH_BUILD_IMAGE_CODEC=\"$<TARGET_FILE:skingraph_image_codec>\"")

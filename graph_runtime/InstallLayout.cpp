@@ -1,5 +1,7 @@
 #include "InstallLayout.h"
 
+#include <cstdlib>
+
 namespace skg {
 
 namespace fs = std::filesystem;
@@ -12,6 +14,17 @@ fs::path executablePath() {
 
 fs::path installedPresetDir(const fs::path& executable) {
   return executable.parent_path().parent_path() / "share" / "skingraph" / "presets";
+}
+
+fs::path imageCodecModulePath() {
+  if (const char* env = std::getenv("SKINGRAPH_IMAGE_CODEC"); env && *env) return fs::path(env);
+  const fs::path self = executablePath();
+  std::error_code ec;
+  if (!self.empty()) {
+    const fs::path installed = self.parent_path().parent_path() / "lib" / "skingraph" / "skingraph_image_codec.so";
+    if (fs::exists(installed, ec)) return installed;
+  }
+  return fs::path(SKINGRAPH_BUILD_IMAGE_CODEC);
 }
 
 fs::path shippedPresetDir() {

@@ -19,5 +19,9 @@ std::filesystem::path executablePath();
 std::filesystem::path shippedPresetDir();
 // The installed layout's presets folder for a binary at `executable`.
 std::filesystem::path installedPresetDir(const std::filesystem::path& executable);
+// The image codec module (nodes/io/ImageCodec.h): $SKINGRAPH_IMAGE_CODEC, else
+// <prefix>/lib/skingraph/skingraph_image_codec.so beside an installed binary,
+// else the one this build made.
+std::filesystem::path imageCodecModulePath();
 
 }  // namespace skg

@@ -6,14 +6,21 @@ add_library(skingraph_nodes STATIC
   LoadImageNode.cpp
   LoadNormalMapNode.cpp
   SaveImageNode.cpp
+  io/ImageCodecLoader.cpp
   io/ImageFile.cpp
   io/ImageParams.cpp
   io/NormalEncoding.cpp
 )
 target_include_directories(skingraph_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(skingraph_nodes
-  PUBLIC skingraph_runtime opencv_core opencv_imgproc
-  PRIVATE OpenImageIO::OpenImageIO OpenEXR::IlmThread skingraph_warnings)
+  PUBLIC skingraph_runtime opencv_core opencv_imgproc ${CMAKE_DL_LIBS}
+  PRIVATE skingraph_warnings)
+# OpenImageIO lives in a module loaded at the first image read or write
+# (io/ImageCodec.h): a process that touches no image never loads its 264 libraries.
+add_library(skingraph_image_codec MODULE io/OiioImageCodec.cpp)
+set_target_properties(skingraph_image_codec PROPERTIES PREFIX "")
+target_link_libraries(skingraph_image_codec PRIVATE OpenImageIO::OpenImageIO OpenEXR::IlmThread skingraph_warnings)
+add_dependencies(skingraph_nodes skingraph_image_codec)
 target_sources(skingraph_nodes PRIVATE
   capture/LightRig.cpp
   capture/PhotoSetLoader.cpp

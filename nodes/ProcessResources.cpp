@@ -1,16 +1,14 @@
 #include "ProcessResources.h"
 
-#include <OpenEXR/IlmThreadPool.h>
-
+#include "io/ImageCodec.h"
 #include "render/RenderSession.h"
 
 namespace skg {
 
 void releaseProcessResources() {
   RenderSession::instance().release();
-  // Zero threads joins the pool's workers; a later EXR read or write starts
-  // them again (OpenImageIO sets the count on each file it opens).
-  IlmThread::ThreadPool::globalThreadPool().setNumThreads(0);
+  // OpenEXR's pool exists only once the image codec is loaded.
+  if (imageCodecLoaded()) imageCodec().releaseThreads();
 }
 
 }  // namespace skg

@@ -8,9 +8,7 @@
 #include <ctime>
 #include <stdexcept>
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
-
+#include "ImageCodec.h"
 #include "graph_runtime/AtomicFile.h"
 #include "graph_runtime/CostLimits.h"
 #include "nodes/common/Parallel.h"
@@ -46,10 +44,10 @@ void applyToColour(cv::Mat& image, F f) {
 // same graph and inputs give the same bytes on any machine and run.
 // OpenImageIO's EXR and TIFF writers add the current time when the spec has no
 // "DateTime"; an empty one makes them write none.
-void addProvenance(OIIO::ImageSpec& spec, bool stamp) {
-  spec.attribute("Software", "SkinGraph");
+void addProvenance(ImageEncoding& encoding, bool stamp) {
+  encoding.attributes.emplace_back("Software", "SkinGraph");
   if (!stamp) {
-    spec.attribute("DateTime", "");
+    encoding.attributes.emplace_back("DateTime", "");
     return;
   }
   const std::time_t now = std::time(nullptr);
@@ -57,8 +55,8 @@ void addProvenance(OIIO::ImageSpec& spec, bool stamp) {
   localtime_r(&now, &local);
   char date[32];
   std::strftime(date, sizeof date, "%Y:%m:%d %H:%M:%S", &local);
-  spec.attribute("DateTime", date);
-  if (const std::string host = hostName(); !host.empty()) spec.attribute("HostComputer", host);
+  encoding.attributes.emplace_back("DateTime", date);
+  if (const std::string host = hostName(); !host.empty()) encoding.attributes.emplace_back("HostComputer", host);
 }
 
 }  // namespace
@@ -79,12 +77,11 @@ cv::Mat readImageFile(const std::filesystem::path& path, ColorSpace colorSpace, 
   if (std::filesystem::is_directory(status)) throw std::runtime_error(name + ": is a folder, not an image");
   if (!std::filesystem::is_regular_file(status))
     throw std::runtime_error(name + ": not a regular file (a device, FIFO or socket); images are read from files");
-  auto in = OIIO::ImageInput::open(name);
-  if (!in) throw std::runtime_error(name + ": cannot read the image (" + OIIO::geterror() + ")");
-  const OIIO::ImageSpec& spec = in->spec();
+  const std::unique_ptr<ImageReader> in = imageCodec().open(name);
+  const ImageHeader& spec = in->header();
   if (spec.width <= 0 || spec.height <= 0) throw std::runtime_error(name + ": the image is empty");
-  if (spec.nchannels <= 0) throw std::runtime_error(name + ": the image declares no channels");
-  const int channels = std::min(spec.nchannels, 4);
+  if (spec.channels <= 0) throw std::runtime_error(name + ": the image declares no channels");
+  const int channels = std::min(spec.channels, 4);
   // A few hundred bytes of header can declare gigapixels: refuse before allocating.
   const double bytes = double(spec.width) * double(spec.height) * channels * sizeof(float);
   const double limit = maxBytes > 0 ? maxBytes : defaultMaxBytes();
@@ -93,23 +90,13 @@ cv::Mat readImageFile(const std::filesystem::path& path, ColorSpace colorSpace, 
                              " channels (" + formatBytes(bytes) + " as float), over the limit of " + formatBytes(limit) + " and " +
                              std::to_string(kMaxImageSide) + " pixels a side (--max-memory-gb); not read");
   cv::Mat image(spec.height, spec.width, CV_32FC(channels));
-  // OpenImageIO's JPEG and TIFF readers return success for a truncated file
-  // (the missing rows come back as zeros) and only set the error state, so
-  // both are checked: a damaged input is refused, never cooked with holes.
-  const bool read = in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, image.data);
-  if (!read || in->has_error()) {
-    std::string err = in->geterror();
-    if (const auto nl = err.find('\n'); nl != std::string::npos) err = err.substr(0, nl) + " ...";
-    if (err.size() > 400) err = err.substr(0, 400) + " ...";
-    throw std::runtime_error(name + ": the file is truncated or damaged; not every pixel could be decoded (" + err + ")");
-  }
-  const bool fileFloat = spec.format.is_floating_point();
+  in->readFloat(channels, image.ptr<float>());
+  const bool fileFloat = spec.fileIsFloat;
   if (info) {
-    info->fileBits = static_cast<int>(spec.format.size() * 8);
+    info->fileBits = spec.fileBits;
     info->fileIsFloat = fileFloat;
-    info->formatName = in->format_name();
+    info->formatName = spec.formatName;
   }
-  in->close();
   if (fileFloat && !cv::checkRange(image)) throw std::runtime_error(name + ": the image holds NaN or infinite pixels");
   const bool srgb = colorSpace == ColorSpace::SRGB || (colorSpace == ColorSpace::Auto && !fileFloat);
   if (srgb) srgbToLinearInPlace(image);
@@ -130,7 +117,7 @@ namespace {
 // every check happens here, before anything is written anywhere.
 struct PreparedImage {
   cv::Mat pixels;
-  OIIO::ImageSpec spec;
+  ImageEncoding encoding;
 };
 
 PreparedImage prepareImage(const std::string& name, const std::filesystem::path& path, const cv::Mat& image, const ImageWriteOptions& options) {
@@ -152,26 +139,15 @@ PreparedImage prepareImage(const std::string& name, const std::filesystem::path&
     p.pixels = p.pixels.clone();
     linearToSrgbInPlace(p.pixels);
   }
-  const OIIO::TypeDesc type = depth == BitDepth::U8    ? OIIO::TypeDesc::UINT8
-                              : depth == BitDepth::U16 ? OIIO::TypeDesc::UINT16
-                              : depth == BitDepth::Half ? OIIO::TypeDesc::HALF
-                                                        : OIIO::TypeDesc::FLOAT;
-  p.spec = OIIO::ImageSpec(p.pixels.cols, p.pixels.rows, p.pixels.channels(), type);
-  if (isFloatFormat(ext)) p.spec.attribute("compression", "zip");
-  p.spec.attribute("oiio:ColorSpace", srgb ? "sRGB" : "Linear");
-  addProvenance(p.spec, options.stamp);
+  p.encoding.width = p.pixels.cols;
+  p.encoding.height = p.pixels.rows;
+  p.encoding.channels = p.pixels.channels();
+  p.encoding.depth = depth == BitDepth::U8 ? CodecDepth::U8 : depth == BitDepth::U16 ? CodecDepth::U16 : depth == BitDepth::Half ? CodecDepth::Half
+                                                                                                                                : CodecDepth::Float;
+  if (isFloatFormat(ext)) p.encoding.attributes.emplace_back("compression", "zip");
+  p.encoding.attributes.emplace_back("oiio:ColorSpace", srgb ? "sRGB" : "Linear");
+  addProvenance(p.encoding, options.stamp);
   return p;
-}
-
-void emitImage(OIIO::ImageOutput& out, const std::string& target, const PreparedImage& p, const std::string& name) {
-  if (!out.open(target, p.spec)) {
-    const std::string err = out.geterror();
-    throw std::runtime_error(name + ": cannot open for writing (" + err + ")");
-  }
-  if (!out.write_image(OIIO::TypeDesc::FLOAT, p.pixels.data) || !out.close()) {
-    const std::string err = out.geterror();
-    throw std::runtime_error(name + ": writing failed (" + err + ")");
-  }
 }
 
 }  // namespace
@@ -181,22 +157,17 @@ void writeImageFile(const std::filesystem::path& path, const cv::Mat& image, con
   const PreparedImage prepared = prepareImage(name, path, image, options);
   // The writer is chosen by the extension before anything on disk is touched;
   // the temporary keeps that extension.
-  auto out = OIIO::ImageOutput::create(name);
-  if (!out) throw std::runtime_error(name + ": no image format has the extension '" + lowerExtension(path) + "' (use .png, .exr, .tif or .jpg)");
+  const ImageCodec& codec = imageCodec();
+  if (!codec.canWrite(name))
+    throw std::runtime_error(name + ": no image format has the extension '" + lowerExtension(path) + "' (use .png, .exr, .tif or .jpg)");
   AtomicFile file(path);  // the extension decides the kind a replaced file must be
-  emitImage(*out, file.temporaryPath().string(), prepared, name);
+  codec.write(name, file.temporaryPath().string(), prepared.encoding, prepared.pixels.ptr<float>());
   file.commit();
 }
 
 std::vector<unsigned char> encodeImage(const std::string& name, const cv::Mat& image, const ImageWriteOptions& options) {
   const PreparedImage prepared = prepareImage(name, name, image, options);
-  std::vector<unsigned char> bytes;
-  OIIO::Filesystem::IOVecOutput memory(bytes);
-  auto out = OIIO::ImageOutput::create(name, &memory);
-  if (!out || !out->supports("ioproxy"))
-    throw std::runtime_error(name + ": no in-memory image writer has the extension '" + lowerExtension(name) + "'");
-  emitImage(*out, name, prepared, name);
-  return bytes;
+  return imageCodec().encode(name, prepared.encoding, prepared.pixels.ptr<float>());
 }
 
 }  // namespace skg
