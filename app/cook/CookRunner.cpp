@@ -20,10 +20,7 @@
 #include "graph_runtime/Version.h"
 
 namespace skg {
-namespace {
 
-// False (with the reason on `err`) when the report cannot be written: a
-// pipeline that asked for a report must not take a cook without one as done.
 bool writeReport(const CookCommandLine& cl, nlohmann::json report, std::ostream& err) {
   if (cl.reportPath.empty()) return true;
   try {
@@ -35,6 +32,8 @@ bool writeReport(const CookCommandLine& cl, nlohmann::json report, std::ostream&
     return false;
   }
 }
+
+namespace {
 
 // The report of a cook that never started: what was wrong with the graph or
 // the command line.

@@ -28,6 +28,10 @@ PreparedCook prepareCook(const CookCommandLine& cl, const NodeRegistry& registry
 // Loads, overrides, validates and cooks the graph; prints progress to `out`
 // and problems to `err`; writes the report. Returns the process exit code.
 int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostream& out, std::ostream& err);
+// Writes `report` to --report (nothing when none was asked for). False, with
+// the reason on `err`, when it cannot be written: a pipeline that asked for a
+// report must not take a cook without one as done.
+bool writeReport(const CookCommandLine& cl, nlohmann::json report, std::ostream& err);
 // A command line that does not parse: writes its --report (when it names one)
 // with the message and the provenance, and returns kCookInvalid.
 int reportInvalidCommandLine(const std::vector<std::string>& args, const std::string& message, std::ostream& err);

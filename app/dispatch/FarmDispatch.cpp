@@ -66,21 +66,12 @@ int runDispatch(const CookCommandLine& cl, const NodeRegistry& registry, std::os
   CookProvenance provenance;
   provenance.args = cl.args;
   provenance.graph = cl.graph;
-  const std::string reportPath = cl.reportPath.string();
   auto finish = [&](int code, const std::string& message, nlohmann::json jobs) {
     if (!message.empty()) err << "skingraph-cook: " << message << "\n";
-    if (!cl.reportPath.empty()) {
-      nlohmann::json report = {{"graph", provenance.graph.string()}, {"ok", code == 0},       {"exit_code", code},
-                               {"dispatch", cl.dispatch},           {"jobs", std::move(jobs)}, {"provenance", provenanceJson(provenance)}};
-      if (!message.empty()) report["error"] = message;
-      try {
-        escapeInvalidUtf8InPlace(report);
-        writeFileAtomically(cl.reportPath, report.dump(2) + "\n", {FileKind::Json});
-      } catch (const std::exception& e) {
-        err << "skingraph-cook: cannot write the report: " << e.what() << "\n";
-        if (code == 0) code = kCookNodeFailed;
-      }
-    }
+    nlohmann::json report = {{"graph", provenance.graph.string()}, {"ok", code == 0},       {"exit_code", code},
+                             {"dispatch", cl.dispatch},           {"jobs", std::move(jobs)}, {"provenance", provenanceJson(provenance)}};
+    if (!message.empty()) report["error"] = message;
+    if (!writeReport(cl, std::move(report), err) && code == kCookOk) code = kCookNodeFailed;
     return code;
   };
 

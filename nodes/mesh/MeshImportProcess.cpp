@@ -17,6 +17,7 @@
 #include "MeshFile.h"
 #include "graph_runtime/BinaryIO.h"
 #include "graph_runtime/CostLimits.h"
+#include "graph_runtime/InstallLayout.h"
 
 extern char** environ;
 
@@ -61,8 +62,8 @@ std::filesystem::path meshImporterPath() {
   std::error_code ec;
   auto usable = [&ec](const fs::path& p) { return !p.empty() && fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0; };
   if (const char* env = std::getenv("SKINGRAPH_MESH_IMPORTER"); env && *env) return usable(env) ? fs::path(env) : fs::path();
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec && usable(self.parent_path() / "skingraph-mesh-import")) return self.parent_path() / "skingraph-mesh-import";
+  const fs::path self = executablePath();
+  if (!self.empty() && usable(self.parent_path() / "skingraph-mesh-import")) return self.parent_path() / "skingraph-mesh-import";
 #ifdef SKINGRAPH_MESH_IMPORTER_BUILD_PATH
   if (usable(SKINGRAPH_MESH_IMPORTER_BUILD_PATH)) return SKINGRAPH_MESH_IMPORTER_BUILD_PATH;
 #endif
