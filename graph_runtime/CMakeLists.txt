@@ -13,6 +13,7 @@ add_library(skingraph_runtime STATIC
   GraphFragment.cpp
   Hash.cpp
   JsonText.cpp
+  ImageAllocator.cpp
   Memory.cpp
   MemoryCache.cpp
   NodeHash.cpp

@@ -1,5 +1,7 @@
 #include "Memory.h"
 
+#include "ImageAllocator.h"
+
 #include <cstdlib>  // defines __GLIBC__ on glibc
 
 #if defined(__GLIBC__)
@@ -9,6 +11,7 @@
 namespace skg {
 
 void tuneAllocatorForLargeImages() {
+  installImageAllocator();
 #if defined(__GLIBC__)
   // The threshold cannot be raised past 32 MiB, so large blocks are taken
   // off mmap altogether; the heap keeps what is freed (no trimming).

@@ -9,7 +9,9 @@ namespace skg {
 // it (a 48 MiB normal map: ~100 ms of faults vs ~15 ms of work). Serving
 // large blocks from the heap and not trimming it keeps freed image buffers
 // mapped for the next allocation; the cache's byte budget bounds the total.
-// Call once at start-up, before threads are made. A no-op off glibc.
+// Images themselves (cv::Mat) come from ImageAllocator.h's pool of
+// huge-page blocks, which this installs. Call once at start-up, before
+// threads are made; the mallopt part is a no-op off glibc.
 void tuneAllocatorForLargeImages();
 
 }  // namespace skg
