@@ -44,6 +44,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc flann)
 find_package(OpenImageIO REQUIRED)
 find_package(OpenEXR REQUIRED)  # IlmThread: its pool is shut down before exit (nodes/ProcessResources.h)
 find_package(TBB REQUIRED)
+find_package(ZLIB REQUIRED)  # nodes/io/PngEncoder.h
 find_package(nlohmann_json 3 REQUIRED)
 find_package(glm REQUIRED)
 find_package(assimp REQUIRED)

@@ -10,11 +10,12 @@ add_library(skingraph_nodes STATIC
   io/ImageFile.cpp
   io/ImageParams.cpp
   io/NormalEncoding.cpp
+  io/PngEncoder.cpp
 )
 target_include_directories(skingraph_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(skingraph_nodes
   PUBLIC skingraph_runtime opencv_core opencv_imgproc ${CMAKE_DL_LIBS}
-  PRIVATE skingraph_warnings)
+  PRIVATE ZLIB::ZLIB skingraph_warnings)
 # OpenImageIO lives in a module loaded at the first image read or write
 # (io/ImageCodec.h): a process that touches no image never loads its 264 libraries.
 add_library(skingraph_image_codec MODULE io/OiioImageCodec.cpp)
@@ -94,4 +95,5 @@ target_sources(skingraph_nodes PRIVATE
   assembly/CurveSplineNode.cpp
   assembly/RegionMaskNode.cpp
   assembly/Regions.cpp
+  assembly/MultiresolutionSpline.cpp
 )

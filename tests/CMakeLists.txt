@@ -36,6 +36,7 @@ skingraph_test(test_graph_runtime
 skingraph_test(test_nodes
   SOURCES
     nodes/test_image_io.cpp
+    nodes/test_png_encoder.cpp
     nodes/test_diligent.cpp
     nodes/test_capture.cpp
     nodes/test_synthesis.cpp
@@ -47,8 +48,9 @@ skingraph_test(test_nodes
     nodes/test_maps.cpp
     nodes/test_default_head.cpp
     nodes/test_assembly.cpp
+    nodes/test_multiresolution_spline.cpp
     nodes/test_kill_during_write.cpp
-  LIBS skingraph_nodes assimp::assimp OpenImageIO::OpenImageIO)
+  LIBS skingraph_nodes assimp::assimp OpenImageIO::OpenImageIO ZLIB::ZLIB)
 
 skingraph_test(test_preview
   SOURCES

@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "MultiresolutionSpline.h"
 #include "Regions.h"
 #include "graph_runtime/ComputeContext.h"
 #include "graph_runtime/values/LabelMapValue.h"
@@ -39,7 +40,7 @@ NodeTypeInfo makeCurveSplineNode() {
     ctx.checkCost({0.0, double(size.area()) * (24.0 + regions * 34.0),
                    "CurveSpline at " + sizeText(size.width, size.height) + " with " + std::to_string(labels->names().size()) + " regions",
                    "lower width and height (or cook a --proxy)"});
-    std::vector<cv::Mat> images, masks;
+    std::vector<cv::Mat> images;
     cv::Mat resized;
     cv::resize(labels->labels(), resized, size, 0, 0, cv::INTER_NEAREST);
     const cv::Mat curved = curveLabels(resized, static_cast<std::uint64_t>(p.getInt("seed")), p.getFloat("amplitude"), p.getFloat("wavelength"));
@@ -54,12 +55,11 @@ NodeTypeInfo makeCurveSplineNode() {
                                  std::to_string(nm->normals().rows) + ", the face map " + std::to_string(size.width) + "x" +
                                  std::to_string(size.height));
       images.push_back(nm->normals());
-      masks.push_back(regionMask(curved, static_cast<int>(k), 0));
     }
     for (const auto& e : entries)
       if (std::find(labels->names().begin(), labels->names().end(), e.first) == labels->names().end())
         throw std::runtime_error("input 'regions' entry '" + e.first + "' is not a region of the labels");
-    cv::Mat out = multiresolutionSpline(images, masks, static_cast<int>(p.getInt("levels")));
+    cv::Mat out = multiresolutionSpline(images, curved, static_cast<int>(p.getInt("levels")));
     ctx.progress(0.95);
     cv::Mat used = curved >= 0;
     out.setTo(cv::Scalar(0, 0, 1), curved < 0);

@@ -3,6 +3,7 @@
 #include "common/NormalMaps.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <stdexcept>
 
@@ -29,9 +30,11 @@ double valueNoise(std::uint64_t seed, double x, double y) {
   return (at(ix, iy) * (1 - u) + at(ix + 1, iy) * u) * (1 - v) + (at(ix, iy + 1) * (1 - u) + at(ix + 1, iy + 1) * u) * v;
 }
 
+}  // namespace
+
 // Fractal noise (4 octaves, persistence 0.6): a curve that wanders at the
 // wavelength and keeps wiggling at finer scales, like a hand-drawn seam.
-double fractal(std::uint64_t seed, double x, double y) {
+double curveNoise(std::uint64_t seed, double x, double y) {
   double sum = 0, amp = 1, norm = 0, f = 1;
   for (int o = 0; o < 4; ++o) {
     sum += amp * valueNoise(seed + 31 * o, f * x, f * y);
@@ -41,8 +44,6 @@ double fractal(std::uint64_t seed, double x, double y) {
   }
   return sum / norm * 1.6;  // about unit amplitude
 }
-
-}  // namespace
 
 std::vector<NamedPoint> defaultRegionPoints() {
   // (u, v) from the default head's layout: u = 0.5 + 0.35 (phi / 75) w(eps),
@@ -99,19 +100,52 @@ cv::Mat voronoiLabels(const std::vector<NamedPoint>& points, const std::vector<s
 cv::Mat curveLabels(const cv::Mat& labels, std::uint64_t seed, double amplitude, double wavelength) {
   cv::Mat out(labels.size(), CV_32SC1);
   const double f = 1.0 / std::max(1.0, wavelength);
+  // A texel looks up the label at most `reach` texels away (|fractal| <= 1.6,
+  // plus rounding), so one whose neighbourhood of that radius holds no other
+  // region keeps its own label without evaluating the noise. Decided per
+  // 32 x 32 tile from the range of labels in the tiles around it: the noise
+  // (32 hashed lattice values a texel) is only evaluated near boundaries.
+  constexpr int kTile = 32;
+  const int reach = static_cast<int>(std::ceil(1.6 * std::abs(amplitude))) + 1;
+  const int tilesX = (labels.cols + kTile - 1) / kTile, tilesY = (labels.rows + kTile - 1) / kTile;
+  std::vector<int> lo(std::size_t(tilesX) * tilesY, INT_MAX), hi(lo.size(), -1);
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < labels.cols; ++x)
+      if (l[x] >= 0) {
+        const std::size_t t = std::size_t(y / kTile) * tilesX + x / kTile;
+        lo[t] = std::min(lo[t], l[x]);
+        hi[t] = std::max(hi[t], l[x]);
+      }
+  }
+  const int around = (reach + kTile - 1) / kTile;
+  std::vector<unsigned char> mixed(lo.size(), 0);
+  for (int ty = 0; ty < tilesY; ++ty)
+    for (int tx = 0; tx < tilesX; ++tx) {
+      int a = INT_MAX, b = -1;
+      for (int ny = std::max(0, ty - around); ny <= std::min(tilesY - 1, ty + around); ++ny)
+        for (int nx = std::max(0, tx - around); nx <= std::min(tilesX - 1, tx + around); ++nx) {
+          a = std::min(a, lo[std::size_t(ny) * tilesX + nx]);
+          b = std::max(b, hi[std::size_t(ny) * tilesX + nx]);
+        }
+      mixed[std::size_t(ty) * tilesX + tx] = b >= 0 && a != b;
+    }
   skg::parallelFor(cv::Range(0, labels.rows), [&](const cv::Range& rows) {
-    for (int y = rows.start; y < rows.end; ++y)
+    for (int y = rows.start; y < rows.end; ++y) {
+      const int* own = labels.ptr<int>(y);
+      int* o = out.ptr<int>(y);
+      const unsigned char* tileMixed = &mixed[std::size_t(y / kTile) * tilesX];
       for (int x = 0; x < labels.cols; ++x) {
-        const int own = labels.at<int>(y, x);
-        if (own < 0) {
-          out.at<int>(y, x) = -1;
+        if (own[x] < 0 || !tileMixed[x / kTile]) {
+          o[x] = own[x];
           continue;
         }
-        const int sx = std::clamp(static_cast<int>(std::lround(x + amplitude * fractal(seed, x * f, y * f))), 0, labels.cols - 1);
-        const int sy = std::clamp(static_cast<int>(std::lround(y + amplitude * fractal(seed + 17, x * f, y * f))), 0, labels.rows - 1);
+        const int sx = std::clamp(static_cast<int>(std::lround(x + amplitude * curveNoise(seed, x * f, y * f))), 0, labels.cols - 1);
+        const int sy = std::clamp(static_cast<int>(std::lround(y + amplitude * curveNoise(seed + 17, x * f, y * f))), 0, labels.rows - 1);
         const int l = labels.at<int>(sy, sx);
-        out.at<int>(y, x) = l >= 0 ? l : own;
+        o[x] = l >= 0 ? l : own[x];
       }
+    }
   });
   return out;
 }
@@ -124,61 +158,6 @@ cv::Mat regionMask(const cv::Mat& labels, int label, int margin) {
   cv::Mat outside = m == 0, dist;
   cv::distanceTransform(outside, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   return dist <= static_cast<float>(margin);
-}
-
-cv::Mat multiresolutionSpline(const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& masks, int levels) {
-  if (images.empty() || images.size() != masks.size()) throw std::invalid_argument("one mask per image is needed");
-  const cv::Size size = images.front().size();
-  if (levels <= 0) {
-    levels = 1;
-    while (levels < 7 && (std::min(size.width, size.height) >> levels) >= 16) ++levels;
-  }
-  // Accumulate the blended Laplacian pyramid image by image, so only one
-  // image's pyramid is alive at a time (memory follows K, not K x levels).
-  std::vector<cv::Mat> blended(levels), weight(levels);
-  for (std::size_t k = 0; k < images.size(); ++k) {
-    if (images[k].size() != size || masks[k].size() != size) throw std::invalid_argument("images and masks must share one size");
-    std::vector<cv::Mat> g(levels), m(levels);
-    g[0] = images[k];
-    masks[k].convertTo(m[0], CV_32F, 1.0 / 255.0);
-    for (int l = 1; l < levels; ++l) {
-      cv::pyrDown(g[l - 1], g[l]);
-      cv::pyrDown(m[l - 1], m[l]);
-    }
-    for (int l = 0; l < levels; ++l) {
-      cv::Mat lap;
-      if (l + 1 < levels) {
-        cv::Mat up;
-        cv::pyrUp(g[l + 1], up, g[l].size());
-        lap = g[l] - up;
-      } else {
-        lap = g[l];
-      }
-      cv::Mat m3;
-      cv::merge(std::vector<cv::Mat>{m[l], m[l], m[l]}, m3);
-      cv::Mat contrib = lap.mul(m3);
-      if (blended[l].empty()) {
-        blended[l] = contrib;
-        weight[l] = m3;
-      } else {
-        blended[l] += contrib;
-        weight[l] += m3;
-      }
-    }
-  }
-  // Normalise by the mask weights (they sum to 1 inside the used texels).
-  for (int l = 0; l < levels; ++l) {
-    cv::Mat w = cv::max(weight[l], 1e-6);
-    cv::divide(blended[l], w, blended[l]);
-  }
-  cv::Mat out = blended[levels - 1];
-  for (int l = levels - 2; l >= 0; --l) {
-    cv::Mat up;
-    cv::pyrUp(out, up, blended[l].size());
-    out = up + blended[l];
-  }
-  renormalize(out);
-  return out;
 }
 
 double boundaryLength(const cv::Mat& labels) {

@@ -1,7 +1,7 @@
 #pragma once
-// Face regions in UV space (RegionMask) and the multiresolution spline that
-// joins per-region normal maps along random curves (CurveSpline), as plain
-// functions on cv::Mat.
+// Face regions in UV space (RegionMask) and the random curves CurveSpline
+// joins them along (its spline: MultiresolutionSpline.h), as plain functions
+// on cv::Mat.
 
 #include <cstdint>
 #include <string>
@@ -27,9 +27,16 @@ cv::Mat voronoiLabels(const std::vector<NamedPoint>& points, const std::vector<s
 // Distinct region names in first-appearance order.
 std::vector<std::string> regionNamesOf(const std::vector<NamedPoint>& points);
 
+// The random field the curves follow: fractal value noise (4 octaves,
+// persistence 0.6), about unit amplitude and never above 1.6 in magnitude.
+double curveNoise(std::uint64_t seed, double x, double y);
+
 // Replaces every boundary between regions by a random curve: each texel takes
 // the label found at its position displaced by a smooth random field of the
-// given amplitude and wavelength (texels). Texels labelled -1 stay -1.
+// given amplitude and wavelength (texels): (x, y) + amplitude *
+// (curveNoise(seed, x / wavelength, y / wavelength), curveNoise(seed + 17, ...)),
+// rounded and clamped to the map; a lookup that lands on -1 keeps the texel's
+// own label. Texels labelled -1 stay -1.
 cv::Mat curveLabels(const cv::Mat& labels, std::uint64_t seed, double amplitude, double wavelength);
 
 // ID-map colours, 8-bit sRGB, one per region index: the primaries and
@@ -43,13 +50,6 @@ cv::Mat regionIdImage(const cv::Mat& labels, std::size_t regions);
 
 // A region's mask (CV_8UC1), optionally grown by `margin` texels.
 cv::Mat regionMask(const cv::Mat& labels, int label, int margin);
-
-// Burt & Adelson's multiresolution spline of K images (CV_32FC3 unit
-// normals) under K masks that partition the used texels: Laplacian pyramids
-// of the images, Gaussian pyramids of the masks, blended level by level and
-// collapsed, renormalised. The transition widens with the level, so fine
-// pores do not ghost and coarse slopes do not step. levels = 0: automatic.
-cv::Mat multiresolutionSpline(const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& masks, int levels);
 
 // Length in texels of the boundaries between different regions (4-neighbour
 // label changes, both labels >= 0).

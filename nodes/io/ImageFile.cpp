@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "ImageCodec.h"
+#include "PngEncoder.h"
 #include "graph_runtime/AtomicFile.h"
 #include "graph_runtime/CostLimits.h"
 #include "nodes/common/Parallel.h"
@@ -150,11 +151,33 @@ PreparedImage prepareImage(const std::string& name, const std::filesystem::path&
   return p;
 }
 
+
+// PNG is written by SkinGraph's own parallel encoder (PngEncoder.h), with
+// the same colour chunks and text the codec wrote; other formats go to the
+// codec module.
+bool ownPng(const std::filesystem::path& path) { return lowerExtension(path) == ".png"; }
+
+std::vector<unsigned char> encodeOwnPng(const PreparedImage& p) {
+  PngMetadata meta;
+  for (const auto& [key, value] : p.encoding.attributes) {
+    if (key == "oiio:ColorSpace") meta.srgb = value == "sRGB";
+    if (key != "compression") meta.text.emplace_back(key, value);
+  }
+  return encodePng(p.pixels, p.encoding.depth == CodecDepth::U8 ? 8 : 16, meta);
+}
+
 }  // namespace
 
 void writeImageFile(const std::filesystem::path& path, const cv::Mat& image, const ImageWriteOptions& options) {
   const std::string name = path.string();
   const PreparedImage prepared = prepareImage(name, path, image, options);
+  if (ownPng(path)) {
+    const std::vector<unsigned char> bytes = encodeOwnPng(prepared);
+    AtomicFile file(path);
+    file.write(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+    file.commit();
+    return;
+  }
   // The writer is chosen by the extension before anything on disk is touched;
   // the temporary keeps that extension.
   const ImageCodec& codec = imageCodec();
@@ -167,6 +190,7 @@ void writeImageFile(const std::filesystem::path& path, const cv::Mat& image, con
 
 std::vector<unsigned char> encodeImage(const std::string& name, const cv::Mat& image, const ImageWriteOptions& options) {
   const PreparedImage prepared = prepareImage(name, name, image, options);
+  if (ownPng(name)) return encodeOwnPng(prepared);
   return imageCodec().encode(name, prepared.encoding, prepared.pixels.ptr<float>());
 }
 

@@ -1,9 +1,13 @@
 #pragma once
-// Reading and writing image files through OpenImageIO, as plain functions on
+// Reading and writing image files, as plain functions on
 // cv::Mat so they are usable (and tested) without the graph.
 //
 // Conventions: in memory, images are float32, linear, channels in file order
-// (R, G, B, A: never OpenCV's BGR), row 0 at the top of the picture.
+// (R, G, B, A: never OpenCV's BGR), row 0 at the top of the picture, alpha
+// straight (unassociated), as PNG and glTF store it: files are read and
+// written as stored, with no multiplication or division by alpha. PNG is
+// written by SkinGraph's own parallel encoder (PngEncoder.h); every other
+// format, and every read, goes through the codec module (ImageCodec.h).
 
 #include <filesystem>
 #include <string>

@@ -83,7 +83,12 @@ private:
 class OiioCodec final : public ImageCodec {
 public:
   std::unique_ptr<ImageReader> open(const std::string& path) const override {
-    auto in = OIIO::ImageInput::open(path);
+    // Pixels as stored: PNG (and TIFF's unassociated extra samples) hold
+    // straight alpha, which is what SkinGraph keeps in memory; without this
+    // OpenImageIO would multiply colour by alpha on the way in.
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(path, &config);
     if (!in) throw std::runtime_error(path + ": cannot read the image (" + OIIO::geterror() + ")");
     return std::make_unique<OiioReader>(path, std::move(in));
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "assembly/MultiresolutionSpline.h"
 #include "assembly/Regions.h"
 #include "capture/VirtualMold.h"
 #include "io/ImageFile.h"
@@ -89,10 +90,9 @@ SeamStats seamStats(const cv::Mat& normals, const cv::Mat& labels, int band) {
 
 // Two maps joined along `labels`: by the multiresolution spline, or cut hard.
 cv::Mat joinRegions(const cv::Mat& a, const cv::Mat& b, const cv::Mat& labels, bool spline) {
-  const std::vector<cv::Mat> masks{regionMask(labels, 0, 0), regionMask(labels, 1, 0)};
-  if (spline) return multiresolutionSpline({a, b}, masks, 0);
+  if (spline) return multiresolutionSpline({a, b}, labels, 0);
   cv::Mat cut = b.clone();
-  a.copyTo(cut, masks[0]);
+  a.copyTo(cut, regionMask(labels, 0, 0));
   return cut;
 }
 
@@ -191,6 +191,32 @@ TEST(CurveSpline, EveryBoundaryBecomesALongerRandomCurveAndTheSeedDecides) {
   EXPECT_GE(pairs, 4);
   EXPECT_EQ(cv::countNonZero(curveLabels(straight, 5, 32, 96) != curved), 0) << "same seed, same curves";
   EXPECT_GT(cv::countNonZero(curveLabels(straight, 6, 32, 96) != curved), 100) << "another seed, other curves";
+}
+
+TEST(CurveSpline, CurvesEvaluatedOnlyNearBoundariesEqualCurvesEvaluatedEverywhere) {
+  // curveLabels skips the noise where no other region is within reach; the
+  // definition (Regions.h) evaluated at every texel must agree exactly, with
+  // unused texels and amplitudes from none to larger than a tile.
+  const cv::Size size(700, 350);
+  cv::Mat straight = voronoiLabels({{"a", {0.2, 0.5}, 1.0}, {"b", {0.5, 0.3}, 1.0}, {"c", {0.8, 0.6}, 1.0}}, {"a", "b", "c"}, size, {});
+  straight(cv::Rect(0, 0, 60, size.height)).setTo(-1);
+  for (double amplitude : {0.0, 7.0, 30.0, 55.0}) {
+    const double f = 1.0 / 96.0;
+    cv::Mat everywhere(size, CV_32SC1);
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x) {
+        const int own = straight.at<int>(y, x);
+        if (own < 0) {
+          everywhere.at<int>(y, x) = -1;
+          continue;
+        }
+        const int sx = std::clamp(static_cast<int>(std::lround(x + amplitude * curveNoise(4, x * f, y * f))), 0, size.width - 1);
+        const int sy = std::clamp(static_cast<int>(std::lround(y + amplitude * curveNoise(4 + 17, x * f, y * f))), 0, size.height - 1);
+        const int l = straight.at<int>(sy, sx);
+        everywhere.at<int>(y, x) = l >= 0 ? l : own;
+      }
+    EXPECT_EQ(cv::countNonZero(curveLabels(straight, 4, amplitude, 96) != everywhere), 0) << "amplitude " << amplitude;
+  }
 }
 
 TEST(CurveSpline, TheSplineHidesTheSeamThatAHardCutShows) {

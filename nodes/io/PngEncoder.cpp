@@ -1,0 +1,182 @@
+#include "PngEncoder.h"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+
+#include "nodes/common/Parallel.h"
+
+namespace skg {
+namespace {
+
+constexpr std::size_t kStripBytes = std::size_t(1) << 20;
+
+void putU32(std::vector<unsigned char>& out, std::uint32_t v) {
+  for (int s = 24; s >= 0; s -= 8) out.push_back(static_cast<unsigned char>(v >> s));
+}
+
+void putChunk(std::vector<unsigned char>& out, const char type[4], const unsigned char* data, std::size_t size) {
+  putU32(out, static_cast<std::uint32_t>(size));
+  const std::size_t at = out.size();
+  out.insert(out.end(), type, type + 4);
+  if (size) out.insert(out.end(), data, data + size);
+  putU32(out, static_cast<std::uint32_t>(crc32(0, out.data() + at, static_cast<uInt>(size + 4))));
+}
+
+void putChunk(std::vector<unsigned char>& out, const char type[4], const std::vector<unsigned char>& data) {
+  putChunk(out, type, data.data(), data.size());
+}
+
+std::vector<unsigned char> be32(std::initializer_list<std::uint32_t> values) {
+  std::vector<unsigned char> b;
+  for (std::uint32_t v : values) putU32(b, v);
+  return b;
+}
+
+// One row of samples, big-endian as PNG stores them.
+void quantiseRow(const float* in, std::size_t samples, int bits, unsigned char* out) {
+  if (bits == 8) {
+    for (std::size_t i = 0; i < samples; ++i) out[i] = static_cast<unsigned char>(std::lround(std::clamp(in[i], 0.0f, 1.0f) * 255.0f));
+  } else {
+    for (std::size_t i = 0; i < samples; ++i) {
+      const auto v = static_cast<std::uint16_t>(std::lround(std::clamp(in[i], 0.0f, 1.0f) * 65535.0f));
+      out[2 * i] = static_cast<unsigned char>(v >> 8);
+      out[2 * i + 1] = static_cast<unsigned char>(v & 0xFF);
+    }
+  }
+}
+
+unsigned magnitude(unsigned char v) { return v < 128 ? v : 256u - v; }
+
+// The five PNG filters of `cur` against `up` (bpp bytes per pixel); writes
+// the filter byte and the filtered row with the least sum of magnitudes.
+void filterRow(const unsigned char* cur, const unsigned char* up, std::size_t n, std::size_t bpp, unsigned char* scratch,
+               unsigned char* out) {
+  unsigned char* cand[5] = {scratch, scratch + n, scratch + 2 * n, scratch + 3 * n, scratch + 4 * n};
+  std::memcpy(cand[0], cur, n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned a = i >= bpp ? cur[i - bpp] : 0u, b = up[i], c = i >= bpp ? up[i - bpp] : 0u;
+    cand[1][i] = static_cast<unsigned char>(cur[i] - a);
+    cand[2][i] = static_cast<unsigned char>(cur[i] - b);
+    cand[3][i] = static_cast<unsigned char>(cur[i] - ((a + b) >> 1));
+    const int p = int(a) + int(b) - int(c), pa = std::abs(p - int(a)), pb = std::abs(p - int(b)), pc = std::abs(p - int(c));
+    const unsigned pred = (pa <= pb && pa <= pc) ? a : (pb <= pc ? b : c);
+    cand[4][i] = static_cast<unsigned char>(cur[i] - pred);
+  }
+  std::uint64_t best = ~std::uint64_t(0);
+  int chosen = 0;
+  for (int f = 0; f < 5; ++f) {
+    std::uint64_t sum = 0;
+    for (std::size_t i = 0; i < n; ++i) sum += magnitude(cand[f][i]);
+    if (sum < best) best = sum, chosen = f;
+  }
+  out[0] = static_cast<unsigned char>(chosen);
+  std::memcpy(out + 1, cand[chosen], n);
+}
+
+struct Strip {
+  std::vector<unsigned char> deflated;
+  uLong adler = 1;
+  std::size_t filteredBytes = 0;
+  std::string error;
+};
+
+void encodeStrip(const cv::Mat& pixels, int bits, int y0, int y1, bool last, Strip& strip) {
+  const std::size_t samples = std::size_t(pixels.cols) * pixels.channels();
+  const std::size_t rowBytes = samples * (bits / 8), bpp = std::size_t(pixels.channels()) * (bits / 8);
+  std::vector<unsigned char> above(rowBytes, 0), current(rowBytes), scratch(5 * rowBytes);
+  std::vector<unsigned char> filtered(std::size_t(y1 - y0) * (rowBytes + 1));
+  if (y0 > 0) quantiseRow(pixels.ptr<float>(y0 - 1), samples, bits, above.data());
+  for (int y = y0; y < y1; ++y) {
+    quantiseRow(pixels.ptr<float>(y), samples, bits, current.data());
+    filterRow(current.data(), above.data(), rowBytes, bpp, scratch.data(), filtered.data() + std::size_t(y - y0) * (rowBytes + 1));
+    std::swap(above, current);
+  }
+  strip.filteredBytes = filtered.size();
+  strip.adler = adler32(1, filtered.data(), static_cast<uInt>(filtered.size()));
+  z_stream z{};
+  if (deflateInit2(&z, 1, Z_DEFLATED, -15, 8, Z_RLE) != Z_OK) {
+    strip.error = "deflateInit2 failed";
+    return;
+  }
+  strip.deflated.resize(deflateBound(&z, static_cast<uLong>(filtered.size())) + 16);
+  z.next_in = filtered.data();
+  z.avail_in = static_cast<uInt>(filtered.size());
+  z.next_out = strip.deflated.data();
+  z.avail_out = static_cast<uInt>(strip.deflated.size());
+  const int rc = deflate(&z, last ? Z_FINISH : Z_SYNC_FLUSH);
+  if (rc != (last ? Z_STREAM_END : Z_OK) || z.avail_in != 0) strip.error = "deflate did not complete";
+  strip.deflated.resize(z.total_out);
+  deflateEnd(&z);
+}
+
+}  // namespace
+
+std::vector<unsigned char> encodePng(const cv::Mat& pixels, int bits, const PngMetadata& metadata) {
+  if (pixels.empty() || pixels.depth() != CV_32F || pixels.channels() < 1 || pixels.channels() > 4)
+    throw std::invalid_argument("PNG: only float32 images of 1-4 channels can be encoded");
+  if (bits != 8 && bits != 16) throw std::invalid_argument("PNG: 8 or 16 bits per sample");
+  const std::size_t rowBytes = std::size_t(pixels.cols) * pixels.channels() * (bits / 8);
+  const int rowsPerStrip = static_cast<int>(std::max<std::size_t>(1, kStripBytes / rowBytes));
+  const int strips = (pixels.rows + rowsPerStrip - 1) / rowsPerStrip;
+  std::vector<Strip> parts(static_cast<std::size_t>(strips));
+  skg::parallelFor(cv::Range(0, strips), [&](const cv::Range& r) {
+    for (int s = r.start; s < r.end; ++s)
+      encodeStrip(pixels, bits, s * rowsPerStrip, std::min(pixels.rows, (s + 1) * rowsPerStrip), s + 1 == strips,
+                  parts[static_cast<std::size_t>(s)]);
+  });
+  uLong adler = 1;
+  std::size_t deflated = 0;
+  for (const Strip& s : parts) {
+    if (!s.error.empty()) throw std::runtime_error("PNG: " + s.error);
+    adler = adler32_combine(adler, s.adler, static_cast<z_off_t>(s.filteredBytes));
+    deflated += s.deflated.size();
+  }
+
+  static const unsigned char kColourType[5] = {0, 0, 4, 2, 6};  // by channel count: gray, gray+alpha, RGB, RGBA
+  std::vector<unsigned char> out;
+  out.reserve(deflated + 12 * parts.size() + 1024);
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  out.insert(out.end(), kSignature, kSignature + 8);
+  std::vector<unsigned char> ihdr = be32({static_cast<std::uint32_t>(pixels.cols), static_cast<std::uint32_t>(pixels.rows)});
+  ihdr.insert(ihdr.end(), {static_cast<unsigned char>(bits), kColourType[pixels.channels()], 0, 0, 0});
+  putChunk(out, "IHDR", ihdr);
+  if (metadata.srgb) {
+    // sRGB (perceptual intent) with the gAMA and cHRM that PNG 1.2 says go with it.
+    putChunk(out, "gAMA", be32({45455}));
+    const unsigned char intent = 0;
+    putChunk(out, "sRGB", &intent, 1);
+    putChunk(out, "cHRM", be32({31270, 32900, 64000, 33000, 30000, 60000, 15000, 6000}));
+  } else {
+    putChunk(out, "gAMA", be32({100000}));
+  }
+  for (const auto& [key, value] : metadata.text) {
+    if (key.empty() || key.size() > 79 || value.empty()) continue;
+    std::vector<unsigned char> body(key.begin(), key.end());
+    body.push_back(0);
+    body.insert(body.end(), value.begin(), value.end());
+    putChunk(out, "tEXt", body);
+  }
+  // One IDAT per strip: the zlib header goes before the first strip's
+  // deflate data and the combined Adler-32 after the last.
+  for (std::size_t s = 0; s < parts.size(); ++s) {
+    std::vector<unsigned char> body;
+    body.reserve(parts[s].deflated.size() + 6);
+    if (s == 0) body.insert(body.end(), {0x78, 0x01});  // deflate, 32 KiB window, fastest level; (0x7801 % 31) == 0
+    body.insert(body.end(), parts[s].deflated.begin(), parts[s].deflated.end());
+    if (s + 1 == parts.size()) {
+      const std::vector<unsigned char> tail = be32({static_cast<std::uint32_t>(adler)});
+      body.insert(body.end(), tail.begin(), tail.end());
+    }
+    putChunk(out, "IDAT", body);
+  }
+  putChunk(out, "IEND", nullptr, 0);
+  return out;
+}
+
+}  // namespace skg
