@@ -75,9 +75,11 @@ NodeTypeInfo makeSaveImageNode() {
         throw std::runtime_error(path.string() + ": raw normals need a float file (EXR, or TIFF with bit_depth half/float)");
       const NormalConvention conv = normalConventionFromOption(p.getString("normal_convention"));
       if (raw) {
-        pixels = nm->normals().clone();
-        if (conv == NormalConvention::DirectX)
+        pixels = nm->normals();  // written as is (the writer copies only what it re-encodes)
+        if (conv == NormalConvention::DirectX) {
+          pixels = pixels.clone();
           pixels.forEach<cv::Vec3f>([](cv::Vec3f& n, const int*) { n[1] = -n[1]; });
+        }
       } else {
         pixels = encodeNormals(nm->normals(), conv);
       }

@@ -171,17 +171,36 @@ private:
 
   cv::Point choose(const std::vector<cv::Point>& cand, const std::vector<int>& offs, const std::vector<float>& target, SplitMix& rng) const {
     std::vector<float> err(cand.size());
-    const int n = static_cast<int>(offs.size());
+    // The constrained pixels as runs along rows (offset in floats from the
+    // candidate's corner, length): the sum below visits them in the same
+    // order as one pixel at a time, so the errors are the same to the bit,
+    // without a division and a row lookup per pixel.
+    struct Run {
+      std::ptrdiff_t offset;
+      int length;
+    };
+    std::vector<Run> runs;
+    const std::ptrdiff_t rowFloats = static_cast<std::ptrdiff_t>(ex_.step1());
+    for (std::size_t k = 0; k < offs.size(); ++k) {
+      const int dy = offs[k] / P_, dx = offs[k] - dy * P_;
+      if (k > 0 && offs[k] == offs[k - 1] + 1 && dx != 0) {
+        ++runs.back().length;
+        continue;
+      }
+      runs.push_back({dy * rowFloats + 3 * dx, 1});
+    }
     skg::parallelFor(cv::Range(0, static_cast<int>(cand.size())), [&](const cv::Range& r) {
       for (int c = r.start; c < r.end; ++c) {
         const cv::Point s = cand[c];
+        const float* corner = ex_.ptr<float>(s.y) + 3 * s.x;
+        const float* t = target.data();
         float e = 0;
-        for (int k = 0; k < n; ++k) {
-          const int dy = offs[k] / P_, dx = offs[k] - dy * P_;
-          const float* p = ex_.ptr<float>(s.y + dy) + 3 * (s.x + dx);
-          const float* t = &target[3 * k];
-          const float a = p[0] - t[0], b = p[1] - t[1], d = p[2] - t[2];
-          e += a * a + b * b + d * d;
+        for (const Run& run : runs) {
+          const float* p = corner + run.offset;
+          for (int i = 0; i < run.length; ++i, p += 3, t += 3) {
+            const float a = p[0] - t[0], b = p[1] - t[1], d = p[2] - t[2];
+            e += a * a + b * b + d * d;
+          }
         }
         // Sources near ones already used cost more: without this the choice
         // drifts onto the few patches that match everything (smooth ones),
