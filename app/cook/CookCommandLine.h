@@ -36,7 +36,10 @@ struct CookCommandLine {
   std::string expectGraphHash;        // --expect-graph-hash: a farm job refuses a graph file edited since planning
   int threads = 0;
   double proxy = 1.0;  // --proxy: every resolution parameter scaled (graph_runtime/Proxy.h)
-  std::size_t cacheMB = 4096;
+  // One cook per process: a result is kept only until its last consumer has
+  // run, so by default nothing is cached in memory (peak memory is the live
+  // set); --cache-dir is what carries results between runs.
+  std::size_t cacheMB = 0;
   CostLimits limits;  // --max-seconds, --max-memory-gb (graph_runtime/CostLimits.h)
   bool listNodes = false;
   bool listPresets = false;

@@ -75,7 +75,10 @@ public:
       place(order[k]);
       if (o_.progress && (k % 16 == 0 || k + 1 == order.size())) o_.progress(double(k + 1) / order.size());
     }
-    cv::Mat out = canvas_(cv::Rect(0, 0, o_.width, o_.height)).clone();
+    // The canvas is the output when the grid fits it exactly; otherwise the
+    // output is its top-left corner, copied so the rest is freed.
+    cv::Mat out = canvas_.size() == cv::Size(o_.width, o_.height) ? canvas_ : canvas_(cv::Rect(0, 0, o_.width, o_.height)).clone();
+    canvas_.release();
     if (!o_.coverage.empty()) out.setTo(cv::Scalar(0, 0, 1), o_.coverage == 0);
     return out;
   }
