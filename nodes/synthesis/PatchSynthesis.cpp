@@ -1,6 +1,7 @@
 #include "PatchSynthesis.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -192,23 +193,64 @@ private:
       }
       runs.push_back({dy * rowFloats + 3 * dx, 1});
     }
-    skg::parallelFor(cv::Range(0, static_cast<int>(cand.size())), [&](const cv::Range& r) {
-      for (int c = r.start; c < r.end; ++c) {
-        const cv::Point s = cand[c];
-        const float* corner = ex_.ptr<float>(s.y) + 3 * s.x;
+    // Errors only grow as pixels are added, and the choice keeps only those
+    // within (1 + tolerance) of the best: a candidate whose partial error
+    // already passes that bound for the best error found so far (which can
+    // only fall) is out whatever its remaining pixels, and is not finished
+    // (its error is left at infinity). The set kept, and so the output, is
+    // the same as with every error complete, whatever the threads' order.
+    auto factor = [&](int c) { return 1.0f + o_.reusePenalty * usage_.at<float>(cand[c].y, cand[c].x); };
+    auto boundFor = [&](float best) { return best * float(1.0 + o_.tolerance) + 1e-9f; };
+    std::atomic<float> bestSoFar{std::numeric_limits<float>::infinity()};
+    auto offerBest = [&](float e) {
+      float cur = bestSoFar.load(std::memory_order_relaxed);
+      while (e < cur && !bestSoFar.compare_exchange_weak(cur, e, std::memory_order_relaxed)) {
+      }
+    };
+    // Four candidates at a time: four independent sums (each still in the
+    // pixels' order) keep the adder busy where one sum waits on itself.
+    constexpr int kLanes = 4;
+    const int groups = (static_cast<int>(cand.size()) + kLanes - 1) / kLanes;
+    // The coherent candidates (last in the list) usually fit best: scored
+    // first, they set a tight bound early.
+    skg::parallelFor(cv::Range(0, groups), [&](const cv::Range& r) {
+      for (int gi = r.start; gi < r.end; ++gi) {
+        const int g = groups - 1 - gi;
+        const int first = g * kLanes, lanes = std::min(kLanes, static_cast<int>(cand.size()) - first);
+        const float* corner[kLanes];
+        float f[kLanes];
+        for (int l = 0; l < kLanes; ++l) {
+          const int c = first + std::min(l, lanes - 1);
+          corner[l] = ex_.ptr<float>(cand[c].y) + 3 * cand[c].x;
+          f[l] = factor(c);
+        }
+        float e[kLanes] = {0, 0, 0, 0};
+        bool out = false;
         const float* t = target.data();
-        float e = 0;
         for (const Run& run : runs) {
-          const float* p = corner + run.offset;
-          for (int i = 0; i < run.length; ++i, p += 3, t += 3) {
-            const float a = p[0] - t[0], b = p[1] - t[1], d = p[2] - t[2];
-            e += a * a + b * b + d * d;
+          const float* p[kLanes] = {corner[0] + run.offset, corner[1] + run.offset, corner[2] + run.offset, corner[3] + run.offset};
+          for (int i = 0; i < run.length; ++i, t += 3) {
+            for (int l = 0; l < kLanes; ++l) {
+              const float a = p[l][0] - t[0], b = p[l][1] - t[1], d = p[l][2] - t[2];
+              e[l] += a * a + b * b + d * d;
+              p[l] += 3;
+            }
+          }
+          const float bound = boundFor(bestSoFar.load(std::memory_order_relaxed));
+          bool all = true;
+          for (int l = 0; l < lanes; ++l) all = all && e[l] * f[l] > bound;
+          if (all) {
+            out = true;
+            break;
           }
         }
-        // Sources near ones already used cost more: without this the choice
-        // drifts onto the few patches that match everything (smooth ones),
-        // and the output repeats them and loses the exemplar's variety.
-        err[c] = e * (1.0f + o_.reusePenalty * usage_.at<float>(s.y, s.x));
+        for (int l = 0; l < lanes; ++l) {
+          // Sources near ones already used cost more (factor): without this
+          // the choice drifts onto the few patches that match everything
+          // (smooth ones), and the output repeats them and loses variety.
+          err[first + l] = out ? std::numeric_limits<float>::infinity() : e[l] * f[l];
+          if (!out) offerBest(err[first + l]);
+        }
       }
     });
     const float best = *std::min_element(err.begin(), err.end());
