@@ -45,6 +45,8 @@ find_package(OpenImageIO REQUIRED)
 find_package(OpenEXR REQUIRED)  # IlmThread: its pool is shut down before exit (nodes/ProcessResources.h)
 find_package(TBB REQUIRED)
 find_package(ZLIB REQUIRED)  # nodes/io/PngEncoder.h
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(libdeflate REQUIRED IMPORTED_TARGET libdeflate)  # nodes/io/ExrEncoder.h
 find_package(nlohmann_json 3 REQUIRED)
 find_package(glm REQUIRED)
 find_package(assimp REQUIRED)

@@ -7,6 +7,9 @@
 #include "BenchMain.h"
 #include "BuiltinNodes.h"
 #include "graph_runtime/Runtime.h"
+#include "graph_runtime/values/NormalMapValue.h"
+#include "io/ImageFile.h"
+#include "io/NormalEncoding.h"
 
 using namespace skg;
 
@@ -49,6 +52,75 @@ void BM_FullFaceGraph(benchmark::State& state) {
   state.counters["peak_rss_MiB"] = u.ru_maxrss / 1024.0;
 }
 BENCHMARK(BM_FullFaceGraph)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
+// The default graph cooked once up to the face map: the inputs of the
+// CurveSpline and save benchmarks (real grown maps, not noise: deflate's
+// speed depends on the data).
+struct FaceFixture {
+  NodeRegistry registry = builtinRegistry();
+  Graph graph = loadGraph(std::filesystem::path(SKINGRAPH_PRESETS) / "full_face.json", registry);
+  MemoryCache cache{8ull << 30};
+  Evaluator evaluator{cache};
+  std::shared_ptr<const NormalMapValue> face;
+  static NodeRegistry builtinRegistry() {
+    NodeRegistry r;
+    registerBuiltinNodes(r);
+    return r;
+  }
+  FaceFixture() {
+    face = std::static_pointer_cast<const NormalMapValue>(pullOutput(evaluator, graph, "spline", "normals"));
+  }
+};
+
+FaceFixture& faceFixture() {
+  static FaceFixture f;
+  return f;
+}
+
+// CurveSpline alone at 4096x2048 with the default graph's four grown
+// regions (its inputs cached; a new seed each iteration forces the node).
+void BM_CurveSpline4096x2048(benchmark::State& state) {
+  FaceFixture& f = faceFixture();
+  Graph g = f.graph;
+  int seed = 100;
+  for (auto _ : state) {
+    g.setParam("spline", "seed", ParamValue(static_cast<std::int64_t>(++seed)));
+    const CookResult r = f.evaluator.cook(g, {"spline"});
+    if (!r.ok || r.computed != 1) state.SkipWithError("the spline alone did not cook");
+  }
+}
+BENCHMARK(BM_CurveSpline4096x2048)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
+
+// Writing the face map as SaveImage does by default: float EXR of the raw
+// normals, 16-bit PNG of the encoded ones.
+void BM_SaveFaceMapExr(benchmark::State& state) {
+  FaceFixture& f = faceFixture();
+  const auto path = std::filesystem::temp_directory_path() / "skingraph-bench-face.exr";
+  ImageWriteOptions opts;
+  opts.isData = true;
+  for (auto _ : state) writeImageFile(path, f.face->normals(), opts);
+  std::filesystem::remove(path);
+}
+BENCHMARK(BM_SaveFaceMapExr)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
+
+// The EXR encoding alone, in memory (the file write is the difference).
+void BM_EncodeFaceMapExr(benchmark::State& state) {
+  FaceFixture& f = faceFixture();
+  ImageWriteOptions opts;
+  opts.isData = true;
+  for (auto _ : state) benchmark::DoNotOptimize(encodeImage("face.exr", f.face->normals(), opts));
+}
+BENCHMARK(BM_EncodeFaceMapExr)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
+
+void BM_SaveFaceMapPng(benchmark::State& state) {
+  FaceFixture& f = faceFixture();
+  const auto path = std::filesystem::temp_directory_path() / "skingraph-bench-face.png";
+  ImageWriteOptions opts;
+  opts.isData = true;
+  for (auto _ : state) writeImageFile(path, encodeNormals(f.face->normals(), NormalConvention::OpenGL), opts);
+  std::filesystem::remove(path);
+}
+BENCHMARK(BM_SaveFaceMapPng)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 
 }  // namespace
 

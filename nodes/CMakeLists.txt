@@ -10,12 +10,13 @@ add_library(skingraph_nodes STATIC
   io/ImageFile.cpp
   io/ImageParams.cpp
   io/NormalEncoding.cpp
+  io/ExrEncoder.cpp
   io/PngEncoder.cpp
 )
 target_include_directories(skingraph_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(skingraph_nodes
   PUBLIC skingraph_runtime opencv_core opencv_imgproc ${CMAKE_DL_LIBS}
-  PRIVATE ZLIB::ZLIB skingraph_warnings)
+  PRIVATE ZLIB::ZLIB PkgConfig::libdeflate skingraph_warnings)
 # OpenImageIO lives in a module loaded at the first image read or write
 # (io/ImageCodec.h): a process that touches no image never loads its 264 libraries.
 add_library(skingraph_image_codec MODULE io/OiioImageCodec.cpp)

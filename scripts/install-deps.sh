@@ -10,8 +10,8 @@ PACKAGES=(
   # openimageio-tools: Debian's OpenImageIO CMake config refers to its binaries
   libopencv-dev libopenimageio-dev openimageio-tools libopenexr-dev
   libassimp-dev
-  # zlib: SkinGraph's own parallel PNG encoder (nodes/io/PngEncoder.h)
-  zlib1g-dev
+  # zlib and libdeflate: SkinGraph's own parallel PNG and EXR encoders (nodes/io/)
+  zlib1g-dev libdeflate-dev
   libosmesa6-dev libegl-dev libegl-mesa0 libgl-dev libgles-dev mesa-common-dev libgbm-dev
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev libqt6openglwidgets6
   xvfb xauth

@@ -37,6 +37,7 @@ skingraph_test(test_nodes
   SOURCES
     nodes/test_image_io.cpp
     nodes/test_png_encoder.cpp
+    nodes/test_exr_encoder.cpp
     nodes/test_diligent.cpp
     nodes/test_capture.cpp
     nodes/test_synthesis.cpp

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "ImageCodec.h"
+#include "ExrEncoder.h"
 #include "PngEncoder.h"
 #include "graph_runtime/AtomicFile.h"
 #include "graph_runtime/CostLimits.h"
@@ -152,18 +153,30 @@ PreparedImage prepareImage(const std::string& name, const std::filesystem::path&
 }
 
 
-// PNG is written by SkinGraph's own parallel encoder (PngEncoder.h), with
-// the same colour chunks and text the codec wrote; other formats go to the
-// codec module.
-bool ownPng(const std::filesystem::path& path) { return lowerExtension(path) == ".png"; }
+// PNG and EXR are written by SkinGraph's own parallel encoders
+// (PngEncoder.h, ExrEncoder.h), with the colour chunks, text and attributes
+// the codec wrote; other formats go to the codec module.
+bool ownEncoder(const std::filesystem::path& path) {
+  const std::string ext = lowerExtension(path);
+  return ext == ".png" || ext == ".exr";
+}
 
-std::vector<unsigned char> encodeOwnPng(const PreparedImage& p) {
+void encodeOwn(const std::filesystem::path& path, const PreparedImage& p, const ByteSink& sink) {
+  if (lowerExtension(path) == ".exr") {
+    std::vector<std::pair<std::string, std::string>> attributes;
+    for (const auto& [key, value] : p.encoding.attributes) {
+      if (key == "compression") continue;
+      attributes.emplace_back(key == "DateTime" ? "capDate" : key, value);  // OpenEXR's name for the capture date
+    }
+    encodeExr(p.pixels, p.encoding.depth == CodecDepth::Half, attributes, sink);
+    return;
+  }
   PngMetadata meta;
   for (const auto& [key, value] : p.encoding.attributes) {
     if (key == "oiio:ColorSpace") meta.srgb = value == "sRGB";
     if (key != "compression") meta.text.emplace_back(key, value);
   }
-  return encodePng(p.pixels, p.encoding.depth == CodecDepth::U8 ? 8 : 16, meta);
+  encodePng(p.pixels, p.encoding.depth == CodecDepth::U8 ? 8 : 16, meta, sink);
 }
 
 }  // namespace
@@ -171,10 +184,10 @@ std::vector<unsigned char> encodeOwnPng(const PreparedImage& p) {
 void writeImageFile(const std::filesystem::path& path, const cv::Mat& image, const ImageWriteOptions& options) {
   const std::string name = path.string();
   const PreparedImage prepared = prepareImage(name, path, image, options);
-  if (ownPng(path)) {
-    const std::vector<unsigned char> bytes = encodeOwnPng(prepared);
+  if (ownEncoder(path)) {
+    // Straight to the temporary file, strip by strip or chunk by chunk.
     AtomicFile file(path);
-    file.write(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+    encodeOwn(path, prepared, [&](const unsigned char* b, std::size_t n) { file.write(std::string_view(reinterpret_cast<const char*>(b), n)); });
     file.commit();
     return;
   }
@@ -190,7 +203,11 @@ void writeImageFile(const std::filesystem::path& path, const cv::Mat& image, con
 
 std::vector<unsigned char> encodeImage(const std::string& name, const cv::Mat& image, const ImageWriteOptions& options) {
   const PreparedImage prepared = prepareImage(name, name, image, options);
-  if (ownPng(name)) return encodeOwnPng(prepared);
+  if (ownEncoder(name)) {
+    std::vector<unsigned char> bytes;
+    encodeOwn(name, prepared, [&](const unsigned char* b, std::size_t n) { bytes.insert(bytes.end(), b, b + n); });
+    return bytes;
+  }
   return imageCodec().encode(name, prepared.encoding, prepared.pixels.ptr<float>());
 }
 

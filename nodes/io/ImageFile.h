@@ -5,9 +5,10 @@
 // Conventions: in memory, images are float32, linear, channels in file order
 // (R, G, B, A: never OpenCV's BGR), row 0 at the top of the picture, alpha
 // straight (unassociated), as PNG and glTF store it: files are read and
-// written as stored, with no multiplication or division by alpha. PNG is
-// written by SkinGraph's own parallel encoder (PngEncoder.h); every other
-// format, and every read, goes through the codec module (ImageCodec.h).
+// written as stored, with no multiplication or division by alpha. PNG and EXR
+// are written by SkinGraph's own parallel encoders (PngEncoder.h,
+// ExrEncoder.h); every other format, and every read, goes through the codec
+// module (ImageCodec.h).
 
 #include <filesystem>
 #include <string>

@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -79,14 +80,18 @@ void filterRow(const unsigned char* cur, const unsigned char* up, std::size_t n,
   std::memcpy(out + 1, cand[chosen], n);
 }
 
+// A strip's deflate output goes to its slot of one buffer shared by all
+// strips (an image buffer: a repeated save reuses it, ImageAllocator.h).
 struct Strip {
-  std::vector<unsigned char> deflated;
+  unsigned char* slot = nullptr;
+  std::size_t capacity = 0, size = 0;
   uLong adler = 1;
+  uLong crc = 0;  // of "IDAT", the zlib header for the first strip, and the deflate data
   std::size_t filteredBytes = 0;
   std::string error;
 };
 
-void encodeStrip(const cv::Mat& pixels, int bits, int y0, int y1, bool last, Strip& strip) {
+void encodeStrip(const cv::Mat& pixels, int bits, int y0, int y1, bool first, bool last, Strip& strip) {
   const std::size_t samples = std::size_t(pixels.cols) * pixels.channels();
   const std::size_t rowBytes = samples * (bits / 8), bpp = std::size_t(pixels.channels()) * (bits / 8);
   std::vector<unsigned char> above(rowBytes, 0), current(rowBytes), scratch(5 * rowBytes);
@@ -104,20 +109,33 @@ void encodeStrip(const cv::Mat& pixels, int bits, int y0, int y1, bool last, Str
     strip.error = "deflateInit2 failed";
     return;
   }
-  strip.deflated.resize(deflateBound(&z, static_cast<uLong>(filtered.size())) + 16);
   z.next_in = filtered.data();
   z.avail_in = static_cast<uInt>(filtered.size());
-  z.next_out = strip.deflated.data();
-  z.avail_out = static_cast<uInt>(strip.deflated.size());
+  z.next_out = strip.slot;
+  z.avail_out = static_cast<uInt>(strip.capacity);
   const int rc = deflate(&z, last ? Z_FINISH : Z_SYNC_FLUSH);
   if (rc != (last ? Z_STREAM_END : Z_OK) || z.avail_in != 0) strip.error = "deflate did not complete";
-  strip.deflated.resize(z.total_out);
+  strip.size = z.total_out;
   deflateEnd(&z);
+  static const unsigned char kIdat[4] = {'I', 'D', 'A', 'T'}, kZlibHeader[2] = {0x78, 0x01};
+  strip.crc = crc32(0, kIdat, 4);
+  if (first) strip.crc = crc32(strip.crc, kZlibHeader, 2);  // (a null buffer would reset the CRC)
+  strip.crc = crc32(strip.crc, strip.slot, static_cast<uInt>(strip.size));
+}
+
+// deflate's bound for a strip of `bytes` under Z_RLE at level 1 plus the sync flush.
+std::size_t stripCapacity(std::size_t bytes) {
+  z_stream z{};
+  if (deflateInit2(&z, 1, Z_DEFLATED, -15, 8, Z_RLE) != Z_OK) throw std::runtime_error("PNG: deflateInit2 failed");
+  const std::size_t bound = deflateBound(&z, static_cast<uLong>(bytes)) + 16;
+  deflateEnd(&z);
+  return bound;
 }
 
 }  // namespace
 
-std::vector<unsigned char> encodePng(const cv::Mat& pixels, int bits, const PngMetadata& metadata) {
+void encodePng(const cv::Mat& pixels, int bits, const PngMetadata& metadata,
+               const std::function<void(const unsigned char*, std::size_t)>& sink) {
   if (pixels.empty() || pixels.depth() != CV_32F || pixels.channels() < 1 || pixels.channels() > 4)
     throw std::invalid_argument("PNG: only float32 images of 1-4 channels can be encoded");
   if (bits != 8 && bits != 16) throw std::invalid_argument("PNG: 8 or 16 bits per sample");
@@ -125,57 +143,76 @@ std::vector<unsigned char> encodePng(const cv::Mat& pixels, int bits, const PngM
   const int rowsPerStrip = static_cast<int>(std::max<std::size_t>(1, kStripBytes / rowBytes));
   const int strips = (pixels.rows + rowsPerStrip - 1) / rowsPerStrip;
   std::vector<Strip> parts(static_cast<std::size_t>(strips));
+  const std::size_t capacity = stripCapacity(std::size_t(rowsPerStrip) * (rowBytes + 1));
+  if (capacity * parts.size() > std::size_t(INT_MAX)) throw std::invalid_argument("PNG: the image is too large for one file");
+  cv::Mat storage(1, static_cast<int>(capacity * parts.size()), CV_8UC1);
+  for (std::size_t s = 0; s < parts.size(); ++s) {
+    parts[s].slot = storage.ptr<unsigned char>() + s * capacity;
+    parts[s].capacity = capacity;
+  }
   skg::parallelFor(cv::Range(0, strips), [&](const cv::Range& r) {
     for (int s = r.start; s < r.end; ++s)
-      encodeStrip(pixels, bits, s * rowsPerStrip, std::min(pixels.rows, (s + 1) * rowsPerStrip), s + 1 == strips,
+      encodeStrip(pixels, bits, s * rowsPerStrip, std::min(pixels.rows, (s + 1) * rowsPerStrip), s == 0, s + 1 == strips,
                   parts[static_cast<std::size_t>(s)]);
   });
   uLong adler = 1;
-  std::size_t deflated = 0;
   for (const Strip& s : parts) {
     if (!s.error.empty()) throw std::runtime_error("PNG: " + s.error);
     adler = adler32_combine(adler, s.adler, static_cast<z_off_t>(s.filteredBytes));
-    deflated += s.deflated.size();
   }
 
   static const unsigned char kColourType[5] = {0, 0, 4, 2, 6};  // by channel count: gray, gray+alpha, RGB, RGBA
-  std::vector<unsigned char> out;
-  out.reserve(deflated + 12 * parts.size() + 1024);
+  std::vector<unsigned char> head;
   static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-  out.insert(out.end(), kSignature, kSignature + 8);
+  head.insert(head.end(), kSignature, kSignature + 8);
   std::vector<unsigned char> ihdr = be32({static_cast<std::uint32_t>(pixels.cols), static_cast<std::uint32_t>(pixels.rows)});
   ihdr.insert(ihdr.end(), {static_cast<unsigned char>(bits), kColourType[pixels.channels()], 0, 0, 0});
-  putChunk(out, "IHDR", ihdr);
+  putChunk(head, "IHDR", ihdr);
   if (metadata.srgb) {
     // sRGB (perceptual intent) with the gAMA and cHRM that PNG 1.2 says go with it.
-    putChunk(out, "gAMA", be32({45455}));
+    putChunk(head, "gAMA", be32({45455}));
     const unsigned char intent = 0;
-    putChunk(out, "sRGB", &intent, 1);
-    putChunk(out, "cHRM", be32({31270, 32900, 64000, 33000, 30000, 60000, 15000, 6000}));
+    putChunk(head, "sRGB", &intent, 1);
+    putChunk(head, "cHRM", be32({31270, 32900, 64000, 33000, 30000, 60000, 15000, 6000}));
   } else {
-    putChunk(out, "gAMA", be32({100000}));
+    putChunk(head, "gAMA", be32({100000}));
   }
   for (const auto& [key, value] : metadata.text) {
     if (key.empty() || key.size() > 79 || value.empty()) continue;
     std::vector<unsigned char> body(key.begin(), key.end());
     body.push_back(0);
     body.insert(body.end(), value.begin(), value.end());
-    putChunk(out, "tEXt", body);
+    putChunk(head, "tEXt", body);
   }
+  sink(head.data(), head.size());
   // One IDAT per strip: the zlib header goes before the first strip's
-  // deflate data and the combined Adler-32 after the last.
+  // deflate data and the combined Adler-32 after the last; each strip's CRC
+  // was computed with its data, the last one's is extended by the checksum.
   for (std::size_t s = 0; s < parts.size(); ++s) {
-    std::vector<unsigned char> body;
-    body.reserve(parts[s].deflated.size() + 6);
-    if (s == 0) body.insert(body.end(), {0x78, 0x01});  // deflate, 32 KiB window, fastest level; (0x7801 % 31) == 0
-    body.insert(body.end(), parts[s].deflated.begin(), parts[s].deflated.end());
-    if (s + 1 == parts.size()) {
-      const std::vector<unsigned char> tail = be32({static_cast<std::uint32_t>(adler)});
-      body.insert(body.end(), tail.begin(), tail.end());
+    const bool first = s == 0, last = s + 1 == parts.size();
+    std::vector<unsigned char> prefix = be32({static_cast<std::uint32_t>(parts[s].size + (first ? 2 : 0) + (last ? 4 : 0))});
+    prefix.insert(prefix.end(), {'I', 'D', 'A', 'T'});
+    if (first) prefix.insert(prefix.end(), {0x78, 0x01});  // deflate, 32 KiB window, fastest level; (0x7801 % 31) == 0
+    sink(prefix.data(), prefix.size());
+    sink(parts[s].slot, parts[s].size);
+    uLong crc = parts[s].crc;
+    std::vector<unsigned char> suffix;
+    if (last) {
+      suffix = be32({static_cast<std::uint32_t>(adler)});
+      crc = crc32(crc, suffix.data(), 4);
     }
-    putChunk(out, "IDAT", body);
+    const std::vector<unsigned char> crcBytes = be32({static_cast<std::uint32_t>(crc)});
+    suffix.insert(suffix.end(), crcBytes.begin(), crcBytes.end());
+    sink(suffix.data(), suffix.size());
   }
-  putChunk(out, "IEND", nullptr, 0);
+  std::vector<unsigned char> tail;
+  putChunk(tail, "IEND", nullptr, 0);
+  sink(tail.data(), tail.size());
+}
+
+std::vector<unsigned char> encodePng(const cv::Mat& pixels, int bits, const PngMetadata& metadata) {
+  std::vector<unsigned char> out;
+  encodePng(pixels, bits, metadata, [&](const unsigned char* b, std::size_t n) { out.insert(out.end(), b, b + n); });
   return out;
 }
 

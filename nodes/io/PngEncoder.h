@@ -24,6 +24,8 @@
 // Pixels are quantised from float in [0, 1] to round(v * max) clamped, as
 // OpenImageIO does, so files decode to the same integers as before.
 
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -38,8 +40,10 @@ struct PngMetadata {
 };
 
 // Encodes 1-4 channel float32 pixels (channel order as stored: gray,
-// gray+alpha, RGB or RGBA) at 8 or 16 bits per sample. Throws
-// std::invalid_argument for anything else.
+// gray+alpha, RGB or RGBA) at 8 or 16 bits per sample, handing the file's
+// bytes to `sink` in order. Throws std::invalid_argument for anything else.
+void encodePng(const cv::Mat& pixels, int bitsPerSample, const PngMetadata& metadata,
+               const std::function<void(const unsigned char*, std::size_t)>& sink);
 std::vector<unsigned char> encodePng(const cv::Mat& pixels, int bitsPerSample, const PngMetadata& metadata);
 
 }  // namespace skg
