@@ -37,6 +37,12 @@ std::vector<std::pair<std::string, ValuePtr>> ComputeContext::multiInput(const s
   return out;
 }
 
+Hash128 ComputeContext::inputHash(const std::string& port, const std::string& key) const {
+  for (const ResolvedInput& in : inputs_)
+    if (in.port == port && in.key == key) return in.hash;
+  throw std::logic_error("node type " + type_.name + " has no linked input '" + port + (key.empty() ? "" : "' entry '" + key) + "'");
+}
+
 void ComputeContext::setOutput(const std::string& port, ValuePtr value) {
   for (std::size_t i = 0; i < type_.outputs.size(); ++i) {
     if (type_.outputs[i].name != port) continue;

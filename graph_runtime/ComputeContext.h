@@ -13,6 +13,7 @@
 
 #include "CostLimits.h"
 #include "Errors.h"
+#include "Hash.h"
 #include "NodeType.h"
 #include "OutputPaths.h"
 #include "Parameter.h"
@@ -34,6 +35,25 @@ struct ResolvedInput {
   std::string port;
   std::string key;  // multi-inputs
   ValuePtr value;
+  Hash128 hash;  // the value's content hash: its node's hash and output (Runtime.h, "Identity")
+};
+
+// Partial results: pieces of a computation that a later compute of the same
+// node (after an edit elsewhere) can reuse, such as one region's share of a
+// spline or one tile of a map. A kernel keys each piece by a content hash it
+// derives from everything the piece depends on (inputHash() of the inputs
+// it reads, the parameters it uses, its type's version), so a piece found is
+// exactly the piece it would compute, and compute stays a pure function of
+// its inputs. They share the memory cache's byte budget and LRU (a budget of
+// 0, as in a one-shot skingraph-cook, keeps none) and never go to disk.
+class PartialResults {
+public:
+  virtual ~PartialResults() = default;
+  virtual ValuePtr find(const Hash128& key) = 0;
+  virtual void store(const Hash128& key, ValuePtr value) = 0;
+  // Whether stored pieces are kept at all (a kernel that would hold pieces
+  // only to store them takes a leaner path when they are not).
+  virtual bool keeps() const = 0;
 };
 
 class ComputeContext {
@@ -62,6 +82,18 @@ public:
   }
   // All entries of a multi-input, sorted by key.
   std::vector<std::pair<std::string, ValuePtr>> multiInput(const std::string& port) const;
+  // The content hash of the value on an input (a multi-input's entry by
+  // key); throws std::logic_error when the input is unlinked.
+  Hash128 inputHash(const std::string& port, const std::string& key = {}) const;
+
+  // Partial results (above); without a store (a context made outside an
+  // Evaluator) find() finds nothing and store() keeps nothing.
+  void setPartialResults(PartialResults* partials) { partials_ = partials; }
+  ValuePtr findPartial(const Hash128& key) const { return partials_ ? partials_->find(key) : nullptr; }
+  void storePartial(const Hash128& key, ValuePtr value) const {
+    if (partials_) partials_->store(key, std::move(value));
+  }
+  bool keepsPartials() const { return partials_ && partials_->keeps(); }
 
   // Throws std::logic_error (a node bug) when the port is unknown or the type is wrong.
   void setOutput(const std::string& port, ValuePtr value);
@@ -105,6 +137,7 @@ private:
   std::filesystem::path baseDir_;
   OutputPolicy outputPolicy_;
   CostLimits limits_;
+  PartialResults* partials_ = nullptr;
   std::vector<std::string> filesWritten_;
   nlohmann::json report_;
 };

@@ -121,7 +121,7 @@ std::string missingRequiredInput(const GraphNode& n) {
 class CookRun {
 public:
   CookRun(const Graph& g, const CookOptions& o, MemoryCache& cache, DiskCache* disk, StatusBoard* board)
-      : graph_(g), options_(o), cache_(cache), disk_(disk), board_(board), planner_(g, o.outputs.root, o.fingerprint) {}
+      : graph_(g), options_(o), cache_(cache), disk_(disk), board_(board), planner_(g, o.outputs.root, o.fingerprint), partials_(cache) {}
 
   CookResult run(const std::vector<std::string>& targets) {
     const auto t0 = Clock::now();
@@ -258,8 +258,10 @@ private:
     const GraphNode& n = *p.node;
     std::vector<ResolvedInput> inputs;
     inputs.reserve(p.inputs.size());
-    for (const PlanInput& in : p.inputs)
-      inputs.push_back({in.link->toPort, in.link->key, (*plan_)[in.source].result->outputs[in.output]});
+    for (const PlanInput& in : p.inputs) {
+      const PlanNode& src = (*plan_)[in.source];
+      inputs.push_back({in.link->toPort, in.link->key, src.result->outputs[in.output], valueHash(src.hash, in.output)});
+    }
     NodeStatus computing;
     computing.state = NodeState::Computing;
     computing.hash = p.hash;
@@ -270,6 +272,7 @@ private:
     ComputeContext ctx(n.id, *n.type, n.params, std::move(inputs), options_.cancel.get(), onProgress, graph_.baseDir,
                        options_.outputs);
     ctx.setLimits(options_.limits);
+    ctx.setPartialResults(&partials_);
     const auto t0 = Clock::now();
     try {
       n.type->kernel->compute(ctx);
@@ -339,6 +342,31 @@ private:
     if (options_.onNodeDone) options_.onNodeDone(p.node->id, p.status);
   }
 
+  // Partial results live in the memory cache under keys of their own domain.
+  class CachePartials final : public PartialResults {
+  public:
+    explicit CachePartials(MemoryCache& cache) : cache_(cache) {}
+    ValuePtr find(const Hash128& key) override {
+      const CachedResultPtr r = cache_.find(domain(key));
+      return r && r->outputs.size() == 1 ? r->outputs.front() : nullptr;
+    }
+    void store(const Hash128& key, ValuePtr value) override {
+      auto r = std::make_shared<CachedResult>();
+      r->outputs = {std::move(value)};
+      cache_.insert(domain(key), std::move(r));
+    }
+    bool keeps() const override { return cache_.stats().budget > 0; }
+
+  private:
+    static Hash128 domain(const Hash128& key) {
+      Hasher h;
+      h.append(std::string_view("partial result"));
+      h.append(key);
+      return h.finish();
+    }
+    MemoryCache& cache_;
+  };
+
   const Graph& graph_;
   const CookOptions& options_;
   MemoryCache& cache_;
@@ -348,6 +376,7 @@ private:
   std::vector<PlanNode>* plan_ = nullptr;
   std::mutex mutex_;
   tbb::task_group group_;
+  CachePartials partials_;
 };
 
 }  // namespace

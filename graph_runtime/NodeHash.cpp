@@ -113,4 +113,12 @@ Hash128 hashNode(const GraphNode& node, const std::vector<InputHash>& inputs, co
   return h.finish();
 }
 
+Hash128 valueHash(const Hash128& node, std::size_t output) {
+  Hasher h;
+  h.append(std::string_view("value"));
+  h.append(node);
+  h.append(static_cast<std::uint64_t>(output));
+  return h.finish();
+}
+
 }  // namespace skg

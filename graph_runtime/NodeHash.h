@@ -28,6 +28,10 @@ enum class FingerprintMode { Stat, Content };
 Hash128 hashNode(const GraphNode& node, const std::vector<InputHash>& inputs, const std::filesystem::path& baseDir,
                  const std::filesystem::path& outputDir, FingerprintMode mode = FingerprintMode::Stat);
 
+// The content hash of one output's value: its node's hash and the output's
+// index (what ComputeContext::inputHash() gives a consumer).
+Hash128 valueHash(const Hash128& node, std::size_t output);
+
 // A file by its fingerprint (see FingerprintMode); a folder by its entries'
 // names and fingerprints (not recursive; a file named as a folder parameter
 // brings the entries of its own folder); a missing path hashes as missing.

@@ -50,8 +50,10 @@ skingraph_test(test_nodes
     nodes/test_default_head.cpp
     nodes/test_assembly.cpp
     nodes/test_multiresolution_spline.cpp
+    nodes/test_curve_spline_incremental.cpp
     nodes/test_kill_during_write.cpp
   LIBS skingraph_nodes assimp::assimp OpenImageIO::OpenImageIO ZLIB::ZLIB)
+target_compile_definitions(test_nodes PRIVATE SKINGRAPH_PRESETS="${SKINGRAPH_PRESET_DIR}")
 
 skingraph_test(test_preview
   SOURCES

@@ -17,20 +17,56 @@ namespace skg {
 // level, so fine pores do not ghost and coarse slopes do not step.
 // levels = 0: automatic (down to 16 texels on the short side, at most 7).
 //
-// How it is fast (same arithmetic, in the same order, as the textbook
-// formulation, so the same pixels: tests/nodes/test_multiresolution_spline.cpp
-// compares them with a direct implementation):
-//  - at level 0 the masks are 0 or 1, so nothing is blended there: a texel
-//    of region k takes k's Laplacian, computed from k's image and the
-//    expansion of its level 1, and no full-size mask, Laplacian or product
-//    is ever made per region;
-//  - levels 1 and up (a third of the pixels of level 0 together) are blended
-//    only where a region's mask is not 0, in fused loops over rows on all
-//    cores;
-//  - buffers are reused from region to region (ImageAllocator.h recycles
-//    the rest), so the page faults that dominated the textbook version's
-//    8 s at 4096x2048 are gone.
+// Computed as a sum of shares, one per region (below): the pyramid, the
+// blend and the collapse are linear, so the spline is the sum over regions
+// of each region's Laplacian pyramid times its mask pyramid over the
+// weights, collapsed on its own. A share depends on one image and the
+// labels only, and is zero beyond the region's reach (the region grown by
+// the coarsest level's support), so after an edit to one region only its
+// share and the tiles it reaches are computed again (CurveSpline keeps the
+// rest as partial results). The sum differs from collapsing the summed
+// pyramid by float rounding only (at most 1e-6 here; tested against the
+// textbook formulation).
+//
+// How it is fast: at level 0 the masks are 0 or 1, so nothing is blended
+// there (a texel of region k takes k's Laplacian, image - expand(level 1));
+// levels 1 and up (a third of level 0's pixels together) are blended only
+// where the region's mask is not 0, in fused loops over rows on all cores;
+// buffers come from the image pool (ImageAllocator.h), so the page faults
+// that dominated the textbook version's 8 s at 4096x2048 are gone.
 cv::Mat multiresolutionSpline(const std::vector<cv::Mat>& images, const cv::Mat& labels, int levels);
+
+constexpr int kSplineTile = 128;  // texels a side of a share's and the output's tiles
+
+// The blend's denominators: the Gaussian pyramid of the used texels
+// (labels >= 0), levels 1 and up.
+struct SplineWeights {
+  int levels = 1;
+  std::vector<cv::Mat> weight;  // [l] for l >= 1, CV_32FC1
+};
+SplineWeights splineWeights(const cv::Mat& labels, int levels);
+
+// One region's share, kept as the kSplineTile-square tiles where it is not
+// zero (tile t = row-major index over the map's tile grid; edge tiles are
+// padded with zeros).
+struct SplineShare {
+  cv::Size size;
+  std::vector<cv::Mat> tile;  // CV_32FC3 kSplineTile-square, or empty where the share is zero
+  bool has(int t) const { return !tile[static_cast<std::size_t>(t)].empty(); }
+  const cv::Vec3f* row(int t, int y) const { return tile[static_cast<std::size_t>(t)].ptr<cv::Vec3f>(y); }
+  std::size_t bytes() const {
+    std::size_t n = tile.size() * sizeof(cv::Mat);
+    for (const cv::Mat& m : tile) n += m.total() * m.elemSize();
+    return n;
+  }
+};
+SplineShare splineShare(const cv::Mat& image, const cv::Mat& labels, int region, const SplineWeights& weights);
+
+int splineTileCount(cv::Size size);
+cv::Rect splineTileRect(cv::Size size, int tile);
+// Output tile `tile`: the shares summed in region order, renormalised, into
+// `out` (the whole map's matrix) at the tile's place.
+void sumSharesIntoTile(const std::vector<const SplineShare*>& shares, int tile, cv::Mat& out);
 
 // The automatic level count for a map of `size`.
 int splineLevels(cv::Size size);

@@ -1,7 +1,7 @@
-// The fast multiresolution spline against the textbook formulation written
-// out directly (per region: Gaussian pyramids of image and mask, Laplacian,
+// The multiresolution spline (a sum of per-region shares) against the
+// textbook formulation written out directly (per region: Gaussian pyramids of image and mask, Laplacian,
 // products with merged 3-channel masks, sums, division, collapse): the same
-// pixels, on sizes that do not halve evenly, with unused texels, with one
+// pixels within float rounding, on sizes that do not halve evenly, with unused texels, with one
 // region, and at explicit level counts.
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -77,13 +77,15 @@ cv::Mat threeRegions(cv::Size size) {
   return labels;
 }
 
+// The spline is computed as a sum of per-region shares: the same sums in
+// another order, so within float rounding of unit vectors (1e-6).
 void expectSamePixels(const cv::Mat& fast, const cv::Mat& reference) {
   ASSERT_EQ(fast.size(), reference.size());
   cv::Mat diff;
   cv::absdiff(fast, reference, diff);
   double worst = 0;
   cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
-  EXPECT_EQ(worst, 0.0) << "the fast spline must give the textbook spline's pixels";
+  EXPECT_LE(worst, 1e-6) << "the fast spline must give the textbook spline's pixels";
 }
 
 }  // namespace

@@ -330,7 +330,8 @@ TEST(ProcessResources, ReleaseStopsTheRenderSessionAndTheExrPoolAndBothStartAgai
 
   test::TempDir dir;
   writeImageFile(dir / "a.exr", before, {});
-  EXPECT_GT(IlmThread::ThreadPool::globalThreadPool().numThreads(), 0) << "OpenImageIO starts OpenEXR's workers";
+  readImageFile(dir / "a.exr", ColorSpace::Linear);  // SkinGraph writes EXR itself; reading goes through OpenImageIO
+  EXPECT_GT(IlmThread::ThreadPool::globalThreadPool().numThreads(), 0) << "OpenImageIO's EXR reader starts OpenEXR's workers";
 
   releaseProcessResources();
   EXPECT_EQ(session.uploads(), 0) << "the renderer is gone";
