@@ -137,6 +137,59 @@ void openDefaultGraphUntil(benchmark::State& state, int milestone) {
 void BM_OpenDefaultGraphToFirstPreview(benchmark::State& state) { openDefaultGraphUntil(state, 0); }
 void BM_OpenDefaultGraphToProxyFaceMap(benchmark::State& state) { openDefaultGraphUntil(state, 1); }
 void BM_OpenDefaultGraphToFullFaceMap(benchmark::State& state) { openDefaultGraphUntil(state, 2); }
+// From an edit to one region's mold (its seed, as the inspector sets it) to
+// the first frame drawn with the new face map: as the quarter-resolution
+// proxy (proxy_ms) and at full resolution (full_ms). The graph is opened
+// and cooked in full first, so the edit meets warm caches as an artist's does.
+void BM_EditOneRegionToPreview(benchmark::State& state) {
+  for (auto _ : state) {
+    skg::EditorOptions o;
+    o.presetDir = SKINGRAPH_PRESETS;
+    o.offerRecovery = false;
+    skg::MainWindow w(registry(), o);
+    w.show();
+    w.openFile(o.presetDir / "full_face.json");
+    QElapsedTimer t;
+    t.start();
+    auto waitFor = [&](auto done) {
+      while (!done()) {
+        QApplication::processEvents(QEventLoop::AllEvents, 5);
+        if (t.elapsed() > 180000) return false;
+      }
+      return true;
+    };
+    if (!waitFor([&] { return w.preview().hasNormalMap() && !w.scheduler().isProxy("spline"); })) {
+      state.SkipWithError("the full face map never arrived");
+      break;
+    }
+    const skg::Value* before = w.preview().shownNormalMap();
+    w.model().setParam("mold_nose", "seed", skg::ParamValue(std::int64_t(4242)));
+    t.restart();
+    double proxyMs = -1, fullMs = -1;
+    const skg::Value* proxy = nullptr;
+    int frames = w.preview().framesDrawn();
+    const bool ok = waitFor([&] {
+      const skg::Value* shown = w.preview().shownNormalMap();
+      if (shown != before && w.preview().framesDrawn() > frames) {
+        if (w.scheduler().isProxy("spline")) {
+          if (proxyMs < 0) proxyMs = t.elapsed(), proxy = shown, frames = w.preview().framesDrawn();
+        } else if (shown != proxy) {
+          fullMs = t.elapsed();
+        }
+      }
+      return fullMs >= 0;
+    });
+    if (!ok) {
+      state.SkipWithError("the edited face map never reached the preview");
+      break;
+    }
+    state.SetIterationTime(fullMs / 1000.0);
+    state.counters["proxy_ms"] = proxyMs;
+    state.counters["full_ms"] = fullMs;
+  }
+}
+BENCHMARK(BM_EditOneRegionToPreview)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1);
+
 BENCHMARK(BM_OpenDefaultGraphToFirstPreview)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1);
 BENCHMARK(BM_OpenDefaultGraphToProxyFaceMap)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1);
 BENCHMARK(BM_OpenDefaultGraphToFullFaceMap)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1);

@@ -91,6 +91,27 @@ void BM_CurveSpline4096x2048(benchmark::State& state) {
 }
 BENCHMARK(BM_CurveSpline4096x2048)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 
+// CurveSpline after an edit to one region's growth (its seed), keeping
+// partial results as the editor does: the spline node's own time, from the
+// edit's cook (the region's growth is computed again first and not counted).
+void BM_CurveSplineAfterOneRegionEdit(benchmark::State& state) {
+  FaceFixture& f = faceFixture();
+  const std::string region = std::vector<std::string>{"forehead", "nose", "cheek", "chin"}[static_cast<std::size_t>(state.range(0))];
+  Graph g = f.graph;
+  int seed = 500;
+  for (auto _ : state) {
+    g.setParam("grow_" + region, "seed", ParamValue(static_cast<std::int64_t>(++seed)));
+    const CookResult r = f.evaluator.cook(g, {"spline"});
+    if (!r.ok) state.SkipWithError("the edit did not cook");
+    const NodeStatus& s = r.nodes.at("spline");
+    state.SetIterationTime(s.seconds);
+    state.counters["tiles_computed"] = s.report.value("tiles_computed", 0);
+    state.counters["tiles"] = s.report.value("tiles", 0);
+  }
+  state.SetLabel(region);
+}
+BENCHMARK(BM_CurveSplineAfterOneRegionEdit)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(3);
+
 // Writing the face map as SaveImage does by default: float EXR of the raw
 // normals, 16-bit PNG of the encoded ones.
 void BM_SaveFaceMapExr(benchmark::State& state) {

@@ -41,6 +41,8 @@ public:
   // True once the mesh and frames are uploaded (a head is on screen).
   bool hasHead() const { return hasHead_; }
   bool hasNormalMap() const { return hasNormals_; }
+  // The normal map the renderer holds now (to tell when an edit's map is on screen).
+  const Value* shownNormalMap() const { return normals_.get(); }
   double lastFrameMs() const { return frameMs_; }
   int framesDrawn() const { return frameCount_; }
   int uploads() const;
