@@ -140,7 +140,8 @@ void BM_OpenDefaultGraphToFullFaceMap(benchmark::State& state) { openDefaultGrap
 // From an edit to one region's mold (its seed, as the inspector sets it) to
 // the first frame drawn with the new face map: as the quarter-resolution
 // proxy (proxy_ms) and at full resolution (full_ms). The graph is opened
-// and cooked in full first, so the edit meets warm caches as an artist's does.
+// and cooked in full first (every thumbnail too, the scheduler idle), so the
+// edit meets warm caches as an artist's does.
 void BM_EditOneRegionToPreview(benchmark::State& state) {
   for (auto _ : state) {
     skg::EditorOptions o;
@@ -158,7 +159,7 @@ void BM_EditOneRegionToPreview(benchmark::State& state) {
       }
       return true;
     };
-    if (!waitFor([&] { return w.preview().hasNormalMap() && !w.scheduler().isProxy("spline"); })) {
+    if (!waitFor([&] { return w.preview().hasNormalMap() && !w.scheduler().isProxy("spline") && !w.scheduler().busy(); })) {
       state.SkipWithError("the full face map never arrived");
       break;
     }

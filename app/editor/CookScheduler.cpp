@@ -107,15 +107,22 @@ void CookScheduler::startIfNeeded() {
     job->stages.push_back({std::move(nodes), false});
     if (stage == 0) firstLater = 1;
   }
-  // Proxies of everything after stage 0 (the head: cheap), cooked before any of it at full resolution.
+  // Proxies of every stage after stage 0 (the head: cheap), in stage order and
+  // each delivered as soon as it is cooked, before any of them at full
+  // resolution: the preview's proxy face map does not wait for the
+  // thumbnails' proxies.
   if (proxyEnabled_ && job->stages.size() > firstLater) {
-    Stage proxy{{}, true};
-    for (std::size_t i = firstLater; i < job->stages.size(); ++i)
+    std::vector<Stage> proxies;
+    for (std::size_t i = firstLater; i < job->stages.size(); ++i) {
+      Stage proxy{{}, true};
       for (const auto& n : job->stages[i].nodes)
         if (!results_.count(n)) proxy.nodes.push_back(n);
-    if (!proxy.nodes.empty()) {
+      if (!proxy.nodes.empty()) proxies.push_back(std::move(proxy));
+    }
+    if (!proxies.empty()) {
       job->proxySnapshot = std::make_unique<Graph>(proxyGraph(g, kProxyScale));
-      job->stages.insert(job->stages.begin() + std::ptrdiff_t(firstLater), std::move(proxy));
+      job->stages.insert(job->stages.begin() + std::ptrdiff_t(firstLater), std::make_move_iterator(proxies.begin()),
+                         std::make_move_iterator(proxies.end()));
     }
   }
   if (job->stages.empty()) {

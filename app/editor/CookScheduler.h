@@ -8,10 +8,10 @@
 // delivered on the UI thread; a result older than the last edit of its node
 // is dropped.
 //
-// Stages after the first are cooked twice: first as a proxy (the graph with
-// every resolution parameter at a quarter, graph_runtime/Proxy.h: the default
-// face map grows in ~3 s instead of ~25 s), then at full resolution. A proxy
-// result stands in until the full one replaces it.
+// Stages after the first are cooked twice: first as proxies (the graph with
+// every resolution parameter at a quarter, graph_runtime/Proxy.h), one proxy
+// stage per stage in order, then at full resolution. A proxy result stands
+// in until the full one replaces it.
 
 #include <condition_variable>
 #include <map>
