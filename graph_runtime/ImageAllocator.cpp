@@ -155,7 +155,21 @@ public:
 
 }  // namespace
 
+// Under AddressSanitizer the pool stays out: its blocks are mmap()ed, which
+// ASan does not track, so overruns of image buffers would go unseen.
+#if defined(__SANITIZE_ADDRESS__)
+#define SKG_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SKG_ASAN 1
+#endif
+#endif
+
 void installImageAllocator(std::size_t retainedBytes) {
+#ifdef SKG_ASAN
+  (void)retainedBytes;
+  return;
+#endif
   pool().setRetention(retainedBytes);
   static const bool installed = [] {
     static PooledMatAllocator* allocator = new PooledMatAllocator;  // never destroyed: matrices may outlive main()

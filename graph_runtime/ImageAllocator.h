@@ -18,7 +18,8 @@
 // past that the least recently freed are unmapped, so what the pool holds
 // on to is bounded whatever the cook does. trim() returns them all.
 //
-// Thread-safe; small blocks go to cv::fastMalloc as before. Installed as
+// Thread-safe; small blocks go to cv::fastMalloc as before. Not installed
+// in AddressSanitizer builds (ASan does not track mmap()ed blocks). Installed as
 // OpenCV's default allocator by installImageAllocator() (Memory.h's
 // tuneAllocatorForLargeImages() calls it), so every cv::Mat made after that
 // uses it; matrices made before keep their allocator.
