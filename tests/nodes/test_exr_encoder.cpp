@@ -3,8 +3,6 @@
 // leave a partial last chunk, half rounded as Imath rounds it, the
 // attributes readers need, and chunks stored raw where deflate cannot
 // shrink them.
-#include <fstream>
-
 #include <gtest/gtest.h>
 #include <Imath/half.h>
 #include <OpenImageIO/imageio.h>
@@ -48,10 +46,6 @@ cv::Mat readBack(const std::filesystem::path& file, std::vector<std::string>& ch
   return m;
 }
 
-void writeBytes(const std::filesystem::path& p, const std::vector<unsigned char>& b) {
-  std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
-}
-
 }  // namespace
 
 TEST(ExrEncoder, FloatFilesReadBackExactlyWithTheirChannelsAndAttributes) {
@@ -60,7 +54,7 @@ TEST(ExrEncoder, FloatFilesReadBackExactlyWithTheirChannelsAndAttributes) {
   for (int channels = 1; channels <= 4; ++channels) {
     const cv::Mat m = mixedFloats(517, 101, channels, channels);  // 101 lines: six full chunks and one of 5
     const auto file = dir / ("f" + std::to_string(channels) + ".exr");
-    writeBytes(file, encodeExr(m, false, {{"Software", "SkinGraph"}}));
+    test::writeBytes(file, encodeExr(m, false, {{"Software", "SkinGraph"}}));
     std::vector<std::string> names;
     std::string compression, software;
     const cv::Mat back = readBack(file, names, compression, software);
@@ -75,7 +69,7 @@ TEST(ExrEncoder, FloatFilesReadBackExactlyWithTheirChannelsAndAttributes) {
 TEST(ExrEncoder, HalfFilesHoldImathsRoundingOfEverySample) {
   test::TempDir dir;
   const cv::Mat m = mixedFloats(300, 40, 3, 7);
-  writeBytes(dir / "h.exr", encodeExr(m, true, {}));
+  test::writeBytes(dir / "h.exr", encodeExr(m, true, {}));
   std::vector<std::string> names;
   std::string compression, software;
   const cv::Mat back = readBack(dir / "h.exr", names, compression, software);

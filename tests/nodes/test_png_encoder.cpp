@@ -5,8 +5,6 @@
 #include <zlib.h>
 
 #include <cstring>
-#include <fstream>
-
 #include <gtest/gtest.h>
 #include <OpenImageIO/imageio.h>
 
@@ -49,10 +47,6 @@ std::vector<unsigned short> decode(const std::filesystem::path& file, int& w, in
   return px;
 }
 
-void writeBytes(const std::filesystem::path& p, const std::vector<unsigned char>& b) {
-  std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
-}
-
 }  // namespace
 
 TEST(PngEncoder, EveryPixelDecodesToTheRoundedSampleAtBothDepthsAndAllChannelCounts) {
@@ -63,7 +57,7 @@ TEST(PngEncoder, EveryPixelDecodesToTheRoundedSampleAtBothDepthsAndAllChannelCou
       // full strips and a partial one; odd sizes test the row and strip ends.
       const cv::Mat m = mixedContent(3001, 113, channels, bits + channels);
       const auto file = dir / ("p" + std::to_string(bits) + "_" + std::to_string(channels) + ".png");
-      writeBytes(file, encodePng(m, bits, {}));
+      test::writeBytes(file, encodePng(m, bits, {}));
       int w = 0, h = 0, ch = 0, fileBits = 0;
       const std::vector<unsigned short> px = decode(file, w, h, ch, fileBits);
       ASSERT_EQ(w, m.cols);

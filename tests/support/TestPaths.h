@@ -36,6 +36,7 @@ CommandResult runCommand(const std::string& commandLine);
 int spawnCook(const std::vector<std::string>& args, const std::filesystem::path& log);
 std::string readText(const std::filesystem::path& path);  // the file's bytes ("" when it cannot be read)
 void writeBytes(const std::filesystem::path& path, const std::string& bytes);
+void writeBytes(const std::filesystem::path& path, const std::vector<unsigned char>& bytes);
 
 }  // namespace skg::test
 
