@@ -52,32 +52,54 @@ void quantiseRow(const float* in, std::size_t samples, int bits, unsigned char* 
   }
 }
 
-unsigned magnitude(unsigned char v) { return v < 128 ? v : 256u - v; }
+// A filtered byte's weight in the choice: its magnitude as a signed byte
+// (libpng's "minimum sum of absolute differences" heuristic).
+inline std::uint32_t magnitude(unsigned char v) { return static_cast<std::uint32_t>(std::abs(int(static_cast<signed char>(v)))); }
+
+inline unsigned char paeth(int a, int b, int c) {
+  const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
+  return static_cast<unsigned char>((pa <= pb && pa <= pc) ? a : (pb <= pc ? b : c));
+}
 
 // The five PNG filters of `cur` against `up` (bpp bytes per pixel); writes
 // the filter byte and the filtered row with the least sum of magnitudes.
+// One pass computes every filter and its sum; the first pixel (no left
+// neighbour) is done apart so the main loop has no branch on the index.
 void filterRow(const unsigned char* cur, const unsigned char* up, std::size_t n, std::size_t bpp, unsigned char* scratch,
                unsigned char* out) {
-  unsigned char* cand[5] = {scratch, scratch + n, scratch + 2 * n, scratch + 3 * n, scratch + 4 * n};
-  std::memcpy(cand[0], cur, n);
+  unsigned char* sub = scratch;
+  unsigned char* vert = scratch + n;
+  unsigned char* avg = scratch + 2 * n;
+  unsigned char* pae = scratch + 3 * n;
+  std::uint32_t sums[5] = {0, 0, 0, 0, 0};
+  const std::size_t head = std::min(bpp, n);
+  for (std::size_t i = 0; i < head; ++i) {
+    const int x = cur[i], b = up[i];
+    sub[i] = static_cast<unsigned char>(x);
+    vert[i] = static_cast<unsigned char>(x - b);
+    avg[i] = static_cast<unsigned char>(x - (b >> 1));
+    pae[i] = static_cast<unsigned char>(x - paeth(0, b, 0));
+  }
+  for (std::size_t i = head; i < n; ++i) {
+    const int x = cur[i], a = cur[i - bpp], b = up[i], c = up[i - bpp];
+    sub[i] = static_cast<unsigned char>(x - a);
+    vert[i] = static_cast<unsigned char>(x - b);
+    avg[i] = static_cast<unsigned char>(x - ((a + b) >> 1));
+    pae[i] = static_cast<unsigned char>(x - paeth(a, b, c));
+  }
   for (std::size_t i = 0; i < n; ++i) {
-    const unsigned a = i >= bpp ? cur[i - bpp] : 0u, b = up[i], c = i >= bpp ? up[i - bpp] : 0u;
-    cand[1][i] = static_cast<unsigned char>(cur[i] - a);
-    cand[2][i] = static_cast<unsigned char>(cur[i] - b);
-    cand[3][i] = static_cast<unsigned char>(cur[i] - ((a + b) >> 1));
-    const int p = int(a) + int(b) - int(c), pa = std::abs(p - int(a)), pb = std::abs(p - int(b)), pc = std::abs(p - int(c));
-    const unsigned pred = (pa <= pb && pa <= pc) ? a : (pb <= pc ? b : c);
-    cand[4][i] = static_cast<unsigned char>(cur[i] - pred);
+    sums[0] += magnitude(cur[i]);
+    sums[1] += magnitude(sub[i]);
+    sums[2] += magnitude(vert[i]);
+    sums[3] += magnitude(avg[i]);
+    sums[4] += magnitude(pae[i]);
   }
-  std::uint64_t best = ~std::uint64_t(0);
   int chosen = 0;
-  for (int f = 0; f < 5; ++f) {
-    std::uint64_t sum = 0;
-    for (std::size_t i = 0; i < n; ++i) sum += magnitude(cand[f][i]);
-    if (sum < best) best = sum, chosen = f;
-  }
+  for (int f = 1; f < 5; ++f)
+    if (sums[f] < sums[chosen]) chosen = f;
+  const unsigned char* rows[5] = {cur, sub, vert, avg, pae};
   out[0] = static_cast<unsigned char>(chosen);
-  std::memcpy(out + 1, cand[chosen], n);
+  std::memcpy(out + 1, rows[chosen], n);
 }
 
 // A strip's deflate output goes to its slot of one buffer shared by all
@@ -94,7 +116,7 @@ struct Strip {
 void encodeStrip(const cv::Mat& pixels, int bits, int y0, int y1, bool first, bool last, Strip& strip) {
   const std::size_t samples = std::size_t(pixels.cols) * pixels.channels();
   const std::size_t rowBytes = samples * (bits / 8), bpp = std::size_t(pixels.channels()) * (bits / 8);
-  std::vector<unsigned char> above(rowBytes, 0), current(rowBytes), scratch(5 * rowBytes);
+  std::vector<unsigned char> above(rowBytes, 0), current(rowBytes), scratch(4 * rowBytes);
   std::vector<unsigned char> filtered(std::size_t(y1 - y0) * (rowBytes + 1));
   if (y0 > 0) quantiseRow(pixels.ptr<float>(y0 - 1), samples, bits, above.data());
   for (int y = y0; y < y1; ++y) {
