@@ -1,5 +1,6 @@
 #include "NormalMapValue.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -16,6 +17,14 @@ NormalMapValue::NormalMapValue(cv::Mat normals, cv::Mat mask, NormalSpace space)
     throw std::invalid_argument("NormalMap values must be non-empty float32 3-channel images");
   if (!mask_.empty() && (mask_.type() != CV_8UC1 || mask_.size() != normals_.size()))
     throw std::invalid_argument("a NormalMap's mask must be 8-bit, one channel, and the size of the normals");
+}
+
+void NormalMapValue::setTileKeys(int tileSize, std::vector<Hash128> keys) {
+  const int across = (normals_.cols + tileSize - 1) / std::max(tileSize, 1), down = (normals_.rows + tileSize - 1) / std::max(tileSize, 1);
+  if (tileSize <= 0 || keys.size() != std::size_t(across) * std::size_t(down))
+    throw std::invalid_argument("a NormalMap's tile keys must cover its tile grid");
+  tileSize_ = tileSize;
+  tileKeys_ = std::move(keys);
 }
 
 std::size_t NormalMapValue::bytes() const {

@@ -1,8 +1,11 @@
 #pragma once
 #include <cstdint>
 
+#include <vector>
+
 #include <opencv2/core.hpp>
 
+#include "../Hash.h"
 #include "../Value.h"
 
 namespace skg {
@@ -33,10 +36,22 @@ public:
   bool hasMask() const { return !mask_.empty(); }
   NormalSpace space() const { return space_; }
 
+  // Content keys of the map's square tiles (row-major over the tile grid),
+  // when the node that made it knows them (ComputeContext.h, "Partial
+  // results"): a consumer that works tile by tile can then tell which tiles
+  // changed since its last compute. Set once, before the value is shared;
+  // not kept in the disk cache (a map read back has none, and consumers
+  // then recompute in full).
+  void setTileKeys(int tileSize, std::vector<Hash128> keys);
+  int tileSize() const { return tileSize_; }
+  const std::vector<Hash128>& tileKeys() const { return tileKeys_; }
+
 private:
   cv::Mat normals_;
   cv::Mat mask_;
   NormalSpace space_;
+  int tileSize_ = 0;
+  std::vector<Hash128> tileKeys_;
 };
 
 }  // namespace skg

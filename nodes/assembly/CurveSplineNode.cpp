@@ -33,6 +33,7 @@ Hash128 keyOf(std::string_view what, std::initializer_list<Hash128> parts, std::
 // computed again; every other tile is copied as it was.
 struct SplineRun {
   int sharesComputed = 0, tilesComputed = 0, tiles = 0;
+  std::vector<Hash128> tileKeys;  // carried on the output for consumers that work by tile
 };
 
 cv::Mat splineWithPartials(const ComputeContext& ctx, const Hash128& curvedKey, const cv::Mat& curved, const std::vector<cv::Mat>& images,
@@ -63,6 +64,7 @@ cv::Mat splineWithPartials(const ComputeContext& ctx, const Hash128& curvedKey, 
   for (const auto& s : shares) all.push_back(&s->data());
   cv::Mat out(size, CV_32FC3);
   run.tiles = splineTileCount(size);
+  run.tileKeys.resize(static_cast<std::size_t>(run.tiles));
   std::atomic<int> computed{0};
   skg::parallelFor(cv::Range(0, run.tiles), [&](const cv::Range& r) {
     for (int t = r.start; t < r.end; ++t) {
@@ -72,9 +74,10 @@ cv::Mat splineWithPartials(const ComputeContext& ctx, const Hash128& curvedKey, 
       for (std::size_t k = 0; k < all.size(); ++k)
         if (all[k]->has(t)) h.append(shareKeys[k]);
       const cv::Rect rect = splineTileRect(size, t);
+      run.tileKeys[static_cast<std::size_t>(t)] = h.finish();
       bool made = false;
       const auto tile = findOrMakePartial<cv::Mat>(
-          ctx, h.finish(),
+          ctx, run.tileKeys[static_cast<std::size_t>(t)],
           [&] {
             sumSharesIntoTile(all, t, out);
             out(rect).setTo(cv::Scalar(0, 0, 1), curved(rect) < 0);
@@ -160,8 +163,8 @@ NodeTypeInfo makeCurveSplineNode() {
     int levels = static_cast<int>(p.getInt("levels"));
     if (levels <= 0) levels = splineLevels(size);
     cv::Mat out;
+    SplineRun run;
     if (ctx.keepsPartials()) {
-      SplineRun run;
       out = splineWithPartials(ctx, curvedKey, curved, images, imageHashes, levels, run);
       ctx.setReport({{"shares_computed", run.sharesComputed}, {"tiles_computed", run.tilesComputed}, {"tiles", run.tiles}});
     } else {
@@ -170,7 +173,9 @@ NodeTypeInfo makeCurveSplineNode() {
       out.setTo(cv::Scalar(0, 0, 1), curved < 0);
     }
     ctx.progress(0.95);
-    ctx.setOutput("normals", std::make_shared<NormalMapValue>(std::move(out), curved >= 0));
+    auto face = std::make_shared<NormalMapValue>(std::move(out), curved >= 0);
+    if (!run.tileKeys.empty()) face->setTileKeys(kSplineTile, std::move(run.tileKeys));
+    ctx.setOutput("normals", std::move(face));
   });
   return t;
 }

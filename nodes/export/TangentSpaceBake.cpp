@@ -32,18 +32,37 @@ glm::vec3 sampleBilinear(const cv::Mat& map, float u, float v) {
 // The bake's guard against a zero vector (its frame sums are of order 1).
 constexpr float kMinLength = 1e-12f;
 
+// out and coverage hold the window `clip` of a map of `map` texels (their
+// row 0, column 0 is the clip's corner).
 struct BakeContext {
   const TangentMesh& mesh;
   const TangentFramesData& paper;
   const cv::Mat& detail;
-  cv::Mat& out;
-  cv::Mat& coverage;
+  mutable cv::Mat out;  // headers: writing through them writes the map's pixels
+  mutable cv::Mat coverage;
+  cv::Size map;
+  cv::Rect clip;
 };
 
-// One triangle's texels within rows [rowBegin, rowEnd).
-void rasterise(const BakeContext& c, std::size_t f, int rowBegin, int rowEnd) {
+// The texels a triangle's UV footprint can cover (centres inside its box).
+cv::Rect triangleBox(const TangentMesh& mesh, std::size_t f, cv::Size map) {
+  const glm::uvec3 tri = mesh.mesh.triangles[f];
+  float xs[3], ys[3];
+  for (int k = 0; k < 3; ++k) {
+    const glm::vec2 uv = mesh.mesh.uvs[tri[k]];
+    xs[k] = uv.x * map.width - 0.5f;
+    ys[k] = (1.0f - uv.y) * map.height - 0.5f;
+  }
+  const int x0 = static_cast<int>(std::ceil(std::min({xs[0], xs[1], xs[2]}))), x1 = static_cast<int>(std::floor(std::max({xs[0], xs[1], xs[2]})));
+  const int y0 = static_cast<int>(std::ceil(std::min({ys[0], ys[1], ys[2]}))), y1 = static_cast<int>(std::floor(std::max({ys[0], ys[1], ys[2]})));
+  if (!(x1 >= x0 && y1 >= y0)) return {};
+  return cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+}
+
+// One triangle's texels inside the context's clip.
+void rasterise(const BakeContext& c, std::size_t f) {
   const glm::uvec3 tri = c.mesh.mesh.triangles[f];
-  const int W = c.out.cols, H = c.out.rows;
+  const int W = c.map.width, H = c.map.height;
   glm::vec2 p[3];
   for (int k = 0; k < 3; ++k) {
     const glm::vec2 uv = c.mesh.mesh.uvs[tri[k]];
@@ -51,10 +70,10 @@ void rasterise(const BakeContext& c, std::size_t f, int rowBegin, int rowEnd) {
   }
   const float area = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[1].y - p[0].y) * (p[2].x - p[0].x);
   if (!(std::abs(area) > 1e-12f)) return;
-  const int x0 = std::max(0, static_cast<int>(std::ceil(std::min({p[0].x, p[1].x, p[2].x}))));
-  const int x1 = std::min(W - 1, static_cast<int>(std::floor(std::max({p[0].x, p[1].x, p[2].x}))));
-  const int y0 = std::max(rowBegin, static_cast<int>(std::ceil(std::min({p[0].y, p[1].y, p[2].y}))));
-  const int y1 = std::min(rowEnd - 1, static_cast<int>(std::floor(std::max({p[0].y, p[1].y, p[2].y}))));
+  const int x0 = std::max(c.clip.x, static_cast<int>(std::ceil(std::min({p[0].x, p[1].x, p[2].x}))));
+  const int x1 = std::min(c.clip.x + c.clip.width - 1, static_cast<int>(std::floor(std::max({p[0].x, p[1].x, p[2].x}))));
+  const int y0 = std::max(c.clip.y, static_cast<int>(std::ceil(std::min({p[0].y, p[1].y, p[2].y}))));
+  const int y1 = std::min(c.clip.y + c.clip.height - 1, static_cast<int>(std::floor(std::max({p[0].y, p[1].y, p[2].y}))));
   glm::vec3 dU[3], dV[3], Nuv[3], T[3], N[3];
   float sign = 0;
   for (int k = 0; k < 3; ++k) {
@@ -68,8 +87,8 @@ void rasterise(const BakeContext& c, std::size_t f, int rowBegin, int rowEnd) {
   }
   sign = sign < 0 ? -1.0f : 1.0f;
   for (int y = y0; y <= y1; ++y) {
-    cv::Vec3f* row = c.out.ptr<cv::Vec3f>(y);
-    std::uint8_t* cov = c.coverage.ptr<std::uint8_t>(y);
+    cv::Vec3f* row = c.out.ptr<cv::Vec3f>(y - c.clip.y) - c.clip.x;
+    std::uint8_t* cov = c.coverage.ptr<std::uint8_t>(y - c.clip.y) - c.clip.x;
     for (int x = x0; x <= x1; ++x) {
       const glm::vec2 q{static_cast<float>(x), static_cast<float>(y)};
       auto edge = [&q](const glm::vec2& a, const glm::vec2& b) { return (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x); };
@@ -154,13 +173,47 @@ TangentSpaceBakeResult bakeTangentSpaceNormals(const TangentMesh& mesh, const Ta
     if (!(hi >= 0 && lo <= H - 1)) continue;
     for (int b = b0; b <= b1; ++b) inBand[b].push_back(static_cast<std::uint32_t>(f));
   }
-  const BakeContext ctx{mesh, paper, detail, r.normals, r.coverage};
   skg::parallelFor(cv::Range(0, bands), [&](const cv::Range& range) {
-    for (int b = range.start; b < range.end; ++b)
-      for (std::uint32_t f : inBand[b]) rasterise(ctx, f, b * kBandRows, std::min(H, (b + 1) * kBandRows));
+    for (int b = range.start; b < range.end; ++b) {
+      const cv::Rect clip(0, b * kBandRows, W, std::min(H, (b + 1) * kBandRows) - b * kBandRows);
+      const BakeContext ctx{mesh, paper, detail, r.normals(clip), r.coverage(clip), {W, H}, clip};
+      for (std::uint32_t f : inBand[b]) rasterise(ctx, f);
+    }
   });
   dilateNormals(r.normals, r.coverage, o.padding);
   return r;
+}
+
+int bakeTileHalo(const TangentSpaceBakeOptions& options) { return options.padding + 2; }
+
+std::vector<std::vector<std::uint32_t>> trianglesByTile(const TangentMesh& mesh, cv::Size map, int tile, int halo) {
+  const int across = (map.width + tile - 1) / tile, down = (map.height + tile - 1) / tile;
+  std::vector<std::vector<std::uint32_t>> bins(std::size_t(across) * std::size_t(down));
+  for (std::size_t f = 0; f < mesh.mesh.triangles.size(); ++f) {
+    const cv::Rect box = triangleBox(mesh, f, map);
+    if (box.empty()) continue;
+    const cv::Rect grown = cv::Rect(box.x - halo, box.y - halo, box.width + 2 * halo, box.height + 2 * halo) & cv::Rect(0, 0, map.width, map.height);
+    if (grown.empty()) continue;
+    for (int ty = grown.y / tile; ty <= (grown.y + grown.height - 1) / tile; ++ty)
+      for (int tx = grown.x / tile; tx <= (grown.x + grown.width - 1) / tile; ++tx)
+        bins[std::size_t(ty) * across + tx].push_back(static_cast<std::uint32_t>(f));
+  }
+  return bins;
+}
+
+TangentSpaceBakeResult bakeTangentSpaceTile(const TangentMesh& mesh, const TangentFramesData& paper, const cv::Mat& detail,
+                                            const TangentSpaceBakeOptions& o, cv::Rect tile, const std::vector<std::uint32_t>& triangles) {
+  const cv::Size map = detail.size();
+  const int halo = bakeTileHalo(o);
+  const cv::Rect window = cv::Rect(tile.x - halo, tile.y - halo, tile.width + 2 * halo, tile.height + 2 * halo) & cv::Rect(0, 0, map.width, map.height);
+  TangentSpaceBakeResult w;
+  w.normals = cv::Mat(window.size(), CV_32FC3, cv::Scalar(0, 0, 1));
+  w.coverage = cv::Mat::zeros(window.size(), CV_8UC1);
+  const BakeContext ctx{mesh, paper, detail, w.normals, w.coverage, map, window};
+  for (std::uint32_t f : triangles) rasterise(ctx, f);  // in index order, as the whole map's bands are
+  dilateNormals(w.normals, w.coverage, o.padding);
+  const cv::Rect inside = tile - window.tl();
+  return {w.normals(inside).clone(), w.coverage(inside).clone()};
 }
 
 }  // namespace skg

@@ -19,6 +19,9 @@
 // The atlas's own seams are where the islands end: a texel belongs to one
 // triangle, and the padding repeats the island's border outward.
 
+#include <cstdint>
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 #include "graph_runtime/values/MeshValue.h"
@@ -42,6 +45,20 @@ struct TangentSpaceBakeResult {
 // mesh.sourceVertex. Throws std::invalid_argument on inconsistent inputs.
 TangentSpaceBakeResult bakeTangentSpaceNormals(const TangentMesh& mesh, const TangentFramesData& paperFrames,
                                                const cv::Mat& textureSpaceNormals, const TangentSpaceBakeOptions& options);
+
+// The same map one tile at a time (an editor's edit recomputes only the
+// tiles whose detail changed; TangentSpaceBakeNode.cpp). The output is the
+// detail map's size. A tile's texels depend on the detail map and the
+// triangles within bakeTileHalo() texels of it (the bilinear sample and the
+// padding's rings), so it is baked in that window, with the window's
+// triangles in index order (the whole map's order), and cut out: the same
+// texels, to the bit, as the whole map's (tested).
+int bakeTileHalo(const TangentSpaceBakeOptions& options);
+// Per tile of a `tile`-square grid over `map`, the triangles whose texels lie
+// within `halo` of it, in index order.
+std::vector<std::vector<std::uint32_t>> trianglesByTile(const TangentMesh& mesh, cv::Size map, int tile, int halo);
+TangentSpaceBakeResult bakeTangentSpaceTile(const TangentMesh& mesh, const TangentFramesData& paperFrames, const cv::Mat& textureSpaceNormals,
+                                            const TangentSpaceBakeOptions& options, cv::Rect tile, const std::vector<std::uint32_t>& triangles);
 
 // The dilation step on its own: `rings` rings of coverage grown outward on
 // CV_32FC3 unit normals (coverage 0 = empty; grown texels get 128).

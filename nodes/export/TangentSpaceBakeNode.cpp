@@ -1,16 +1,79 @@
 #include "TangentSpaceBakeNode.h"
 
 #include "TangentSpaceBake.h"
+#include "common/PartialValue.h"
 #include "graph_runtime/ComputeContext.h"
 #include "graph_runtime/CostLimits.h"
 #include "graph_runtime/values/NormalMapValue.h"
+#include "nodes/common/Parallel.h"
 
 namespace skg {
+namespace {
+
+constexpr int kVersion = 1;
+
+// Incremental in space (docs/architecture.md): when the detail map carries
+// tile keys (CurveSpline's output does) and partial results are kept, each
+// output tile is a partial result keyed by the mesh, the frames, the
+// options and the keys of the detail tiles within the bake's halo; after an
+// edit only tiles whose neighbourhood changed are baked again.
+struct TiledBake {
+  cv::Mat normals, coverage;
+  std::vector<Hash128> keys;
+  int computed = 0;
+};
+
+TiledBake bakeByTiles(const ComputeContext& ctx, const TangentMesh& mesh, const TangentFramesData& frames, const NormalMapValue& detail,
+                      const TangentSpaceBakeOptions& o) {
+  const cv::Size map = detail.normals().size();
+  const int tile = detail.tileSize(), halo = bakeTileHalo(o) + 1;  // + 1: the bilinear sample's neighbour
+  const int across = (map.width + tile - 1) / tile, down = (map.height + tile - 1) / tile;
+  const std::vector<std::vector<std::uint32_t>> bins = trianglesByTile(mesh, map, tile, halo);
+  TiledBake r;
+  r.normals.create(map, CV_32FC3);
+  r.coverage.create(map, CV_8UC1);
+  r.keys.resize(bins.size());
+  std::atomic<int> computed{0};
+  skg::parallelFor(cv::Range(0, static_cast<int>(bins.size())), [&](const cv::Range& range) {
+    for (int t = range.start; t < range.end; ++t) {
+      const int tx = t % across, ty = t / across;
+      const cv::Rect rect = cv::Rect(tx * tile, ty * tile, tile, tile) & cv::Rect(0, 0, map.width, map.height);
+      Hasher h;
+      h.append(std::string_view("TangentSpaceBake tile"));
+      h.append(static_cast<std::int64_t>(kVersion));
+      h.append(ctx.inputHash("mesh"));
+      h.append(ctx.inputHash("frames"));
+      for (std::int64_t v : {std::int64_t(o.padding), std::int64_t(map.width), std::int64_t(map.height), std::int64_t(tile), std::int64_t(t)}) h.append(v);
+      const int r0 = std::max(0, (rect.y - halo) / tile), r1 = std::min(down - 1, (rect.y + rect.height - 1 + halo) / tile);
+      const int c0 = std::max(0, (rect.x - halo) / tile), c1 = std::min(across - 1, (rect.x + rect.width - 1 + halo) / tile);
+      for (int y = r0; y <= r1; ++y)
+        for (int x = c0; x <= c1; ++x) h.append(detail.tileKeys()[std::size_t(y) * across + x]);
+      r.keys[static_cast<std::size_t>(t)] = h.finish();
+      bool made = false;
+      const auto baked = findOrMakePartial<TangentSpaceBakeResult>(
+          ctx, r.keys[static_cast<std::size_t>(t)],
+          [&] {
+            TangentSpaceBakeResult b = bakeTangentSpaceTile(mesh, frames, detail.normals(), o, rect, bins[static_cast<std::size_t>(t)]);
+            const std::size_t bytes = b.normals.total() * b.normals.elemSize() + b.coverage.total();
+            return std::make_shared<PartialValue<TangentSpaceBakeResult>>(std::move(b), bytes);
+          },
+          &made);
+      if (made) ++computed;
+      baked->data().normals.copyTo(r.normals(rect));
+      baked->data().coverage.copyTo(r.coverage(rect));
+    }
+  });
+  r.computed = computed;
+  return r;
+}
+
+}  // namespace
 
 NodeTypeInfo makeTangentSpaceBakeNode() {
   NodeTypeInfo t;
   t.name = "TangentSpaceBake";
   t.category = "Export";
+  t.version = kVersion;
   t.doc = "Re-expresses a texture-space detail map as the mesh's MikkTSpace tangent-space normal map (Blender, Unreal, Unity, "
           "Marmoset, glTF), with edge padding; shaded with TangentBake's mikktspace basis it looks as the paper basis shows "
           "the detail map.";
@@ -45,7 +108,18 @@ NodeTypeInfo makeTangentSpaceBakeNode() {
     const double w = o.width ? o.width : detail->normals().cols, h = o.height ? o.height : detail->normals().rows;
     // The map, its coverage and one coverage copy for the padding.
     ctx.checkCost({w * h * o.padding * 4e-9, w * h * 14.0, "TangentSpaceBake at " + sizeText(w, h), "lower width and height"});
-    TangentSpaceBakeResult r = bakeTangentSpaceNormals(withMikkTSpaceTangents(mesh->mesh()), frames->frames(), detail->normals(), o);
+    const TangentMesh tangentMesh = withMikkTSpaceTangents(mesh->mesh());
+    const bool sameSize = (o.width == 0 || o.width == detail->normals().cols) && (o.height == 0 || o.height == detail->normals().rows);
+    if (ctx.keepsPartials() && detail->tileSize() > 0 && sameSize) {
+      TiledBake r = bakeByTiles(ctx, tangentMesh, frames->frames(), *detail, o);
+      ctx.setReport({{"tiles_computed", r.computed}, {"tiles", static_cast<int>(r.keys.size())}});
+      cv::Mat islands = r.coverage == 255;
+      auto out = std::make_shared<NormalMapValue>(std::move(r.normals), std::move(islands), NormalSpace::Tangent);
+      out->setTileKeys(detail->tileSize(), std::move(r.keys));
+      ctx.setOutput("normals", std::move(out));
+      return;
+    }
+    TangentSpaceBakeResult r = bakeTangentSpaceNormals(tangentMesh, frames->frames(), detail->normals(), o);
     cv::Mat islands = r.coverage == 255;
     ctx.setOutput("normals", std::make_shared<NormalMapValue>(std::move(r.normals), std::move(islands), NormalSpace::Tangent));
   });

@@ -1,7 +1,9 @@
 // Incremental recompute in space: after an edit to one region's growth,
 // CurveSpline computes that region's share and the tiles it reaches only,
-// and the face map is the same, to the bit, as a cook from nothing, either
-// keeping partial results or not (skingraph-cook's one-shot path).
+// TangentSpaceBake the tiles whose detail changed, and the face map and its
+// bake are the same, to the bit, as a cook from nothing, either keeping
+// partial results or not (skingraph-cook's one-shot path, which bakes the
+// map in one piece).
 #include <gtest/gtest.h>
 
 #include "BuiltinNodes.h"
@@ -13,17 +15,26 @@ using namespace skg;
 
 namespace {
 
+// The face map and its MikkTSpace bake (TangentSpaceBake, tile by tile
+// when the face map carries tile keys), with the nodes' reports.
 struct SplineCook {
-  cv::Mat normals;
-  nlohmann::json report;
+  cv::Mat normals, baked, bakedMask;
+  nlohmann::json report, bakeReport;
 };
 
 SplineCook cookSpline(Evaluator& evaluator, const Graph& graph) {
-  const CookResult r = evaluator.cook(graph, {"spline"});
+  const CookResult r = evaluator.cook(graph, {"spline", "bake_mikktspace"});
   EXPECT_TRUE(r.ok);
   if (!r.ok) return {};
   const auto face = std::static_pointer_cast<const NormalMapValue>(r.results.at("spline")->outputs.at(0));
-  return {face->normals(), r.nodes.at("spline").report};
+  const auto baked = std::static_pointer_cast<const NormalMapValue>(r.results.at("bake_mikktspace")->outputs.at(0));
+  return {face->normals(), baked->normals(), baked->mask(), r.nodes.at("spline").report, r.nodes.at("bake_mikktspace").report};
+}
+
+bool identical(const cv::Mat& a, const cv::Mat& b);
+
+bool sameCook(const SplineCook& a, const SplineCook& b) {
+  return identical(a.normals, b.normals) && identical(a.baked, b.baked) && identical(a.bakedMask, b.bakedMask);
 }
 
 bool identical(const cv::Mat& a, const cv::Mat& b) {
@@ -45,20 +56,27 @@ TEST(CurveSplineIncremental, AnEditToOneRegionRecomputesItsShareAndTheTilesItRea
   EXPECT_EQ(first.report.value("shares_computed", -1), 4);
   const int tiles = first.report.value("tiles", 0);
   EXPECT_EQ(first.report.value("tiles_computed", -1), tiles);
+  EXPECT_EQ(first.bakeReport.value("tiles_computed", -1), tiles) << "TangentSpaceBake works by tile on a face map with tile keys";
 
   // Each edit computes one share and the tiles that share reaches (the
   // cheeks, on both sides of the face, reach nearly every tile at this size;
   // the other regions about half). Each result is checked against a cook
   // keeping no partial results (the one-shot path); the last also against a
   // cook from nothing that keeps them.
-  int recomputedInAll = 0;
+  // The bake's tiles read their neighbours' detail (its padding and bilinear
+  // sample reach 19 texels past a tile), so an edit rebakes the changed
+  // tiles and the ring around them: at this size most of the map.
+  int recomputedInAll = 0, rebakedInAll = 0;
   for (const std::string region : {"forehead", "nose", "cheek", "chin"}) {
     SCOPED_TRACE(region);
     graph.setParam("grow_" + region, "seed", ParamValue(std::int64_t(900)));
     const SplineCook edited = cookSpline(incremental, graph);
     EXPECT_EQ(edited.report.value("shares_computed", -1), 1) << "only the edited region's share";
     const int recomputed = edited.report.value("tiles_computed", -1);
-    std::printf("edit to %s: %d of %d tiles computed again\n", region.c_str(), recomputed, tiles);
+    const int rebaked = edited.bakeReport.value("tiles_computed", -1);
+    std::printf("edit to %s: %d of %d spline tiles and %d bake tiles computed again\n", region.c_str(), recomputed, tiles, rebaked);
+    EXPECT_GT(rebaked, 0);
+    rebakedInAll += rebaked;
     EXPECT_GT(recomputed, 0);
     if (region != "cheek") {
       EXPECT_LT(recomputed, tiles) << "tiles the region does not reach are kept";
@@ -68,12 +86,13 @@ TEST(CurveSplineIncremental, AnEditToOneRegionRecomputesItsShareAndTheTilesItRea
 
     MemoryCache none(0);
     Evaluator oneShot(none);
-    EXPECT_TRUE(identical(edited.normals, cookSpline(oneShot, graph).normals)) << "incremental equals a one-shot full cook";
+    EXPECT_TRUE(sameCook(edited, cookSpline(oneShot, graph))) << "incremental equals a one-shot full cook (the bake in one piece)";
     if (region == "chin") {
       MemoryCache fresh(4ull << 30);
       Evaluator fromNothing(fresh);
-      EXPECT_TRUE(identical(edited.normals, cookSpline(fromNothing, graph).normals)) << "and a full cook keeping partial results";
+      EXPECT_TRUE(sameCook(edited, cookSpline(fromNothing, graph))) << "and a full cook keeping partial results";
     }
   }
   EXPECT_LT(recomputedInAll, 3 * tiles) << "four edits cost less than three full splines";
+  EXPECT_LT(rebakedInAll, 4 * tiles) << "some edits keep bake tiles";
 }
