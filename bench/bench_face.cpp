@@ -91,23 +91,31 @@ void BM_CurveSpline4096x2048(benchmark::State& state) {
 }
 BENCHMARK(BM_CurveSpline4096x2048)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 
-// CurveSpline after an edit to one region's growth (its seed), keeping
-// partial results as the editor does: the spline node's own time, from the
-// edit's cook (the region's growth is computed again first and not counted).
+// CurveSpline and TangentSpaceBake after an edit to one region's growth
+// (its seed), keeping partial results as the editor does: the spline's own
+// time (manual time) and the bake's (counter bake_ms), from the edit's cook
+// (the region's growth is computed again first and not counted), with the
+// tiles each computed again.
 void BM_CurveSplineAfterOneRegionEdit(benchmark::State& state) {
   FaceFixture& f = faceFixture();
   const std::string region = std::vector<std::string>{"forehead", "nose", "cheek", "chin"}[static_cast<std::size_t>(state.range(0))];
   Graph g = f.graph;
   int seed = 500;
+  if (!f.evaluator.cook(g, {"spline", "bake_mikktspace"}).ok) state.SkipWithError("the bake did not cook");  // every tile cached once
+  double bakeMs = 0;
   for (auto _ : state) {
     g.setParam("grow_" + region, "seed", ParamValue(static_cast<std::int64_t>(++seed)));
-    const CookResult r = f.evaluator.cook(g, {"spline"});
+    const CookResult r = f.evaluator.cook(g, {"spline", "bake_mikktspace"});
     if (!r.ok) state.SkipWithError("the edit did not cook");
     const NodeStatus& s = r.nodes.at("spline");
+    const NodeStatus& b = r.nodes.at("bake_mikktspace");
     state.SetIterationTime(s.seconds);
+    bakeMs += b.seconds * 1000.0;
     state.counters["tiles_computed"] = s.report.value("tiles_computed", 0);
     state.counters["tiles"] = s.report.value("tiles", 0);
+    state.counters["bake_tiles_computed"] = b.report.value("tiles_computed", 0);
   }
+  state.counters["bake_ms"] = bakeMs / double(state.iterations());
   state.SetLabel(region);
 }
 BENCHMARK(BM_CurveSplineAfterOneRegionEdit)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(3);
