@@ -33,37 +33,50 @@ TiledBake bakeByTiles(const ComputeContext& ctx, const TangentMesh& mesh, const 
   r.normals.create(map, CV_32FC3);
   r.coverage.create(map, CV_8UC1);
   r.keys.resize(bins.size());
-  std::atomic<int> computed{0};
+  // Every tile's key, and what the cache holds already.
+  std::vector<std::shared_ptr<const PartialValue<TangentSpaceBakeResult>>> found(bins.size());
+  std::vector<cv::Rect> rects(bins.size());
+  int missing = 0;
+  for (int t = 0; t < static_cast<int>(bins.size()); ++t) {
+    const int tx = t % across, ty = t / across;
+    const cv::Rect rect = cv::Rect(tx * tile, ty * tile, tile, tile) & cv::Rect(0, 0, map.width, map.height);
+    rects[static_cast<std::size_t>(t)] = rect;
+    Hasher h;
+    h.append(std::string_view("TangentSpaceBake tile"));
+    h.append(static_cast<std::int64_t>(kVersion));
+    h.append(ctx.inputHash("mesh"));
+    h.append(ctx.inputHash("frames"));
+    for (std::int64_t v : {std::int64_t(o.padding), std::int64_t(map.width), std::int64_t(map.height), std::int64_t(tile), std::int64_t(t)}) h.append(v);
+    const int r0 = std::max(0, (rect.y - halo) / tile), r1 = std::min(down - 1, (rect.y + rect.height - 1 + halo) / tile);
+    const int c0 = std::max(0, (rect.x - halo) / tile), c1 = std::min(across - 1, (rect.x + rect.width - 1 + halo) / tile);
+    for (int y = r0; y <= r1; ++y)
+      for (int x = c0; x <= c1; ++x) h.append(detail.tileKeys()[std::size_t(y) * across + x]);
+    r.keys[static_cast<std::size_t>(t)] = h.finish();
+    found[static_cast<std::size_t>(t)] = std::dynamic_pointer_cast<const PartialValue<TangentSpaceBakeResult>>(ctx.findPartial(r.keys[static_cast<std::size_t>(t)]));
+    missing += !found[static_cast<std::size_t>(t)];
+  }
+  // Most tiles missing (a first bake, or an edit that reaches most of the
+  // map): bake the map in one piece, which costs less than its tiles'
+  // windows together, and keep its tiles (the same texels as the tiles').
+  TangentSpaceBakeResult whole;
+  if (missing * 2 > static_cast<int>(bins.size())) whole = bakeTangentSpaceNormals(mesh, frames, detail.normals(), o);
   skg::parallelFor(cv::Range(0, static_cast<int>(bins.size())), [&](const cv::Range& range) {
     for (int t = range.start; t < range.end; ++t) {
-      const int tx = t % across, ty = t / across;
-      const cv::Rect rect = cv::Rect(tx * tile, ty * tile, tile, tile) & cv::Rect(0, 0, map.width, map.height);
-      Hasher h;
-      h.append(std::string_view("TangentSpaceBake tile"));
-      h.append(static_cast<std::int64_t>(kVersion));
-      h.append(ctx.inputHash("mesh"));
-      h.append(ctx.inputHash("frames"));
-      for (std::int64_t v : {std::int64_t(o.padding), std::int64_t(map.width), std::int64_t(map.height), std::int64_t(tile), std::int64_t(t)}) h.append(v);
-      const int r0 = std::max(0, (rect.y - halo) / tile), r1 = std::min(down - 1, (rect.y + rect.height - 1 + halo) / tile);
-      const int c0 = std::max(0, (rect.x - halo) / tile), c1 = std::min(across - 1, (rect.x + rect.width - 1 + halo) / tile);
-      for (int y = r0; y <= r1; ++y)
-        for (int x = c0; x <= c1; ++x) h.append(detail.tileKeys()[std::size_t(y) * across + x]);
-      r.keys[static_cast<std::size_t>(t)] = h.finish();
-      bool made = false;
-      const auto baked = findOrMakePartial<TangentSpaceBakeResult>(
-          ctx, r.keys[static_cast<std::size_t>(t)],
-          [&] {
-            TangentSpaceBakeResult b = bakeTangentSpaceTile(mesh, frames, detail.normals(), o, rect, bins[static_cast<std::size_t>(t)]);
-            const std::size_t bytes = b.normals.total() * b.normals.elemSize() + b.coverage.total();
-            return std::make_shared<PartialValue<TangentSpaceBakeResult>>(std::move(b), bytes);
-          },
-          &made);
-      if (made) ++computed;
-      baked->data().normals.copyTo(r.normals(rect));
-      baked->data().coverage.copyTo(r.coverage(rect));
+      const cv::Rect rect = rects[static_cast<std::size_t>(t)];
+      auto tileValue = found[static_cast<std::size_t>(t)];
+      if (!tileValue) {
+        TangentSpaceBakeResult b = whole.normals.empty()
+                                       ? bakeTangentSpaceTile(mesh, frames, detail.normals(), o, rect, bins[static_cast<std::size_t>(t)])
+                                       : TangentSpaceBakeResult{whole.normals(rect).clone(), whole.coverage(rect).clone()};
+        const std::size_t bytes = b.normals.total() * b.normals.elemSize() + b.coverage.total();
+        tileValue = std::make_shared<PartialValue<TangentSpaceBakeResult>>(std::move(b), bytes);
+        ctx.storePartial(r.keys[static_cast<std::size_t>(t)], tileValue);
+      }
+      tileValue->data().normals.copyTo(r.normals(rect));
+      tileValue->data().coverage.copyTo(r.coverage(rect));
     }
   });
-  r.computed = computed;
+  r.computed = missing;
   return r;
 }
 

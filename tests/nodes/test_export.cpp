@@ -315,3 +315,28 @@ TEST(SaveMesh, AVersion1GraphWithItsFramesLinkStillOpensAndTheLinkIsDropped) {
   bad["links"][2]["to"] = "save.tangents";
   EXPECT_THROW(graphFromJson(bad, registry, "bad.json"), std::exception);
 }
+
+TEST(TangentSpaceBake, TileByTileGivesTheWholeMapsTexels) {
+  // Every 64-texel tile baked in its window (TangentSpaceBakeNode's
+  // incremental path) against the whole map in one piece, to the bit, with
+  // padding that reaches across tiles.
+  const MeshData head = makeDefaultHead();
+  const TangentMesh mesh = withMikkTSpaceTangents(head);
+  const TangentFramesData paper = bakePaperFrames(head);
+  const cv::Mat detail = ripples(600, 300);
+  TangentSpaceBakeOptions o;
+  o.padding = 12;
+  const TangentSpaceBakeResult whole = bakeTangentSpaceNormals(mesh, paper, detail, o);
+  const int tile = 64, across = (600 + tile - 1) / tile;
+  const auto bins = trianglesByTile(mesh, detail.size(), tile, bakeTileHalo(o) + 1);
+  cv::Mat normals(detail.size(), CV_32FC3), coverage(detail.size(), CV_8UC1);
+  for (std::size_t t = 0; t < bins.size(); ++t) {
+    const cv::Rect rect = cv::Rect(int(t % across) * tile, int(t / across) * tile, tile, tile) & cv::Rect(0, 0, 600, 300);
+    const TangentSpaceBakeResult part = bakeTangentSpaceTile(mesh, paper, detail, o, rect, bins[t]);
+    part.normals.copyTo(normals(rect));
+    part.coverage.copyTo(coverage(rect));
+  }
+  EXPECT_EQ(std::memcmp(normals.data, whole.normals.data, normals.total() * normals.elemSize()), 0);
+  EXPECT_EQ(cv::countNonZero(coverage != whole.coverage), 0);
+  EXPECT_GT(cv::countNonZero(whole.coverage == 128), 1000) << "the padding is exercised";
+}
