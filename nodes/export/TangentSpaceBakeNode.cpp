@@ -55,9 +55,12 @@ TiledBake bakeByTiles(const ComputeContext& ctx, const TangentMesh& mesh, const 
     found[static_cast<std::size_t>(t)] = std::dynamic_pointer_cast<const PartialValue<TangentSpaceBakeResult>>(ctx.findPartial(r.keys[static_cast<std::size_t>(t)]));
     missing += !found[static_cast<std::size_t>(t)];
   }
-  // Most tiles missing (a first bake, or an edit that reaches most of the
-  // map): bake the map in one piece, which costs less than its tiles'
-  // windows together, and keep its tiles (the same texels as the tiles').
+  // Over half the tiles missing (a first bake, or an edit that reaches most
+  // of the map): bake the map in one piece and keep its tiles (the same
+  // texels as the tiles'). Below that the tiles' windows cost less than the
+  // one-piece bake's full-size buffers, which in an editor holding gigabytes
+  // of results are fresh memory (bench_face, CurveSplineAfterOneRegionEdit:
+  // 245 tiles by window 0.52 s, 441 in one piece 0.9-1.0 s).
   TangentSpaceBakeResult whole;
   if (missing * 2 > static_cast<int>(bins.size())) whole = bakeTangentSpaceNormals(mesh, frames, detail.normals(), o);
   skg::parallelFor(cv::Range(0, static_cast<int>(bins.size())), [&](const cv::Range& range) {
