@@ -52,6 +52,18 @@
 // the Error state; nodes downstream of it end in Error saying which input
 // failed; everything else still cooks.
 //
+// Partial results (incremental in space). A node whose hash changed still
+// computes as a whole, but its kernel may reuse pieces of an earlier compute:
+// it keys each piece (a region's share of a spline, a tile of a map) by a
+// content hash derived from exactly what the piece depends on, the content
+// hashes of the input values it reads (ComputeContext::inputHash), the
+// parameters it uses and its type's version, and looks it up before
+// computing it (ComputeContext::findPartial / storePartial). A piece found is
+// the piece it would compute, so compute stays pure and the result is the
+// same, bit for bit, as computing every piece; an edit then costs what it
+// changes in space, not the whole map. Pieces live in the memory cache under
+// the same budget and LRU, never on disk; with no budget none is kept.
+//
 // Status. Each node visited by a cook has a NodeStatus: dirty, computing (with
 // progress 0..1), clean (with its source: computed, memory or disk cache), or
 // error (with the message), plus its last compute time. A StatusBoard collects
