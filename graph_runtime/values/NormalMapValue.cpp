@@ -1,10 +1,10 @@
 #include "NormalMapValue.h"
 
-#include <algorithm>
 #include <stdexcept>
 #include <string>
 
 #include "../BinaryIO.h"
+#include "../TileGrid.h"
 
 namespace skg {
 
@@ -20,8 +20,7 @@ NormalMapValue::NormalMapValue(cv::Mat normals, cv::Mat mask, NormalSpace space)
 }
 
 void NormalMapValue::setTileKeys(int tileSize, std::vector<Hash128> keys) {
-  const int across = (normals_.cols + tileSize - 1) / std::max(tileSize, 1), down = (normals_.rows + tileSize - 1) / std::max(tileSize, 1);
-  if (tileSize <= 0 || keys.size() != std::size_t(across) * std::size_t(down))
+  if (tileSize <= 0 || keys.size() != std::size_t(TileGrid{normals_.size(), tileSize}.count()))
     throw std::invalid_argument("a NormalMap's tile keys must cover its tile grid");
   tileSize_ = tileSize;
   tileKeys_ = std::move(keys);

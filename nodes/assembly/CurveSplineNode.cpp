@@ -6,7 +6,6 @@
 #include "Regions.h"
 #include "common/PartialValue.h"
 #include "graph_runtime/ComputeContext.h"
-#include "graph_runtime/values/ImageValue.h"
 #include "graph_runtime/values/LabelMapValue.h"
 #include "graph_runtime/values/NormalMapValue.h"
 #include "nodes/common/Parallel.h"
@@ -63,7 +62,8 @@ cv::Mat splineWithPartials(const ComputeContext& ctx, const Hash128& curvedKey, 
   std::vector<const SplineShare*> all;
   for (const auto& s : shares) all.push_back(&s->data());
   cv::Mat out(size, CV_32FC3);
-  run.tiles = splineTileCount(size);
+  const TileGrid grid = splineTileGrid(size);
+  run.tiles = grid.count();
   run.tileKeys.resize(static_cast<std::size_t>(run.tiles));
   std::atomic<int> computed{0};
   skg::parallelFor(cv::Range(0, run.tiles), [&](const cv::Range& r) {
@@ -73,7 +73,7 @@ cv::Mat splineWithPartials(const ComputeContext& ctx, const Hash128& curvedKey, 
       h.append(keyOf("tile", {curvedKey}, {levels, t}));
       for (std::size_t k = 0; k < all.size(); ++k)
         if (all[k]->has(t)) h.append(shareKeys[k]);
-      const cv::Rect rect = splineTileRect(size, t);
+      const cv::Rect rect = grid.rect(t);
       run.tileKeys[static_cast<std::size_t>(t)] = h.finish();
       bool made = false;
       const auto tile = findOrMakePartial<cv::Mat>(

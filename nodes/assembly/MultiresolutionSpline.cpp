@@ -85,16 +85,6 @@ SplineWeights splineWeights(const cv::Mat& labels, int levels) {
   return w;
 }
 
-int splineTileCount(cv::Size size) {
-  return ((size.width + kSplineTile - 1) / kSplineTile) * ((size.height + kSplineTile - 1) / kSplineTile);
-}
-
-cv::Rect splineTileRect(cv::Size size, int tile) {
-  const int across = (size.width + kSplineTile - 1) / kSplineTile;
-  const cv::Rect r((tile % across) * kSplineTile, (tile / across) * kSplineTile, kSplineTile, kSplineTile);
-  return r & cv::Rect(0, 0, size.width, size.height);
-}
-
 namespace {
 
 // Region k's share, produced one band of up to kSplineTile rows at a time
@@ -194,14 +184,14 @@ void forShareBands(const cv::Mat& image, const cv::Mat& labels, int k, const Spl
 SplineShare splineShare(const cv::Mat& image, const cv::Mat& labels, int k, const SplineWeights& weights) {
   SplineShare out;
   out.size = labels.size();
-  out.tile.resize(static_cast<std::size_t>(splineTileCount(out.size)));
-  const int across = (out.size.width + kSplineTile - 1) / kSplineTile;
+  const TileGrid grid = splineTileGrid(out.size);
+  out.tile.resize(static_cast<std::size_t>(grid.count()));
   forShareBands(image, labels, k, weights, [&](const cv::Rect& band, const cv::Mat& values) {
     const int row = band.y / kSplineTile;
     skg::parallelFor(cv::Range(band.x / kSplineTile, (band.x + band.width - 1) / kSplineTile + 1), [&](const cv::Range& r) {
       for (int col = r.start; col < r.end; ++col) {
-        const int t = row * across + col;
-        const cv::Rect tileRect = splineTileRect(out.size, t), part = tileRect & band;
+        const int t = static_cast<int>(grid.index(col, row));
+        const cv::Rect tileRect = grid.rect(t), part = tileRect & band;
         bool any = false;
         for (int y = 0; y < part.height && !any; ++y) {
           const float* p = values.ptr<float>(part.y - band.y + y) + 3 * (part.x - band.x);
@@ -222,7 +212,7 @@ SplineShare splineShare(const cv::Mat& image, const cv::Mat& labels, int k, cons
 }
 
 void sumSharesIntoTile(const std::vector<const SplineShare*>& shares, int tile, cv::Mat& out) {
-  const cv::Rect rect = splineTileRect(out.size(), tile);
+  const cv::Rect rect = splineTileGrid(out.size()).rect(tile);
   for (int y = 0; y < rect.height; ++y) {
     cv::Vec3f* o = out.ptr<cv::Vec3f>(rect.y + y) + rect.x;
     for (int x = 0; x < rect.width; ++x) o[x] = cv::Vec3f(0, 0, 0);

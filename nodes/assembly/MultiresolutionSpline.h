@@ -7,6 +7,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "graph_runtime/TileGrid.h"
+
 namespace skg {
 
 // images: K CV_32FC3 unit normal maps of one size; labels: CV_32SC1 of that
@@ -62,8 +64,8 @@ struct SplineShare {
 };
 SplineShare splineShare(const cv::Mat& image, const cv::Mat& labels, int region, const SplineWeights& weights);
 
-int splineTileCount(cv::Size size);
-cv::Rect splineTileRect(cv::Size size, int tile);
+// The tiles of shares and of the output over a map of `size`.
+inline TileGrid splineTileGrid(cv::Size size) { return {size, kSplineTile}; }
 // Output tile `tile`: the shares summed in region order, renormalised, into
 // `out` (the whole map's matrix) at the tile's place.
 void sumSharesIntoTile(const std::vector<const SplineShare*>& shares, int tile, cv::Mat& out);

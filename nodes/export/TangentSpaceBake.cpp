@@ -9,6 +9,7 @@
 
 #include "common/NormalMaps.h"
 #include "common/Vectors.h"
+#include "graph_runtime/TileGrid.h"
 #include "nodes/common/Parallel.h"
 
 namespace skg {
@@ -187,16 +188,14 @@ TangentSpaceBakeResult bakeTangentSpaceNormals(const TangentMesh& mesh, const Ta
 int bakeTileHalo(const TangentSpaceBakeOptions& options) { return options.padding + 2; }
 
 std::vector<std::vector<std::uint32_t>> trianglesByTile(const TangentMesh& mesh, cv::Size map, int tile, int halo) {
-  const int across = (map.width + tile - 1) / tile, down = (map.height + tile - 1) / tile;
-  std::vector<std::vector<std::uint32_t>> bins(std::size_t(across) * std::size_t(down));
+  const TileGrid grid{map, tile};
+  std::vector<std::vector<std::uint32_t>> bins(static_cast<std::size_t>(grid.count()));
   for (std::size_t f = 0; f < mesh.mesh.triangles.size(); ++f) {
     const cv::Rect box = triangleBox(mesh, f, map);
     if (box.empty()) continue;
-    const cv::Rect grown = cv::Rect(box.x - halo, box.y - halo, box.width + 2 * halo, box.height + 2 * halo) & cv::Rect(0, 0, map.width, map.height);
-    if (grown.empty()) continue;
-    for (int ty = grown.y / tile; ty <= (grown.y + grown.height - 1) / tile; ++ty)
-      for (int tx = grown.x / tile; tx <= (grown.x + grown.width - 1) / tile; ++tx)
-        bins[std::size_t(ty) * across + tx].push_back(static_cast<std::uint32_t>(f));
+    const cv::Rect cells = grid.cellsNear(box, halo);
+    for (int ty = cells.y; ty < cells.y + cells.height; ++ty)
+      for (int tx = cells.x; tx < cells.x + cells.width; ++tx) bins[grid.index(tx, ty)].push_back(static_cast<std::uint32_t>(f));
   }
   return bins;
 }

@@ -4,6 +4,7 @@
 #include "common/PartialValue.h"
 #include "graph_runtime/ComputeContext.h"
 #include "graph_runtime/CostLimits.h"
+#include "graph_runtime/TileGrid.h"
 #include "graph_runtime/values/NormalMapValue.h"
 #include "nodes/common/Parallel.h"
 
@@ -26,31 +27,31 @@ struct TiledBake {
 TiledBake bakeByTiles(const ComputeContext& ctx, const TangentMesh& mesh, const TangentFramesData& frames, const NormalMapValue& detail,
                       const TangentSpaceBakeOptions& o) {
   const cv::Size map = detail.normals().size();
-  const int tile = detail.tileSize(), halo = bakeTileHalo(o) + 1;  // + 1: the bilinear sample's neighbour
-  const int across = (map.width + tile - 1) / tile, down = (map.height + tile - 1) / tile;
-  const std::vector<std::vector<std::uint32_t>> bins = trianglesByTile(mesh, map, tile, halo);
+  const TileGrid grid{map, detail.tileSize()};
+  const int halo = bakeTileHalo(o) + 1;  // + 1: the bilinear sample's neighbour
+  const std::vector<std::vector<std::uint32_t>> bins = trianglesByTile(mesh, map, grid.tile, halo);
   TiledBake r;
   r.normals.create(map, CV_32FC3);
   r.coverage.create(map, CV_8UC1);
   r.keys.resize(bins.size());
+  // What every tile depends on besides its detail: the mesh, the frames and the options.
+  Hasher common;
+  common.append(std::string_view("TangentSpaceBake tile"));
+  common.append(static_cast<std::int64_t>(kVersion));
+  common.append(ctx.inputHash("mesh"));
+  common.append(ctx.inputHash("frames"));
+  for (std::int64_t v : {std::int64_t(o.padding), std::int64_t(map.width), std::int64_t(map.height), std::int64_t(grid.tile)}) common.append(v);
+  const Hash128 base = common.finish();
   // Every tile's key, and what the cache holds already.
   std::vector<std::shared_ptr<const PartialValue<TangentSpaceBakeResult>>> found(bins.size());
-  std::vector<cv::Rect> rects(bins.size());
   int missing = 0;
-  for (int t = 0; t < static_cast<int>(bins.size()); ++t) {
-    const int tx = t % across, ty = t / across;
-    const cv::Rect rect = cv::Rect(tx * tile, ty * tile, tile, tile) & cv::Rect(0, 0, map.width, map.height);
-    rects[static_cast<std::size_t>(t)] = rect;
+  for (int t = 0; t < grid.count(); ++t) {
     Hasher h;
-    h.append(std::string_view("TangentSpaceBake tile"));
-    h.append(static_cast<std::int64_t>(kVersion));
-    h.append(ctx.inputHash("mesh"));
-    h.append(ctx.inputHash("frames"));
-    for (std::int64_t v : {std::int64_t(o.padding), std::int64_t(map.width), std::int64_t(map.height), std::int64_t(tile), std::int64_t(t)}) h.append(v);
-    const int r0 = std::max(0, (rect.y - halo) / tile), r1 = std::min(down - 1, (rect.y + rect.height - 1 + halo) / tile);
-    const int c0 = std::max(0, (rect.x - halo) / tile), c1 = std::min(across - 1, (rect.x + rect.width - 1 + halo) / tile);
-    for (int y = r0; y <= r1; ++y)
-      for (int x = c0; x <= c1; ++x) h.append(detail.tileKeys()[std::size_t(y) * across + x]);
+    h.append(base);
+    h.append(static_cast<std::int64_t>(t));
+    const cv::Rect cells = grid.cellsNear(grid.rect(t), halo);
+    for (int y = cells.y; y < cells.y + cells.height; ++y)
+      for (int x = cells.x; x < cells.x + cells.width; ++x) h.append(detail.tileKeys()[grid.index(x, y)]);
     r.keys[static_cast<std::size_t>(t)] = h.finish();
     found[static_cast<std::size_t>(t)] = std::dynamic_pointer_cast<const PartialValue<TangentSpaceBakeResult>>(ctx.findPartial(r.keys[static_cast<std::size_t>(t)]));
     missing += !found[static_cast<std::size_t>(t)];
@@ -65,7 +66,7 @@ TiledBake bakeByTiles(const ComputeContext& ctx, const TangentMesh& mesh, const 
   if (missing * 2 > static_cast<int>(bins.size())) whole = bakeTangentSpaceNormals(mesh, frames, detail.normals(), o);
   skg::parallelFor(cv::Range(0, static_cast<int>(bins.size())), [&](const cv::Range& range) {
     for (int t = range.start; t < range.end; ++t) {
-      const cv::Rect rect = rects[static_cast<std::size_t>(t)];
+      const cv::Rect rect = grid.rect(t);
       auto tileValue = found[static_cast<std::size_t>(t)];
       if (!tileValue) {
         TangentSpaceBakeResult b = whole.normals.empty()
@@ -126,18 +127,20 @@ NodeTypeInfo makeTangentSpaceBakeNode() {
     ctx.checkCost({w * h * o.padding * 4e-9, w * h * 14.0, "TangentSpaceBake at " + sizeText(w, h), "lower width and height"});
     const TangentMesh tangentMesh = withMikkTSpaceTangents(mesh->mesh());
     const bool sameSize = (o.width == 0 || o.width == detail->normals().cols) && (o.height == 0 || o.height == detail->normals().rows);
+    cv::Mat normals, coverage;
+    std::vector<Hash128> tileKeys;
     if (ctx.keepsPartials() && detail->tileSize() > 0 && sameSize) {
       TiledBake r = bakeByTiles(ctx, tangentMesh, frames->frames(), *detail, o);
       ctx.setReport({{"tiles_computed", r.computed}, {"tiles", static_cast<int>(r.keys.size())}});
-      cv::Mat islands = r.coverage == 255;
-      auto out = std::make_shared<NormalMapValue>(std::move(r.normals), std::move(islands), NormalSpace::Tangent);
-      out->setTileKeys(detail->tileSize(), std::move(r.keys));
-      ctx.setOutput("normals", std::move(out));
-      return;
+      normals = std::move(r.normals), coverage = std::move(r.coverage), tileKeys = std::move(r.keys);
+    } else {
+      TangentSpaceBakeResult r = bakeTangentSpaceNormals(tangentMesh, frames->frames(), detail->normals(), o);
+      normals = std::move(r.normals), coverage = std::move(r.coverage);
     }
-    TangentSpaceBakeResult r = bakeTangentSpaceNormals(tangentMesh, frames->frames(), detail->normals(), o);
-    cv::Mat islands = r.coverage == 255;
-    ctx.setOutput("normals", std::make_shared<NormalMapValue>(std::move(r.normals), std::move(islands), NormalSpace::Tangent));
+    cv::Mat islands = coverage == 255;
+    auto out = std::make_shared<NormalMapValue>(std::move(normals), std::move(islands), NormalSpace::Tangent);
+    if (!tileKeys.empty()) out->setTileKeys(detail->tileSize(), std::move(tileKeys));
+    ctx.setOutput("normals", std::move(out));
   });
   return t;
 }

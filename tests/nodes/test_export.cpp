@@ -15,6 +15,7 @@
 #include "export/GltfWriter.h"
 #include "export/ObjWriter.h"
 #include "export/TangentSpaceBake.h"
+#include "graph_runtime/TileGrid.h"
 #include "io/ImageFile.h"
 #include "mesh/DefaultHead.h"
 #include "mesh/MeshFile.h"
@@ -327,11 +328,11 @@ TEST(TangentSpaceBake, TileByTileGivesTheWholeMapsTexels) {
   TangentSpaceBakeOptions o;
   o.padding = 12;
   const TangentSpaceBakeResult whole = bakeTangentSpaceNormals(mesh, paper, detail, o);
-  const int tile = 64, across = (600 + tile - 1) / tile;
-  const auto bins = trianglesByTile(mesh, detail.size(), tile, bakeTileHalo(o) + 1);
+  const TileGrid grid{detail.size(), 64};
+  const auto bins = trianglesByTile(mesh, detail.size(), grid.tile, bakeTileHalo(o) + 1);
   cv::Mat normals(detail.size(), CV_32FC3), coverage(detail.size(), CV_8UC1);
   for (std::size_t t = 0; t < bins.size(); ++t) {
-    const cv::Rect rect = cv::Rect(int(t % across) * tile, int(t / across) * tile, tile, tile) & cv::Rect(0, 0, 600, 300);
+    const cv::Rect rect = grid.rect(static_cast<int>(t));
     const TangentSpaceBakeResult part = bakeTangentSpaceTile(mesh, paper, detail, o, rect, bins[t]);
     part.normals.copyTo(normals(rect));
     part.coverage.copyTo(coverage(rect));
