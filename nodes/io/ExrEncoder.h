@@ -24,19 +24,15 @@
 // Half samples are converted with round-to-nearest-even (IEEE 754),
 // overflow to infinity and NaN kept a NaN.
 
-#include <cstddef>
-#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
-namespace skg {
+#include "ByteSink.h"
 
-// Receives the file's bytes in order (so a large file goes straight to disk
-// with no copy of the whole of it in memory).
-using ByteSink = std::function<void(const unsigned char* bytes, std::size_t size)>;
+namespace skg {
 
 // 1-4 channel float32 pixels, stored as float or half. Throws
 // std::invalid_argument for anything else.

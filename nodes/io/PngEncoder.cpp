@@ -156,8 +156,7 @@ std::size_t stripCapacity(std::size_t bytes) {
 
 }  // namespace
 
-void encodePng(const cv::Mat& pixels, int bits, const PngMetadata& metadata,
-               const std::function<void(const unsigned char*, std::size_t)>& sink) {
+void encodePng(const cv::Mat& pixels, int bits, const PngMetadata& metadata, const ByteSink& sink) {
   if (pixels.empty() || pixels.depth() != CV_32F || pixels.channels() < 1 || pixels.channels() > 4)
     throw std::invalid_argument("PNG: only float32 images of 1-4 channels can be encoded");
   if (bits != 8 && bits != 16) throw std::invalid_argument("PNG: 8 or 16 bits per sample");

@@ -24,13 +24,13 @@
 // Pixels are quantised from float in [0, 1] to round(v * max) clamped, as
 // OpenImageIO does, so files decode to the same integers as before.
 
-#include <cstddef>
-#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
+
+#include "ByteSink.h"
 
 namespace skg {
 
@@ -42,8 +42,7 @@ struct PngMetadata {
 // Encodes 1-4 channel float32 pixels (channel order as stored: gray,
 // gray+alpha, RGB or RGBA) at 8 or 16 bits per sample, handing the file's
 // bytes to `sink` in order. Throws std::invalid_argument for anything else.
-void encodePng(const cv::Mat& pixels, int bitsPerSample, const PngMetadata& metadata,
-               const std::function<void(const unsigned char*, std::size_t)>& sink);
+void encodePng(const cv::Mat& pixels, int bitsPerSample, const PngMetadata& metadata, const ByteSink& sink);
 std::vector<unsigned char> encodePng(const cv::Mat& pixels, int bitsPerSample, const PngMetadata& metadata);
 
 }  // namespace skg
