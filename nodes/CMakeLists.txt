@@ -11,6 +11,7 @@ add_library(skingraph_nodes STATIC
   io/ImageParams.cpp
   io/NormalEncoding.cpp
   io/ExrEncoder.cpp
+  io/HuffmanDeflate.cpp
   io/PngEncoder.cpp
 )
 target_include_directories(skingraph_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

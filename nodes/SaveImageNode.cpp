@@ -6,6 +6,7 @@
 #include "graph_runtime/values/ImageValue.h"
 #include "graph_runtime/values/LabelMapValue.h"
 #include "graph_runtime/values/NormalMapValue.h"
+#include "nodes/common/Parallel.h"
 #include "io/ImageParams.h"
 
 namespace skg {
@@ -78,7 +79,7 @@ NodeTypeInfo makeSaveImageNode() {
         pixels = nm->normals();  // written as is (the writer copies only what it re-encodes)
         if (conv == NormalConvention::DirectX) {
           pixels = pixels.clone();
-          pixels.forEach<cv::Vec3f>([](cv::Vec3f& n, const int*) { n[1] = -n[1]; });
+          forEachPixel<cv::Vec3f>(pixels, [](cv::Vec3f& n) { n[1] = -n[1]; });
         }
       } else {
         pixels = encodeNormals(nm->normals(), conv);

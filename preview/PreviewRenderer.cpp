@@ -10,6 +10,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "LobeTable.h"
+#include "nodes/common/Parallel.h"
 #include "PreviewShaders.h"
 
 namespace skg {
@@ -135,7 +136,7 @@ void PreviewRenderer::setAlbedo(const cv::Mat& albedo) {
   gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
   for (int i = 0;; ++i) {
     cv::Mat encoded = level.clone();
-    encoded.forEach<cv::Vec4f>([](cv::Vec4f& p, const int*) {
+    forEachPixel<cv::Vec4f>(encoded, [](cv::Vec4f& p) {
       for (int c = 0; c < 3; ++c) {
         const float l = std::clamp(p[c], 0.0f, 1.0f);
         p[c] = l <= 0.0031308f ? l * 12.92f : 1.055f * std::pow(l, 1.0f / 2.4f) - 0.055f;

@@ -38,6 +38,7 @@ skingraph_test(test_nodes
     nodes/test_image_io.cpp
     nodes/test_png_encoder.cpp
     nodes/test_exr_encoder.cpp
+    nodes/test_huffman_deflate.cpp
     nodes/test_diligent.cpp
     nodes/test_capture.cpp
     nodes/test_synthesis.cpp

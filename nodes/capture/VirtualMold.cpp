@@ -221,7 +221,7 @@ std::vector<cv::Mat> photographMold(const cv::Mat& height, const cv::Mat& normal
     if (l.bits == 8 || l.bits == 16) {
       const double q = l.bits == 8 ? 255.0 : 65535.0;
       img.convertTo(img, CV_32F, q);
-      img.forEach<float>([](float& p, const int*) { p = std::round(p); });
+      forEachPixel<float>(img, [](float& p) { p = std::round(p); });
       img.convertTo(img, CV_32F, 1.0 / q);
     }
     photos.push_back(img);

@@ -5,6 +5,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "nodes/common/Parallel.h"
+
 namespace skg {
 
 // n / |n|, or +Z (the flat normal) when n is shorter than minLength.
@@ -16,7 +18,7 @@ inline cv::Vec3f unitNormal(const cv::Vec3f& n, float minLength = 1e-6f) {
 // Every pixel back to unit length (after blending or resampling); zero
 // vectors become +Z, the flat normal.
 inline void renormalize(cv::Mat& normals) {
-  normals.forEach<cv::Vec3f>([](cv::Vec3f& n, const int*) { n = unitNormal(n); });
+  forEachPixel<cv::Vec3f>(normals, [](cv::Vec3f& n) { n = unitNormal(n); });
 }
 
 }  // namespace skg

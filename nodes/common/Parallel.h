@@ -50,4 +50,22 @@ void parallelFor(const cv::Range& range, Body&& body, double nstripes = -1.0) {
   HandedOffLoop<std::remove_reference_t<Body>>(body).run(range, nstripes);
 }
 
+// fn(pixel) for every pixel of a 2-D image, rows in parallel: what
+// cv::Mat::forEach does, but through parallelFor. forEach runs our lambda on
+// OpenCV's threads with no stated handoff, so ThreadSanitizer reports the
+// stripes' reads of the matrix header (and of pixels the caller wrote) as
+// races whenever those were written by instrumented code, as SkinGraph's image
+// allocator (graph_runtime/ImageAllocator.h) writes the steps.
+template <class Pixel, class Fn>
+void forEachPixel(cv::Mat& image, Fn&& fn) {
+  CV_Assert(image.dims <= 2 && image.elemSize() == sizeof(Pixel));
+  const int cols = image.cols;
+  parallelFor(cv::Range(0, image.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      Pixel* row = image.ptr<Pixel>(y);
+      for (int x = 0; x < cols; ++x) fn(row[x]);
+    }
+  });
+}
+
 }  // namespace skg

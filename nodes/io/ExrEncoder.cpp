@@ -11,6 +11,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "HuffmanDeflate.h"
 #include "nodes/common/Parallel.h"
 
 namespace skg {
@@ -75,6 +76,14 @@ struct Chunk {
 
 // One chunk's scanlines in file order (channels sorted by name), then the
 // ZIP predictor and deflate; the raw bytes when deflate does not shrink them.
+//
+// The predictor's first half holds every sample's even bytes: the low
+// mantissa bytes, close to noise, where LZ77 matching finds nothing but
+// costs most of the time, so they are coded as literals and runs
+// (HuffmanDeflate.h), at 3-4 times libdeflate's speed and within 1 % of its
+// size. The second half holds the exponent bytes, whose repeats LZ77 does
+// find (11-22 % smaller on the face and height maps), so libdeflate codes
+// it; both go into one zlib stream.
 void encodeChunk(const cv::Mat& pixels, bool half, const std::vector<int>& order, int y0, int y1, libdeflate_compressor* z,
                  std::vector<unsigned char>& raw, std::vector<unsigned char>& split, Chunk& chunk) {
   const int w = pixels.cols, ch = pixels.channels();
@@ -110,9 +119,21 @@ void encodeChunk(const cv::Mat& pixels, bool half, const std::vector<int>& order
     previous = split[i];
     split[i] = static_cast<unsigned char>(d);
   }
-  // The slot holds max(n, bound) bytes: deflate's output, or the raw bytes.
-  const std::size_t packed = libdeflate_zlib_compress(z, split.data(), n, chunk.data, libdeflate_zlib_compress_bound(z, n));
-  if (packed == 0 || packed >= n) {
+  // The slot holds n bytes: the stream when it is smaller, else the raw bytes.
+  const std::size_t first = (n + 1) / 2, limit = n - 1 - 4;  // less the Adler-32 checksum
+  std::size_t packed = 0;
+  if (n > 8) {
+    chunk.data[0] = 0x78;  // zlib header: deflate, 32 KiB window, fastest level
+    chunk.data[1] = 0x01;
+    const std::size_t a = deflateLiteralsAndRuns(split.data(), first, n == first, chunk.data + 2, limit - 2);
+    const std::size_t b = a == 0 || n == first ? 0 : libdeflate_deflate_compress(z, split.data() + first, n - first, chunk.data + 2 + a, limit - 2 - a);
+    if (a && (b || n == first)) {
+      packed = 2 + a + b;
+      const std::uint32_t adler = libdeflate_adler32(1, split.data(), n);
+      for (int k = 3; k >= 0; --k) chunk.data[packed++] = static_cast<unsigned char>(adler >> (8 * k));
+    }
+  }
+  if (packed == 0) {
     std::memcpy(chunk.data, raw.data(), n);
     chunk.size = n;
   } else {
@@ -134,14 +155,8 @@ void encodeExr(const cv::Mat& pixels, bool half, const std::vector<std::pair<std
 
   const int chunks = (h + kLinesPerChunk - 1) / kLinesPerChunk;
   std::vector<Chunk> parts(static_cast<std::size_t>(chunks));
-  // Every chunk's slot: its raw size, or deflate's bound if larger.
-  std::size_t slot = std::size_t(kLinesPerChunk) * w * ch * (half ? 2 : 4);
-  {
-    libdeflate_compressor* probe = libdeflate_alloc_compressor(kDeflateLevel);
-    if (!probe) throw std::runtime_error("EXR: out of memory for the compressor");
-    slot = std::max(slot, libdeflate_zlib_compress_bound(probe, slot));
-    libdeflate_free_compressor(probe);
-  }
+  // Every chunk's slot: its raw size (a stream is kept only when smaller).
+  const std::size_t slot = std::size_t(kLinesPerChunk) * w * ch * (half ? 2 : 4);
   cv::Mat storage(1, static_cast<int>(std::min<std::size_t>(slot * parts.size(), std::size_t(INT_MAX))), CV_8UC1);
   if (slot * parts.size() > std::size_t(INT_MAX)) throw std::invalid_argument("EXR: the image is too large for one file");
   for (std::size_t k = 0; k < parts.size(); ++k) parts[k].data = storage.ptr<unsigned char>() + k * slot;

@@ -5,10 +5,14 @@
 // Why not OpenEXR's writer: Debian 12's OpenEXR 3.1 deflates with zlib,
 // about 1.1 s for the 4096x2048 float face map on this machine whatever the
 // level (the filtered float data is close to noise, so zlib's speed barely
-// depends on it). libdeflate (Debian's libdeflate0) compresses the same
-// chunks to the same size (74.0 MB) 1.6 times faster at its level 1, and
-// chunks are independent, so they spread over every core.
-//
+// depends on it). Chunks are independent, so they spread over every core,
+// and each chunk's two predictor halves are deflated by what suits them:
+// the low (mantissa) bytes as Huffman literals and runs (HuffmanDeflate.h),
+// the high (exponent) bytes by libdeflate's level 1 (Debian's libdeflate0),
+// whose matches find their repeats. The face map saves in 0.33 s instead of
+// 0.44 s with libdeflate alone, at 74.5 MB against 74.1 MB (the height map
+// 26.5 MB against 24.3 MB).
+
 // What is written (OpenEXR file layout, "Technical Introduction" and
 // "OpenEXR File Layout"): magic and version 2 (scanline, single part); the
 // required attributes (channels, compression = ZIP, dataWindow and

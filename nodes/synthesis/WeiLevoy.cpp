@@ -329,7 +329,7 @@ cv::Mat synthesizeWeiLevoy(const cv::Mat& exemplar, const cv::Mat& mask, const W
   }
   cv::Mat result = out[0];
   if (!o.coverage.empty()) result.setTo(cv::Scalar(0, 0, 1), o.coverage == 0);
-  result.forEach<cv::Vec3f>([](cv::Vec3f& n, const int*) {
+  forEachPixel<cv::Vec3f>(result, [](cv::Vec3f& n) {
     const float len = std::sqrt(n.dot(n));
     n = len > 1e-6f ? n / len : cv::Vec3f(0, 0, 1);
   });

@@ -6,6 +6,7 @@
 #include "assembly/MultiresolutionSpline.h"
 #include "assembly/Regions.h"
 #include "capture/VirtualMold.h"
+#include "common/Parallel.h"
 #include "io/ImageFile.h"
 #include "mesh/DefaultHead.h"
 #include "support/TestPaths.h"
@@ -234,7 +235,7 @@ TEST(CurveSpline, TheSplineHidesTheSeamThatAHardCutShows) {
   const cv::Mat a = grown(SkinRegion::Nose, size, 1);
   cv::Mat b = grown(SkinRegion::Nose, size, 2);
   const float t = 4.0f * 3.14159265f / 180.0f;
-  b.forEach<cv::Vec3f>([t](cv::Vec3f& n, const int*) { n = cv::Vec3f(n[0] * std::cos(t) + n[2] * std::sin(t), n[1], -n[0] * std::sin(t) + n[2] * std::cos(t)); });
+  forEachPixel<cv::Vec3f>(b, [t](cv::Vec3f& n) { n = cv::Vec3f(n[0] * std::cos(t) + n[2] * std::sin(t), n[1], -n[0] * std::sin(t) + n[2] * std::cos(t)); });
   const cv::Mat straight = voronoiLabels({{"a", {0.3, 0.5}, 1.0}, {"b", {0.7, 0.5}, 1.0}}, {"a", "b"}, size, {});
   const cv::Mat labels = curveLabels(straight, 9, 30, 128);
   auto join = [&](const cv::Mat& l, bool splined) { return joinRegions(a, b, l, splined); };
@@ -274,7 +275,7 @@ TEST(CurveSpline, ACurvedSeamShowsLessThanAStraightSplineOrAHardCut) {
   for (auto [ra, rb] : {std::pair{SkinRegion::Nose, SkinRegion::Cheek}, std::pair{SkinRegion::Forehead, SkinRegion::Cheek}}) {
     const cv::Mat a = grown(ra, size, 1);
     cv::Mat b = grown(rb, size, 2);
-    b.forEach<cv::Vec3f>([t](cv::Vec3f& n, const int*) { n = cv::Vec3f(n[0] * std::cos(t) + n[2] * std::sin(t), n[1], -n[0] * std::sin(t) + n[2] * std::cos(t)); });
+    forEachPixel<cv::Vec3f>(b, [t](cv::Vec3f& n) { n = cv::Vec3f(n[0] * std::cos(t) + n[2] * std::sin(t), n[1], -n[0] * std::sin(t) + n[2] * std::cos(t)); });
     auto join = [&](const cv::Mat& labels, bool spline) { return joinRegions(a, b, labels, spline); };
     auto seam = [&](const cv::Mat& m) { return seamStats(m, straight, 6).coarseEnergy; };
     const double curvedSpline = seam(join(curved, true)), straightSpline = seam(join(straight, true));

@@ -110,3 +110,32 @@ TEST(ExrEncoder, BadRequestsAreRefused) {
   EXPECT_THROW(encodeExr(cv::Mat(4, 4, CV_8UC3), false, {}), std::invalid_argument);
   EXPECT_THROW(encodeExr(cv::Mat(4, 4, CV_32FC(5)), false, {}), std::invalid_argument);
 }
+
+TEST(ExrEncoder, CompressesANormalMapAboutAsWellAsOpenExrsOwnZipWriter) {
+  // A normal map as the face map is: a flat (0, 0, 1) margin, where the
+  // predictor makes runs, around a bumpy field whose low mantissa bytes are
+  // noise. The split coder must stay within 3 % of OpenEXR's zlib.
+  test::TempDir dir;
+  cv::Mat m(256, 512, CV_32FC3, cv::Scalar(0, 0, 1));
+  cv::RNG rng(5);
+  for (int y = 32; y < 224; ++y)
+    for (int x = 64; x < 448; ++x) {
+      const cv::Vec3f n(0.3f * std::sin(x * 0.21f) + float(rng.gaussian(0.05)), 0.3f * std::cos(y * 0.17f), 1.0f);
+      m.at<cv::Vec3f>(y, x) = n / float(cv::norm(n));
+    }
+  test::writeBytes(dir / "ours.exr", encodeExr(m, false, {}));
+  {
+    auto out = OIIO::ImageOutput::create("exr");
+    OIIO::ImageSpec spec(m.cols, m.rows, 3, OIIO::TypeDesc::FLOAT);
+    spec.attribute("compression", "zip");
+    ASSERT_TRUE(out->open((dir / "openexr.exr").string(), spec));
+    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, m.ptr<float>()));
+    out->close();
+  }
+  const auto ours = std::filesystem::file_size(dir / "ours.exr"), theirs = std::filesystem::file_size(dir / "openexr.exr");
+  EXPECT_LT(double(ours), 1.03 * double(theirs)) << ours << " bytes against OpenEXR's " << theirs;
+  EXPECT_LT(double(ours), 0.8 * double(m.total() * m.elemSize())) << "well below the raw size";
+  std::vector<std::string> names;
+  std::string compression, software;
+  EXPECT_EQ(cv::norm(readBack(dir / "ours.exr", names, compression, software), m, cv::NORM_INF), 0.0);
+}
