@@ -1,5 +1,6 @@
 // Capture kernels at production size: 8 lights x 2048^2 float32.
-//   least squares <= 25 ms, robust <= 0.5 s, Flatten (block 50) <= 40 ms, on 2 cores.
+//   least squares <= 25 ms, robust <= 0.5 s, Flatten (block 50) <= 40 ms, on 2 cores;
+// and the default face's 512^2 molds.
 #include "BenchMain.h"
 
 #include "capture/Flatten.h"
@@ -56,6 +57,17 @@ void BM_Flatten2048Block50(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(flattenNormals(normals, {}, 50));
 }
 BENCHMARK(BM_Flatten2048Block50)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The default face's molds: 512^2, one per region (their height fields are
+// the cost; the photographs without shadows are a few milliseconds).
+void BM_VirtualMold512(benchmark::State& state) {
+  MoldOptions o;
+  o.size = 512;
+  o.region = static_cast<SkinRegion>(state.range(0));
+  o.curvatureDeg = 15;
+  for (auto _ : state) benchmark::DoNotOptimize(moldHeight(o));
+}
+BENCHMARK(BM_VirtualMold512)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

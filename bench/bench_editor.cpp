@@ -18,6 +18,7 @@
 #include "MainWindow.h"
 #include "NodePalette.h"
 #include "PreviewWidget.h"
+#include "ThreadMailbox.h"
 #include "graph_runtime/Memory.h"
 
 namespace {
@@ -159,7 +160,8 @@ void BM_EditOneRegionToPreview(benchmark::State& state) {
       }
       return true;
     };
-    if (!waitFor([&] { return w.preview().hasNormalMap() && !w.scheduler().isProxy("spline") && !w.scheduler().busy(); })) {
+    // Settled as an artist finds it: the full map shown, no cook running and every thumbnail picture drawn.
+    if (!waitFor([&] { return w.preview().hasNormalMap() && !w.scheduler().isProxy("spline") && !w.scheduler().busy() && !skg::threadPoolBusy(); })) {
       state.SkipWithError("the full face map never arrived");
       break;
     }

@@ -1,6 +1,6 @@
 #pragma once
 // Work handed between the editor's threads: results from the cook workers to
-// the UI thread, thumbnails to Qt's thread pool and back.
+// the UI thread, thumbnails to the editor's background pool and back.
 //
 // Qt's queued calls and its pool order the receiving side after the posting
 // side, but Qt is not instrumented, so ThreadSanitizer cannot see that order:
@@ -32,7 +32,15 @@ protected:
 // of qApp); call on the UI thread, post to it from anywhere until qApp goes.
 ThreadMailbox* applicationMailbox();
 
-// Runs `fn` on Qt's global thread pool.
+// Runs `fn` on the editor's background pool: work that shows results
+// already cooked (thumbnail pictures) and must not slow the next cook. Its
+// threads run at a lower scheduling priority (nice 10 on Linux), so while a
+// cook wants both cores a picture gets about a tenth of one: an edit's proxy
+// cook is not held back by pictures of the results before it, and the
+// pictures still arrive while a long full cook runs. The pool is a child of
+// qApp (call on the UI thread first; it waits for its tasks when qApp goes).
 void runOnThreadPool(std::function<void()> fn);
+// True while the background pool has work queued or running.
+bool threadPoolBusy();
 
 }  // namespace skg

@@ -1,6 +1,7 @@
 #include "VirtualMold.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -20,38 +21,74 @@ double unit(std::uint64_t seed, std::int64_t a, std::int64_t b, std::uint64_t sa
   return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0);
 }
 
-// Smooth value noise (bicubic-free: quintic fade), and its fractal sum.
-double valueNoise(std::uint64_t seed, double x, double y) {
-  const double fx = std::floor(x), fy = std::floor(y);
-  const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
-  const double tx = x - fx, ty = y - fy;
-  auto fade = [](double t) { return t * t * t * (t * (t * 6 - 15) + 10); };
-  const double u = fade(tx), v = fade(ty);
-  const double a = unit(seed, ix, iy, 7), b = unit(seed, ix + 1, iy, 7), c = unit(seed, ix, iy + 1, 7), d = unit(seed, ix + 1, iy + 1, 7);
-  return (a + (b - a) * u) * (1 - v) + (c + (d - c) * u) * v;
-}
-double fbm(std::uint64_t seed, double x, double y, int octaves) {
-  double sum = 0, amp = 0.5, norm = 0;
-  for (int o = 0; o < octaves; ++o) {
-    sum += amp * (valueNoise(seed + o * 101, x, y) * 2 - 1);
-    norm += amp;
-    x *= 2.03;
-    y *= 2.03;
-    amp *= 0.5;
+// Smooth value noise (bicubic-free: quintic fade) with its lattice corners
+// remembered: neighbouring pixels share a lattice cell (18 pixels wide at
+// the warp's first octave), so the corners' hashes are computed once per
+// cell rather than once per pixel. The corner values, and so every result,
+// are the ones computed afresh; only the repeated hashing goes.
+class ValueNoise {
+public:
+  double operator()(std::uint64_t seed, double x, double y) {
+    const double fx = std::floor(x), fy = std::floor(y);
+    const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
+    if (!known_ || ix != ix_ || iy != iy_ || seed != seed_) {
+      a_ = unit(seed, ix, iy, 7), b_ = unit(seed, ix + 1, iy, 7), c_ = unit(seed, ix, iy + 1, 7), d_ = unit(seed, ix + 1, iy + 1, 7);
+      ix_ = ix, iy_ = iy, seed_ = seed, known_ = true;
+    }
+    const double tx = x - fx, ty = y - fy;
+    auto fade = [](double t) { return t * t * t * (t * (t * 6 - 15) + 10); };
+    const double u = fade(tx), v = fade(ty);
+    return (a_ + (b_ - a_) * u) * (1 - v) + (c_ + (d_ - c_) * u) * v;
   }
-  return sum / norm;
-}
+
+private:
+  bool known_ = false;
+  std::int64_t ix_ = 0, iy_ = 0;
+  std::uint64_t seed_ = 0;
+  double a_ = 0, b_ = 0, c_ = 0, d_ = 0;
+};
+
+// The fractal sum of value noise; one remembered cell per octave.
+class Fbm {
+public:
+  static constexpr int kMaxOctaves = 4;
+  double operator()(std::uint64_t seed, double x, double y, int octaves) {
+    double sum = 0, amp = 0.5, norm = 0;
+    for (int o = 0; o < octaves && o < kMaxOctaves; ++o) {
+      sum += amp * (noise_[static_cast<std::size_t>(o)](seed + o * 101, x, y) * 2 - 1);
+      norm += amp;
+      x *= 2.03;
+      y *= 2.03;
+      amp *= 0.5;
+    }
+    return sum / norm;
+  }
+
+private:
+  std::array<ValueNoise, kMaxOctaves> noise_;
+};
 
 // Distance to the nearest cell border of a jittered-grid Worley pattern in
-// the anisotropic metric (x / anisotropy): (F2 - F1) / 2.
-double worleyEdge(std::uint64_t seed, double x, double y, double cell, double anisotropy) {
-  const double sx = x / (cell * anisotropy), sy = y / cell;
-  const auto cx = static_cast<std::int64_t>(std::floor(sx)), cy = static_cast<std::int64_t>(std::floor(sy));
-  double f1 = 1e9, f2 = 1e9;
-  for (std::int64_t j = cy - 1; j <= cy + 1; ++j)
-    for (std::int64_t i = cx - 1; i <= cx + 1; ++i) {
-      const double px = i + 0.1 + 0.8 * unit(seed, i, j, 1), py = j + 0.1 + 0.8 * unit(seed, i, j, 2);
-      const double dx = (sx - px) * anisotropy, dy = sy - py;
+// the anisotropic metric (x / anisotropy): (F2 - F1) / 2. The nine feature
+// points around the last cell are remembered, as ValueNoise remembers its
+// corners.
+class WorleyEdge {
+public:
+  double operator()(std::uint64_t seed, double x, double y, double cell, double anisotropy) {
+    const double sx = x / (cell * anisotropy), sy = y / cell;
+    const auto cx = static_cast<std::int64_t>(std::floor(sx)), cy = static_cast<std::int64_t>(std::floor(sy));
+    if (!known_ || cx != cx_ || cy != cy_ || seed != seed_) {
+      std::size_t k = 0;
+      for (std::int64_t j = cy - 1; j <= cy + 1; ++j)
+        for (std::int64_t i = cx - 1; i <= cx + 1; ++i, ++k) {
+          px_[k] = i + 0.1 + 0.8 * unit(seed, i, j, 1);
+          py_[k] = j + 0.1 + 0.8 * unit(seed, i, j, 2);
+        }
+      cx_ = cx, cy_ = cy, seed_ = seed, known_ = true;
+    }
+    double f1 = 1e9, f2 = 1e9;
+    for (std::size_t k = 0; k < 9; ++k) {
+      const double dx = (sx - px_[k]) * anisotropy, dy = sy - py_[k];
       const double d = std::sqrt(dx * dx + dy * dy);
       if (d < f1) {
         f2 = f1;
@@ -60,8 +97,15 @@ double worleyEdge(std::uint64_t seed, double x, double y, double cell, double an
         f2 = d;
       }
     }
-  return 0.5 * (f2 - f1) * cell;
-}
+    return 0.5 * (f2 - f1) * cell;
+  }
+
+private:
+  bool known_ = false;
+  std::int64_t cx_ = 0, cy_ = 0;
+  std::uint64_t seed_ = 0;
+  std::array<double, 9> px_{}, py_{};
+};
 
 }  // namespace
 
@@ -99,29 +143,32 @@ cv::Mat moldHeight(const MoldOptions& o) {
   const int n = o.size;
   cv::Mat h(n, n, CV_32FC1);
   skg::parallelFor(cv::Range(0, n), [&](const cv::Range& rows) {
+    // One of each per call site: each remembers the cell its last pixel fell in.
+    Fbm warpX, warpY, wrinklePhase, wrinkleStrength, grain;
+    WorleyEdge cells, fineCells;
     for (int y = rows.start; y < rows.end; ++y) {
       float* row = h.ptr<float>(y);
       for (int x = 0; x < n; ++x) {
         // Domain warp: real furrows meander rather than run straight.
-        const double wx = x + 2.5 * s * fbm(o.seed + 11, x / (18 * s), y / (18 * s), 3);
-        const double wy = y + 2.5 * s * fbm(o.seed + 12, x / (18 * s), y / (18 * s), 3);
+        const double wx = x + 2.5 * s * warpX(o.seed + 11, x / (18 * s), y / (18 * s), 3);
+        const double wy = y + 2.5 * s * warpY(o.seed + 12, x / (18 * s), y / (18 * s), 3);
         double v = 0;
-        const double e1 = worleyEdge(o.seed + 1, wx, wy, r.cellSize * s, r.cellAnisotropy);
+        const double e1 = cells(o.seed + 1, wx, wy, r.cellSize * s, r.cellAnisotropy);
         const double fw = r.furrowWidth * s;
         v -= r.furrowDepth * s * std::exp(-(e1 * e1) / (fw * fw));
-        const double e2 = worleyEdge(o.seed + 2, wx, wy, 0.45 * r.cellSize * s, r.cellAnisotropy);
+        const double e2 = fineCells(o.seed + 2, wx, wy, 0.45 * r.cellSize * s, r.cellAnisotropy);
         const double sw = 0.6 * fw;
         v -= r.secondaryDepth * s * std::exp(-(e2 * e2) / (sw * sw));
         if (r.wrinkleDepth > 0) {
           const double spacing = r.wrinkleSpacing * s;
-          const double phase = (wy + 4.0 * s * fbm(o.seed + 13, x / (60 * s), 0.5, 3)) / spacing;
+          const double phase = (wy + 4.0 * s * wrinklePhase(o.seed + 13, x / (60 * s), 0.5, 3)) / spacing;
           const double d = (phase - std::round(phase)) * spacing;
           const double ww = 1.6 * s;
           // Wrinkles fade in and out along their length.
-          const double strength = 0.6 + 0.4 * fbm(o.seed + 14, x / (40 * s), std::round(phase), 2);
+          const double strength = 0.6 + 0.4 * wrinkleStrength(o.seed + 14, x / (40 * s), std::round(phase), 2);
           v -= r.wrinkleDepth * s * strength * std::exp(-(d * d) / (ww * ww));
         }
-        v += r.grain * s * fbm(o.seed + 15, x / (2.5 * s), y / (2.5 * s), 2);
+        v += r.grain * s * grain(o.seed + 15, x / (2.5 * s), y / (2.5 * s), 2);
         row[x] = static_cast<float>(v);
       }
     }
