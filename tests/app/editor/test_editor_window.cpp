@@ -117,12 +117,16 @@ TEST(EditorWindow, ABrdfEditChangesThePreviewWithoutRecomputingAndUndoRestoresIt
   auto w = openWindow(smallGraph());
   ASSERT_TRUE(waitCooked(*w));
   ASSERT_TRUE(w->preview().hasNormalMap());
+  // Selecting the node shows it in the 2D viewer, which cooks it (as a proxy
+  // first, with the proxy of its mesh's frames): that is the selection's
+  // work, not the edit's, so it settles before the counts are taken.
+  w->scene().selectNodes({"render"});
+  ASSERT_EQ(w->inspector().node(), "render");
+  ASSERT_TRUE(waitCooked(*w));
   const QImage before = previewImage(*w);
   const int computed = w->scheduler().computedTotal();
   const int uploads = w->preview().uploads();
 
-  w->scene().selectNodes({"render"});
-  ASSERT_EQ(w->inspector().node(), "render");
   ParamEditor* diffuse = w->inspector().editor("diffuse_scale");
   ASSERT_NE(diffuse, nullptr);
   auto* field = diffuse->findChild<QDoubleSpinBox*>("field");
