@@ -68,6 +68,7 @@ PreviewRenderer::~PreviewRenderer() {
   gl_.DeleteBuffers(2, buffers_);
   gl_.DeleteVertexArrays(1, &vao_);
   gl_.DeleteTextures(1, &normalTex_);
+  if (spareNormalTex_) gl_.DeleteTextures(1, &spareNormalTex_);
   gl_.DeleteTextures(1, &albedoTex_);
   if (lobeTex_) gl_.DeleteTextures(1, &lobeTex_);
   if (fboMsaa_) gl_.DeleteFramebuffers(1, &fboMsaa_);
@@ -110,10 +111,33 @@ void PreviewRenderer::setNormalMap(const cv::Mat& normals) {
   // (n + 1) / 2 as 8-bit RGBA: llvmpipe's fast texture path (the trilinear
   // fetch of this map dominates the frame), converted here rather than by the
   // driver, which is what keeps the upload short.
-  cv::Mat enc;
-  normals.convertTo(enc, CV_8UC3, 127.5, 127.5);
-  cv::Mat rgba;
-  cv::cvtColor(enc, rgba, cv::COLOR_RGB2RGBA);
+  // One pass encodes and flips (GL's rows run bottom-up), where convertTo,
+  // cvtColor and a flip took three. On one thread on purpose: this runs on
+  // the editor's UI thread while the scheduler's cook fills TBB's workers,
+  // and a parallel loop there lets the UI thread pick up a stripe of that
+  // cook while it waits for its own (the proxy's frame came 40-80 ms later).
+  cv::Mat rgba(normals.size(), CV_8UC4);
+  const int rows = normals.rows, cols = normals.cols;
+  for (int y = 0; y < rows; ++y) {
+    const cv::Vec3f* n = normals.ptr<cv::Vec3f>(y);
+    cv::Vec4b* out = rgba.ptr<cv::Vec4b>(rows - 1 - y);
+    for (int x = 0; x < cols; ++x)
+      out[x] = cv::Vec4b(cv::saturate_cast<uchar>(n[x][0] * 127.5f + 127.5f), cv::saturate_cast<uchar>(n[x][1] * 127.5f + 127.5f),
+                         cv::saturate_cast<uchar>(n[x][2] * 127.5f + 127.5f), 255);
+  }
+  // Two texture objects, the current map's and the one before it: the
+  // editor alternates between a quarter-resolution proxy and the full map,
+  // and giving each size its own object lets the driver keep its storage.
+  // Respecifying one texture at another size made llvmpipe allocate the
+  // 4096x2048 map's 45 MB afresh at every full result (first touches of
+  // memory cost about 2.8 ms per MiB on these VMs): 230-320 ms of the UI
+  // thread, against about 40 ms into kept storage.
+  if (rgba.size() != normalSize_) {
+    std::swap(normalTex_, spareNormalTex_);
+    std::swap(normalSize_, spareNormalSize_);
+    if (!normalTex_) gl_.GenTextures(1, &normalTex_);
+  }
+  normalSize_ = rgba.size();
   uploadMipmapped(normalTex_, GL_RGBA8, rgba);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
@@ -158,8 +182,7 @@ void PreviewRenderer::setAlbedo(const cv::Mat& albedo) {
 
 // An 8-bit RGBA image (row 0 at the top) into `texture`, with mipmaps and
 // trilinear filtering; the texture stays bound for further parameters.
-void PreviewRenderer::uploadMipmapped(unsigned texture, unsigned internalFormat, const cv::Mat& rgba8) {
-  const cv::Mat up = flipForUpload(rgba8);
+void PreviewRenderer::uploadMipmapped(unsigned texture, unsigned internalFormat, const cv::Mat& up) {
   gl_.BindTexture(GL_TEXTURE_2D, texture);
   gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
   gl_.TexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internalFormat), up.cols, up.rows, 0, GL_RGBA, GL_UNSIGNED_BYTE, up.data);

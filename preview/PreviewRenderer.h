@@ -115,7 +115,8 @@ private:
   struct Program;
   Program& program(const PreviewSettings& s);
   void ensureTarget(const PreviewSettings& s);
-  void uploadMipmapped(unsigned texture, unsigned internalFormat, const cv::Mat& rgba8);
+  // RGBA8 rows already bottom-up (flipForUpload), then every mip level by the driver.
+  void uploadMipmapped(unsigned texture, unsigned internalFormat, const cv::Mat& flippedRgba8);
   void updateLobeTable(const LafortuneBrdf& brdf);
 
   gl::Functions gl_;
@@ -123,6 +124,8 @@ private:
   bool mikkTSpace_ = false;  // the mesh's frames are MikkTSpace (BASIS_MIKKTSPACE), not texture-space
   unsigned vao_ = 0, buffers_[3] = {0, 0, 0};
   unsigned normalTex_ = 0, albedoTex_ = 0;
+  unsigned spareNormalTex_ = 0;  // the map before the current one, at another size (setNormalMap)
+  cv::Size normalSize_{1, 1}, spareNormalSize_{0, 0};
   int indexCount_ = 0;
   std::vector<TriangleCluster> clusters_;
   bool clusterCulling_ = true;
