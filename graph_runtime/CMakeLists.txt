@@ -10,6 +10,7 @@ add_library(skingraph_runtime STATIC
   Evaluator.cpp
   Graph.cpp
   GraphFile.cpp
+  FileReferences.cpp
   GraphFragment.cpp
   Hash.cpp
   JsonText.cpp

@@ -11,6 +11,7 @@
 #include "NodeItem.h"
 #include "ThreadMailbox.h"
 #include "ValueDisplay.h"
+#include "graph_runtime/FileReferences.h"
 
 namespace skg {
 
@@ -33,12 +34,34 @@ GraphScene::GraphScene(EditorModel& model, CookScheduler& scheduler, QObject* pa
   connect(&model_, &EditorModel::linkRemoved, this, &GraphScene::removeLinkItem);
   connect(&model_, &EditorModel::uiChanged, this, &GraphScene::syncPosition);
   connect(&model_, &EditorModel::metadataChanged, this, &GraphScene::rebuildFrames);
+  // After the items are made (graphReset, nodeAdded above), so new ones are marked too.
+  connect(&model_, &EditorModel::graphReset, this, &GraphScene::refreshFileProblems);
+  connect(&model_, &EditorModel::nodeAdded, this, &GraphScene::refreshFileProblems);
+  connect(&model_, &EditorModel::paramChanged, this, &GraphScene::refreshFileProblems);
+  connect(&model_, &EditorModel::pathChanged, this, &GraphScene::refreshFileProblems);
   connect(&scheduler_, &CookScheduler::statusChanged, this, [this](const std::string& id) {
     if (NodeItem* n = nodeItem(id)) n->setStatus(scheduler_.status(id));
   });
   connect(&scheduler_, &CookScheduler::resultReady, this, &GraphScene::updateThumbnail);
   connect(this, &QGraphicsScene::selectionChanged, this, &GraphScene::nodeSelectionChanged);
   rebuild();
+  refreshFileProblems();
+}
+
+void GraphScene::refreshFileProblems() {
+  std::map<std::string, std::pair<QString, QString>> problems;  // node -> whole text, short label
+  for (const FileReference& ref : missingInputFiles(model_.graph())) {
+    auto& [text, label] = problems[ref.node];
+    if (!text.isEmpty()) text += '\n';
+    text += QString::fromStdString(describeMissing(ref));
+    const QString one = QString::fromStdString(ref.param + " missing: " + ref.resolved.filename().string());
+    label = label.isEmpty() ? one : label + ", " + QString::fromStdString(ref.param);
+  }
+  for (auto& [id, item] : nodes_) {
+    auto it = problems.find(id);
+    if (it == problems.end()) item->setFileProblem({});
+    else item->setFileProblem(it->second.first, it->second.second);
+  }
 }
 
 GraphScene::~GraphScene() {

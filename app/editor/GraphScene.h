@@ -55,6 +55,9 @@ protected:
 
 private:
   void rebuild();
+  // Marks every node whose input files are missing (FileReferences.h); on
+  // open, on every parameter edit and when the graph's folder changes.
+  void refreshFileProblems();
   void addNodeItem(const std::string& id);
   void removeNodeItem(const std::string& id);
   void addLinkItem(const Link& link);

@@ -9,6 +9,7 @@
 #include <QComboBox>
 #include <QDockWidget>
 #include <QFileDialog>
+#include <QStandardPaths>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMenuBar>
@@ -30,6 +31,7 @@
 #include "NodePalette.h"
 #include "PreviewWidget.h"
 #include "ValueDisplay.h"
+#include "graph_runtime/FileReferences.h"
 #include "graph_runtime/GraphFile.h"
 #include "graph_runtime/GraphFragment.h"
 #include "graph_runtime/Preset.h"
@@ -302,8 +304,8 @@ bool MainWindow::isReadOnly() const { return isShippedPreset(model_->path()); }
 
 fs::path MainWindow::askSavePath() {
   if (savePathChooser_) return savePathChooser_();
-  const QString f = QFileDialog::getSaveFileName(this, isReadOnly() ? "Save a copy of the preset as" : "Save graph as", QString(),
-                                                 "SkinGraph graphs (*.json)");
+  const QString f = QFileDialog::getSaveFileName(this, isReadOnly() ? "Save a copy of the preset as" : "Save graph as",
+                                                 QString::fromStdString(saveDialogStart().string()), "SkinGraph graphs (*.json)");
   return f.toStdString();
 }
 
@@ -317,18 +319,45 @@ bool MainWindow::saveTo(const fs::path& path) {
   }
   try {
     const fs::path previousAutosave = autosaveFile();
+    const int rebased = rebaseInputsFor(path);
     model_->setPath(path);
     saveDocument(model_->graph(), path);
     model_->markSaved();
     discardAutosave(previousAutosave);
     removeAutosave();
     addRecent(path);
-    showMessage("Saved " + QString::fromStdString(path.string()));
+    showMessage("Saved " + QString::fromStdString(path.string()) +
+                (rebased ? QString(" (%1 input path(s) rewritten for its folder)").arg(rebased) : QString()));
     return true;
   } catch (const std::exception& e) {
     reportError("Save", QString::fromStdString(e.what()));
     return false;
   }
+}
+
+fs::path MainWindow::saveDialogStart() const {
+  // The graph's own folder, except for a shipped preset (saving there is
+  // refused) or a graph never saved: then the user's documents.
+  const fs::path& current = model_->path();
+  if (!current.empty() && !isReadOnly()) return current;
+  const QString docs = QStandardPaths::writableLocation(QStandardPaths::DocumentsLocation);
+  const fs::path base = docs.isEmpty() ? fs::current_path() : fs::path(docs.toStdString());
+  return base / (current.empty() ? fs::path("untitled.json") : current.filename());
+}
+
+int MainWindow::rebaseInputsFor(const fs::path& path) {
+  // Relative input paths name files from the graph's folder; saved into
+  // another one they must be rewritten to name the same files (FileReferences.h).
+  const fs::path from = model_->graph().baseDir, to = path.parent_path();
+  std::error_code ec;
+  if (to.empty() || fs::absolute(from, ec).lexically_normal() == fs::absolute(to, ec).lexically_normal()) return 0;
+  Graph copy = model_->graph();
+  const std::vector<PathChange> changes = rebaseInputPaths(copy, to);
+  if (changes.empty()) return 0;
+  model_->undoStack().beginMacro("Save As: input paths for the new folder");
+  for (const PathChange& c : changes) model_->setParam(c.node, c.param, ParamValue(c.after));
+  model_->undoStack().endMacro();
+  return int(changes.size());
 }
 
 bool MainWindow::save() {

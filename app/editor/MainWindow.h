@@ -54,6 +54,9 @@ public:
   // Who answers "save as which file?" (default: a file dialog; tests answer
   // themselves). An empty path cancels.
   void setSavePathChooser(std::function<std::filesystem::path()> chooser) { savePathChooser_ = std::move(chooser); }
+  // Where the Save As dialog opens: the graph's file (so its folder), or
+  // for a shipped preset or a new graph, the user's documents folder.
+  std::filesystem::path saveDialogStart() const;
   void newDocument();
   void autosaveNow();
   std::filesystem::path autosaveFile() const;
@@ -114,6 +117,8 @@ private:
   QTimer autosaveTimer_;
   std::function<std::filesystem::path()> savePathChooser_;
   std::filesystem::path askSavePath();
+  // Rewrites relative input paths for a save into another folder (one undo step); how many changed.
+  int rebaseInputsFor(const std::filesystem::path& path);
   bool isShippedPreset(const std::filesystem::path& path) const;
   QString lastMessage_;
   std::string windowTag_;

@@ -100,12 +100,13 @@ void NodeItem::paint(QPainter* p, const QStyleOptionGraphicsItem* o, QWidget*) {
   if (o->levelOfDetailFromTransform(p->worldTransform()) < 0.3) {
     // Zoomed far out (a whole large graph): blocks in their category colour, with the status.
     p->fillRect(body, isSelected() ? QColor(255, 200, 60) : QColor(48, 48, 52));
-    p->fillRect(QRectF(0, 0, width_, kHeader), status_.state == NodeState::Error ? nodeStateColor(NodeState::Error)
-                                                                                  : categoryColor(type_->category));
+    p->fillRect(QRectF(0, 0, width_, kHeader), status_.state == NodeState::Error || !fileProblem_.isEmpty() ? nodeStateColor(NodeState::Error)
+                                                                                                           : categoryColor(type_->category));
     return;
   }
   p->setRenderHint(QPainter::Antialiasing);
-  p->setPen(QPen(isSelected() ? QColor(255, 200, 60) : QColor(15, 15, 15), isSelected() ? 2.5 : 1.0));
+  const QColor frame = isSelected() ? QColor(255, 200, 60) : !fileProblem_.isEmpty() ? nodeStateColor(NodeState::Error) : QColor(15, 15, 15);
+  p->setPen(QPen(frame, isSelected() || !fileProblem_.isEmpty() ? 2.5 : 1.0));
   p->setBrush(QColor(48, 48, 52));
   p->drawRoundedRect(body, 5, 5);
   // Header
@@ -150,7 +151,14 @@ void NodeItem::paint(QPainter* p, const QStyleOptionGraphicsItem* o, QWidget*) {
       }
     }
   }
-  p->drawText(QRectF(6, height_ - 14, width_ - 12, 12), Qt::AlignCenter, QString::fromStdString(type_->name));
+  if (fileProblem_.isEmpty()) {
+    p->drawText(QRectF(6, height_ - 14, width_ - 12, 12), Qt::AlignCenter, QString::fromStdString(type_->name));
+  } else {  // a missing input file, where the type name is (the type stays in the tooltip)
+    p->setPen(nodeStateColor(NodeState::Error).lighter(140));
+    p->drawText(QRectF(6, height_ - 14, width_ - 12, 12), Qt::AlignCenter,
+                p->fontMetrics().elidedText("⚠ " + (fileProblemLabel_.isEmpty() ? fileProblem_ : fileProblemLabel_), Qt::ElideMiddle,
+                                            int(width_ - 12)));
+  }
   // Progress bar while computing
   if (status_.state == NodeState::Computing) {
     const QRectF bar(4, kHeader + 1, width_ - 8, 3);
@@ -175,6 +183,14 @@ void NodeItem::setStatus(const NodeStatus& status) {
   update();
 }
 
+void NodeItem::setFileProblem(const QString& text, const QString& label) {
+  if (text == fileProblem_ && label == fileProblemLabel_) return;
+  fileProblem_ = text;
+  fileProblemLabel_ = label;
+  updateToolTip();
+  update();
+}
+
 void NodeItem::setThumbnail(const QImage& image, bool proxy) {
   thumbnail_ = image;
   thumbnailProxy_ = proxy;
@@ -188,6 +204,7 @@ void NodeItem::updateToolTip() {
   if (status_.state == NodeState::Computing) tip += QString(" %1 %").arg(int(status_.progress * 100));
   if (status_.state == NodeState::Clean && status_.seconds > 0) tip += QString(" (%1 s)").arg(status_.seconds, 0, 'f', 2);
   if (!status_.message.empty()) tip += "<br><span style='color:#e44'>" + QString::fromStdString(status_.message).toHtmlEscaped() + "</span>";
+  if (!fileProblem_.isEmpty()) tip += "<br><span style='color:#e44'>" + fileProblem_.toHtmlEscaped().replace('\n', "<br>") + "</span>";
   setToolTip(tip);
 }
 

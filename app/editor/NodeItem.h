@@ -60,6 +60,12 @@ public:
   void setDetailed(bool detailed);  // false when zoomed far out (see paint())
   const NodeStatus& status() const { return status_; }
   void setThumbnail(const QImage& image, bool proxy = false);
+  // Input files it names that are not there (FileReferences.h), one per
+  // line, shown from the moment the graph opens: a red frame, `label` (a
+  // short form) in red where the type name is, the whole text in the
+  // tooltip. Empty: none.
+  void setFileProblem(const QString& text, const QString& label = {});
+  const QString& fileProblem() const { return fileProblem_; }
   bool hasThumbnail() const { return !thumbnail_.isNull(); }
   // The output its thumbnail shows (see skg::thumbnailOutput in ValueDisplay.h), or -1.
   int thumbnailOutput() const { return thumbnailOutput_; }
@@ -76,6 +82,7 @@ private:
   const NodeTypeInfo* type_;
   std::vector<PortItem*> ports_;
   NodeStatus status_;
+  QString fileProblem_, fileProblemLabel_;
   QImage thumbnail_;
   bool thumbnailProxy_ = false;
   int thumbnailOutput_ = -1;
