@@ -10,6 +10,9 @@
 #include "NodeItem.h"
 #include "graph_runtime/FileReferences.h"
 #include "graph_runtime/GraphFile.h"
+#include "io/ImageFile.h"
+
+#include <cstdlib>
 
 using namespace skg;
 using namespace skg::test;
@@ -68,6 +71,28 @@ TEST(EditorFileReferences, SaveAsIntoAnotherFolderRewritesRelativeInputsToTheSam
   // Saving again in place rewrites nothing.
   ASSERT_TRUE(w->saveTo(dir / "b" / "c" / "copy.json"));
   EXPECT_FALSE(w->lastMessage().contains("rewritten"));
+}
+
+TEST(EditorFileReferences, ACopySavedElsewhereCooksWithSkingraphCook) {
+  // A real image read through a relative path and written by a sink: the
+  // copy saved into another folder cooks with exit 0 and writes its output.
+  TempDir dir;
+  fs::create_directories(dir / "a" / "tex");
+  fs::create_directories(dir / "b");
+  writeImageFile(dir / "a" / "tex" / "albedo.png", cv::Mat(8, 8, CV_32FC3, cv::Scalar(0.2, 0.4, 0.6)), ImageWriteOptions{});
+  Graph g(editorRegistry());
+  g.addNode("LoadImage", "albedo");
+  g.setParamJson("albedo", "path", "tex/albedo.png");
+  g.addNode("SaveImage", "save");
+  g.setParamJson("save", "path", "albedo_copy.png");
+  g.connect("albedo", "image", "save", "image");
+  saveGraph(g, dir / "a" / "graph.json");
+  auto w = openWindow(dir / "a" / "graph.json");
+  ASSERT_TRUE(w->saveTo(dir / "b" / "copy.json"));
+  const std::string cmd = std::string(SKINGRAPH_COOK_EXE) + " '" + (dir / "b" / "copy.json").string() + "' --output-dir '" +
+                          (dir / "out").string() + "' > '" + (dir / "cook.log").string() + "' 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << readText(dir / "cook.log");
+  EXPECT_TRUE(fs::exists(dir / "out" / "albedo_copy.png"));
 }
 
 TEST(EditorFileReferences, TheDialogForAShippedPresetOpensOutsideTheReadOnlyPresets) {
