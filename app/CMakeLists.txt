@@ -28,6 +28,7 @@ add_library(skingraph_editor_lib STATIC
   editor/CookScheduler.cpp
   editor/ThreadMailbox.cpp
   editor/actions/ExportOutput.cpp
+  editor/actions/UndoFromAnyWidget.cpp
   editor/actions/OutputActions.cpp
   editor/actions/OutputCook.cpp
   editor/Document.cpp

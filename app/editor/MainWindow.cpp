@@ -21,6 +21,7 @@
 
 #include "CookScheduler.h"
 #include "actions/OutputActions.h"
+#include "actions/UndoFromAnyWidget.h"
 #include "EditorModel.h"
 #include "GraphScene.h"
 #include "GraphView.h"
@@ -215,6 +216,7 @@ void MainWindow::buildMenus() {
   redo->setShortcut(QKeySequence::Redo);
   edit->addAction(undo);
   edit->addAction(redo);
+  new UndoFromAnyWidget(*this, model_->undoStack());  // and from a focused text field (owned by this window)
   edit->addSeparator();
   edit->addAction("&Copy", QKeySequence::Copy, this, &MainWindow::copySelection);
   edit->addAction("&Paste", QKeySequence::Paste, this, &MainWindow::paste);

@@ -68,6 +68,7 @@ public:
       connect(spin, &QDoubleSpinBox::valueChanged, this, [this](double v) { fieldEdited(v); });
     }
     field_->setObjectName("field");
+    connect(field_, &QAbstractSpinBox::editingFinished, this, &ParamEditor::gestureEnded);
     slider_->setObjectName("slider");
     l->addWidget(field_, 2);
     connect(slider_, &QSlider::valueChanged, this, [this](int pos) {
@@ -92,12 +93,22 @@ private:
     if (isInt_) return ParamValue(std::int64_t(std::llround(v)));
     return ParamValue(v);
   }
+  // Typing commits at every keystroke ("2", then "2.5"); while the field has
+  // focus those commits are one gesture, one undo step, ended by Enter or
+  // leaving the field (editingFinished).
   void fieldEdited(double v) {
     QSignalBlocker b(slider_);
     slider_->setValue(toSlider(v));
-    Q_EMIT edited(value(v), false);
+    Q_EMIT edited(value(v), field_->hasFocus());
   }
   void setField(double v) {
+    // The model echoing a value typed here: leave the text alone. setValue
+    // would reformat it ("2" -> "2.0000", cursor at the end) between
+    // keystrokes, so typing "2.5" ended at 2.
+    if (field_->hasFocus()) {
+      if (auto* i = qobject_cast<QSpinBox*>(field_); i && i->value() == int(std::llround(v))) return;
+      if (auto* d = qobject_cast<QDoubleSpinBox*>(field_); d && d->value() == d->valueFromText(d->textFromValue(v))) return;
+    }
     QSignalBlocker b(field_);
     if (auto* i = qobject_cast<QSpinBox*>(field_)) i->setValue(int(std::llround(v)));
     else static_cast<QDoubleSpinBox*>(field_)->setValue(v);
@@ -115,7 +126,7 @@ private:
     return log_ ? a * std::pow(b / a, t) : a + t * (b - a);
   }
   QSlider* slider_;
-  QWidget* field_ = nullptr;
+  QAbstractSpinBox* field_ = nullptr;
   bool isInt_ = false, log_ = false;
   double lo_ = 0, hi_ = 1;
 };
