@@ -29,6 +29,7 @@ add_library(skingraph_editor_lib STATIC
   editor/ThreadMailbox.cpp
   editor/actions/ExportOutput.cpp
   editor/actions/UndoFromAnyWidget.cpp
+  editor/actions/LayoutActions.cpp
   editor/actions/OutputActions.cpp
   editor/actions/OutputCook.cpp
   editor/Document.cpp
@@ -37,6 +38,7 @@ add_library(skingraph_editor_lib STATIC
   editor/EditorModel.cpp
   editor/EditorStyle.cpp
   editor/FrameItem.cpp
+  editor/AutoLayout.cpp
   editor/GraphScene.cpp
   editor/GraphView.cpp
   editor/ImageViewer.cpp

@@ -97,11 +97,11 @@ add_executable(test_editor
   app/editor/test_editor_outputs.cpp
   app/editor/test_thread_mailbox.cpp
   app/editor/test_editor_file_references.cpp
-  app/editor/test_editor_undo_fields.cpp)
+  app/editor/test_editor_undo_fields.cpp
+  app/editor/test_editor_layout.cpp)
 target_include_directories(test_editor PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app/editor)
 target_link_libraries(test_editor PRIVATE skingraph_test_support skingraph_editor_lib Qt6::Test GTest::gtest skingraph_warnings)
-target_compile_definitions(test_editor PRIVATE SKINGRAPH_EDITOR_EXE="$<TARGET_FILE:skingraph>"
-  SKINGRAPH_COOK_EXE="$<TARGET_FILE:skingraph-cook>")
+target_compile_definitions(test_editor PRIVATE SKINGRAPH_EDITOR_EXE="$<TARGET_FILE:skingraph>")
 add_dependencies(test_editor skingraph skingraph-cook)
 find_program(XVFB_RUN xvfb-run REQUIRED)
 set_target_properties(test_editor PROPERTIES CROSSCOMPILING_EMULATOR

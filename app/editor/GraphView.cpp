@@ -185,6 +185,12 @@ void GraphView::keyPressEvent(QKeyEvent* e) {
     case Qt::Key_F:
       frameSelected();
       return;
+    case Qt::Key_L:
+      if (e->modifiers() == Qt::NoModifier) {
+        Q_EMIT autoLayoutRequested();
+        return;
+      }
+      break;
     case Qt::Key_A:
     case Qt::Key_Home:
       if (e->modifiers() == Qt::NoModifier) {

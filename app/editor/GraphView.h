@@ -55,6 +55,7 @@ public:
 Q_SIGNALS:
   void addNodeRequested(const QString& type, QPointF scenePos);
   void contextMenuRequested(QPoint globalPos, QPointF scenePos);
+  void autoLayoutRequested();  // L
 
 protected:
   void wheelEvent(QWheelEvent* e) override;

@@ -21,6 +21,7 @@
 
 #include "CookScheduler.h"
 #include "actions/OutputActions.h"
+#include "actions/LayoutActions.h"
 #include "actions/UndoFromAnyWidget.h"
 #include "EditorModel.h"
 #include "GraphScene.h"
@@ -231,6 +232,12 @@ void MainWindow::buildMenus() {
 
   QMenu* viewMenu = menuBar()->addMenu("&View");
   viewMenu->addAction("Frame &All", view_, &GraphView::frameAll);
+  // L in the graph view (GraphView's keys, like F and A), so L stays a letter in fields.
+  auto layOut = [this] {
+    if (autoLayoutGraph(*model_, *scene_)) view_->frameAll();
+  };
+  viewMenu->addAction("Auto-&layout\tL", this, layOut);
+  connect(view_, &GraphView::autoLayoutRequested, this, layOut);
   viewMenu->addAction("Frame &Selected", view_, &GraphView::frameSelected);
   for (QDockWidget* d : findChildren<QDockWidget*>()) viewMenu->addAction(d->toggleViewAction());
 }
@@ -281,10 +288,14 @@ bool MainWindow::openFile(const fs::path& path) {
     Graph g = loadGraph(path, registry_);
     removeAutosave();
     model_->reset(g, path);
+    const bool laidOut = layOutIfUnplaced(*model_, *scene_);
     autosaveCurrent_ = true;
     addRecent(path);
     view_->frameAll();
-    showMessage(QString("Opened %1 (%2 nodes)").arg(QString::fromStdString(path.string())).arg(g.nodes().size()));
+    showMessage(QString("Opened %1 (%2 nodes%3)")
+                    .arg(QString::fromStdString(path.string()))
+                    .arg(g.nodes().size())
+                    .arg(laidOut ? ", laid out: the file has no positions" : ""));
     return true;
   } catch (const std::exception& e) {
     reportError("Open", QString::fromStdString(e.what()));

@@ -89,7 +89,7 @@ TEST(EditorFileReferences, ACopySavedElsewhereCooksWithSkingraphCook) {
   saveGraph(g, dir / "a" / "graph.json");
   auto w = openWindow(dir / "a" / "graph.json");
   ASSERT_TRUE(w->saveTo(dir / "b" / "copy.json"));
-  const std::string cmd = std::string(SKINGRAPH_COOK_EXE) + " '" + (dir / "b" / "copy.json").string() + "' --output-dir '" +
+  const std::string cmd = cookExecutable().string() + " '" + (dir / "b" / "copy.json").string() + "' --output-dir '" +
                           (dir / "out").string() + "' > '" + (dir / "cook.log").string() + "' 2>&1";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << readText(dir / "cook.log");
   EXPECT_TRUE(fs::exists(dir / "out" / "albedo_copy.png"));
