@@ -30,6 +30,7 @@ add_library(skingraph_editor_lib STATIC
   editor/actions/ExportOutput.cpp
   editor/actions/UndoFromAnyWidget.cpp
   editor/actions/LayoutActions.cpp
+  editor/actions/RenameNodeAction.cpp
   editor/actions/OutputActions.cpp
   editor/actions/OutputCook.cpp
   editor/Document.cpp

@@ -26,6 +26,7 @@ add_library(skingraph_runtime STATIC
   CostLimits.cpp
   Preset.cpp
   Proxy.cpp
+  RenameNode.cpp
   TemporaryRegistry.cpp
   Value.cpp
   values/ImageValue.cpp

@@ -32,7 +32,8 @@ skingraph_test(test_graph_runtime
     graph_runtime/test_atomic_file.cpp
     graph_runtime/test_output_paths.cpp
     graph_runtime/test_cost_limits.cpp
-    graph_runtime/test_file_references.cpp)
+    graph_runtime/test_file_references.cpp
+    graph_runtime/test_rename_node.cpp)
 
 skingraph_test(test_nodes
   SOURCES
@@ -98,7 +99,8 @@ add_executable(test_editor
   app/editor/test_thread_mailbox.cpp
   app/editor/test_editor_file_references.cpp
   app/editor/test_editor_undo_fields.cpp
-  app/editor/test_editor_layout.cpp)
+  app/editor/test_editor_layout.cpp
+  app/editor/test_editor_rename.cpp)
 target_include_directories(test_editor PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app/editor)
 target_link_libraries(test_editor PRIVATE skingraph_test_support skingraph_editor_lib Qt6::Test GTest::gtest skingraph_warnings)
 target_compile_definitions(test_editor PRIVATE SKINGRAPH_EDITOR_EXE="$<TARGET_FILE:skingraph>")

@@ -2,6 +2,7 @@
 
 #include "EditorModel.h"
 #include "graph_runtime/GraphFragment.h"
+#include "graph_runtime/RenameNode.h"
 
 namespace skg {
 
@@ -104,6 +105,19 @@ void MoveNodesCommand::apply(const std::map<std::string, QPointF>& positions) {
 }
 void MoveNodesCommand::redo() { apply(to_); }
 void MoveNodesCommand::undo() { apply(from_); }
+
+RenameNodeCommand::RenameNodeCommand(EditorModel& model, std::string from, std::string to)
+    : model_(model), from_(std::move(from)), to_(std::move(to)) {
+  setText(QString("Rename %1 to %2").arg(QString::fromStdString(from_), QString::fromStdString(to_)));
+}
+
+void RenameNodeCommand::apply(const std::string& from, const std::string& to) {
+  const nlohmann::json before = model_.graph().metadata;
+  renameNode(model_.mutableGraph(), from, to);  // checked by EditorModel::renameNode before the push
+  if (model_.graph().metadata != before) Q_EMIT model_.metadataChanged();
+}
+void RenameNodeCommand::redo() { apply(from_, to_); }
+void RenameNodeCommand::undo() { apply(to_, from_); }
 
 SetMetadataCommand::SetMetadataCommand(EditorModel& model, nlohmann::json before, nlohmann::json after,
                                        const QString& label)

@@ -100,6 +100,19 @@ private:
   std::map<std::string, QPointF> from_, to_;
 };
 
+// A node renamed with everything that names it (graph_runtime/RenameNode.h).
+class RenameNodeCommand : public QUndoCommand {
+public:
+  RenameNodeCommand(EditorModel& model, std::string from, std::string to);
+  void redo() override;
+  void undo() override;
+
+private:
+  void apply(const std::string& from, const std::string& to);
+  EditorModel& model_;
+  std::string from_, to_;
+};
+
 class SetMetadataCommand : public QUndoCommand {
 public:
   SetMetadataCommand(EditorModel& model, nlohmann::json before, nlohmann::json after, const QString& label);

@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "EditCommands.h"
+#include "graph_runtime/RenameNode.h"
 #include "graph_runtime/Errors.h"
 #include "graph_runtime/GraphFragment.h"
 
@@ -123,6 +124,18 @@ std::string EditorModel::resetParam(const std::string& node, const std::string& 
   const ParamSpec* spec = graph_.node(node).type->findParam(param);
   if (!spec) return node + ": no parameter '" + param + "'";
   return setParam(node, param, spec->defaultValue);
+}
+
+std::string EditorModel::renameNode(const std::string& from, const std::string& to) {
+  if (from == to) return {};
+  try {
+    Graph probe = graph_;  // a copy: no observers, so the dry run is silent
+    skg::renameNode(probe, from, to);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  undo_.push(new RenameNodeCommand(*this, from, to));
+  return {};
 }
 
 void EditorModel::moveNodes(const std::map<std::string, QPointF>& from, const std::map<std::string, QPointF>& to) {

@@ -52,6 +52,9 @@ public:
   std::string setParams(const std::string& node, const std::vector<std::pair<std::string, ParamValue>>& values,
                         int mergeKey = 0);
   std::string resetParam(const std::string& node, const std::string& param);
+  // Renames a node; links, a preset's exposed targets and named outputs
+  // follow (one undo step). Returns why not, or empty.
+  std::string renameNode(const std::string& from, const std::string& to);
   void endMerge() { ++mergeSerial_; }
   int mergeSerial() const { return mergeSerial_; }
   void moveNodes(const std::map<std::string, QPointF>& from, const std::map<std::string, QPointF>& to);

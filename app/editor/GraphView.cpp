@@ -185,6 +185,9 @@ void GraphView::keyPressEvent(QKeyEvent* e) {
     case Qt::Key_F:
       frameSelected();
       return;
+    case Qt::Key_F2:
+      Q_EMIT renameRequested();
+      return;
     case Qt::Key_L:
       if (e->modifiers() == Qt::NoModifier) {
         Q_EMIT autoLayoutRequested();

@@ -56,6 +56,7 @@ Q_SIGNALS:
   void addNodeRequested(const QString& type, QPointF scenePos);
   void contextMenuRequested(QPoint globalPos, QPointF scenePos);
   void autoLayoutRequested();  // L
+  void renameRequested();      // F2
 
 protected:
   void wheelEvent(QWheelEvent* e) override;

@@ -22,6 +22,7 @@
 #include "CookScheduler.h"
 #include "actions/OutputActions.h"
 #include "actions/LayoutActions.h"
+#include "actions/RenameNodeAction.h"
 #include "actions/UndoFromAnyWidget.h"
 #include "EditorModel.h"
 #include "GraphScene.h"
@@ -222,6 +223,12 @@ void MainWindow::buildMenus() {
   edit->addAction("&Copy", QKeySequence::Copy, this, &MainWindow::copySelection);
   edit->addAction("&Paste", QKeySequence::Paste, this, &MainWindow::paste);
   edit->addAction("D&uplicate", QKeySequence(Qt::CTRL | Qt::Key_D), this, &MainWindow::duplicateSelection);
+  // F2 in the graph view (GraphView's keys), so F2 in a field stays the field's.
+  auto rename = [this] {
+    if (const QString m = renameSelectedNode(this, *model_, *scene_, renameChooser_); !m.isEmpty()) showMessage(m);
+  };
+  edit->addAction("&Rename…\tF2", this, rename);
+  connect(view_, &GraphView::renameRequested, this, rename);
   QAction* del = edit->addAction("&Delete", this, &MainWindow::deleteSelection);
   del->setShortcuts({QKeySequence::Delete, QKeySequence(Qt::Key_Backspace)});
   edit->addAction("Select &All", QKeySequence::SelectAll, this, [this] {

@@ -54,6 +54,8 @@ public:
   // Who answers "save as which file?" (default: a file dialog; tests answer
   // themselves). An empty path cancels.
   void setSavePathChooser(std::function<std::filesystem::path()> chooser) { savePathChooser_ = std::move(chooser); }
+  // Tests answer the rename question (given the current id) instead of a dialog.
+  void setRenameChooser(std::function<QString(const QString&)> chooser) { renameChooser_ = std::move(chooser); }
   // Where the Save As dialog opens: the graph's file (so its folder), or
   // for a shipped preset or a new graph, the user's documents folder.
   std::filesystem::path saveDialogStart() const;
@@ -116,6 +118,7 @@ private:
   QMenu* presetMenu_ = nullptr;
   QTimer autosaveTimer_;
   std::function<std::filesystem::path()> savePathChooser_;
+  std::function<QString(const QString&)> renameChooser_;
   std::filesystem::path askSavePath();
   // Rewrites relative input paths for a save into another folder (one undo step); how many changed.
   int rebaseInputsFor(const std::filesystem::path& path);
