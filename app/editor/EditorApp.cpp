@@ -9,6 +9,7 @@
 #include <QThread>
 
 #include "CookScheduler.h"
+#include "EditorModel.h"
 #include "MainWindow.h"
 #include "PreviewWidget.h"
 #include "graph_runtime/Memory.h"
@@ -28,8 +29,11 @@ void prepareEditorProcess() {
 std::string editorUsage() {
   return "usage: skingraph [GRAPH.json] [--select NODE] [--screenshot FILE.png [--timeout SECONDS]] [--version]\n"
          "  Opens the node editor on GRAPH.json (default: presets/full_face.json).\n"
-         "  --screenshot FILE.png  cook until the preview is complete, save the whole window, exit\n"
-         "  --timeout SECONDS      give up waiting after this long (exit 1; default 600)\n"
+         "  --screenshot FILE.png  cook until the preview is complete, save the whole window, exit:\n"
+         "                         0 all cooked, 1 a node failed (named on stderr; the picture shows it)\n"
+         "                         or the graph cannot be opened, 2 a bad --select, 3 timed out (the\n"
+         "                         picture shows the unfinished graph)\n"
+         "  --timeout SECONDS      give up waiting after this long (exit 3; default 600)\n"
          "  --select NODE          select a node at start (the inspector and the 2D viewer show it)\n"
          "  --version              print the version and exit (needs no display)\n";
 }
@@ -71,7 +75,9 @@ bool waitUntilCooked(MainWindow& window, double timeoutSeconds) {
   int quietChecks = 0;
   while (t.elapsed() < timeoutSeconds * 1000) {
     QApplication::processEvents(QEventLoop::AllEvents, 50);
-    const bool done = !window.scheduler().busy() && (window.preview().viewNode().empty() || window.preview().hasHead());
+    // Idle with the head shown, or idle with a failure that keeps it from showing.
+    const bool done = !window.scheduler().busy() &&
+                      (window.preview().viewNode().empty() || window.preview().hasHead() || !nodesInError(window).empty());
     quietChecks = done ? quietChecks + 1 : 0;
     if (quietChecks >= 5) {
       window.preview().update();
@@ -81,6 +87,13 @@ bool waitUntilCooked(MainWindow& window, double timeoutSeconds) {
     QThread::msleep(10);
   }
   return false;
+}
+
+std::vector<std::pair<std::string, std::string>> nodesInError(MainWindow& window) {
+  std::vector<std::pair<std::string, std::string>> failed;
+  for (const auto& [id, node] : window.model().graph().nodes())
+    if (const NodeStatus s = window.scheduler().status(id); s.state == NodeState::Error) failed.push_back({id, s.message});
+  return failed;
 }
 
 bool saveWindowScreenshot(MainWindow& window, const std::filesystem::path& file) {

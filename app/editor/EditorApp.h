@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace skg {
@@ -31,5 +32,7 @@ std::string editorUsage();
 bool waitUntilCooked(MainWindow& window, double timeoutSeconds);
 // Saves a picture of the whole window; false with a message on stderr on failure.
 bool saveWindowScreenshot(MainWindow& window, const std::filesystem::path& file);
+// Nodes whose last cook failed, with the reason (what --screenshot reports).
+std::vector<std::pair<std::string, std::string>> nodesInError(MainWindow& window);
 
 }  // namespace skg

@@ -39,12 +39,19 @@ int runEditor(QApplication& app, const skg::EditorCommandLine& cl) {
     window.scene().selectNodes({cl.select});
   }
   if (!cl.screenshot.empty()) {
-    if (!skg::waitUntilCooked(window, cl.timeoutSeconds)) {
-      std::cerr << "skingraph: the graph did not finish cooking within " << cl.timeoutSeconds << " s\n";
-      return 1;
-    }
+    // The picture is written whatever happened (it shows the errors, or how
+    // far the cook got); the exit code says whether it is the finished graph.
+    const bool cooked = skg::waitUntilCooked(window, cl.timeoutSeconds);
     window.view().frameAll();
-    return skg::saveWindowScreenshot(window, cl.screenshot) ? 0 : 1;
+    if (!skg::saveWindowScreenshot(window, cl.screenshot)) return 1;
+    if (!cooked) {
+      std::cerr << "skingraph: the graph did not finish cooking within " << cl.timeoutSeconds << " s; " << cl.screenshot
+                << " shows it unfinished\n";
+      return 3;
+    }
+    const auto failed = skg::nodesInError(window);
+    for (const auto& [id, why] : failed) std::cerr << "skingraph: node '" << id << "' failed: " << why << "\n";
+    return failed.empty() ? 0 : 1;
   }
   return app.exec();
 }

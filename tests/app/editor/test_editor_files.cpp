@@ -332,3 +332,23 @@ TEST(EditorFiles, ScreenshotCommandCooksAndSavesTheWholeWindow) {
                               (dir / "x.png").string() + " --timeout 20");
   EXPECT_NE(bad.exitCode, 0);
 }
+
+TEST(EditorFiles, ScreenshotOfAFailingGraphNamesTheNodeAndATimeoutStillWritesThePicture) {
+  TempDir dir;
+  // A LoadImage of a file that is not there: the node fails when its thumbnail cooks.
+  writeBytes(dir / "broken.json", R"({"format": "skingraph", "version": 2, "nodes": [
+    {"id": "albedo_in", "type": "LoadImage", "params": {"path": "no/such/albedo.png"}, "ui": {"x": 0, "y": 0}}], "links": []})");
+  const auto shot = dir / "broken.png";
+  const auto r = runCommand(std::string(SKINGRAPH_EDITOR_EXE) + " " + (dir / "broken.json").string() + " --screenshot " + shot.string() +
+                            " --timeout 120 2>&1");
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_NE(r.output.find("node 'albedo_in' failed"), std::string::npos) << r.output;
+  EXPECT_FALSE(QImage(QString::fromStdString(shot.string())).isNull()) << "the picture shows the failure";
+  // Too short a timeout: exit 3, and the unfinished window is still written.
+  const auto late = dir / "late.png";
+  const auto t = runCommand(std::string(SKINGRAPH_EDITOR_EXE) + " " + smallGraph().string() + " --screenshot " + late.string() +
+                            " --timeout 0.01 2>&1");
+  EXPECT_EQ(t.exitCode, 3) << t.output;
+  EXPECT_NE(t.output.find("did not finish cooking"), std::string::npos) << t.output;
+  EXPECT_FALSE(QImage(QString::fromStdString(late.string())).isNull());
+}
