@@ -176,7 +176,15 @@ void GraphScene::updateThumbnail(const std::string& id) {
   const bool proxy = scheduler_.isProxy(id);
   QPointer<GraphScene> scene(this);
   ThreadMailbox* ui = applicationMailbox();
-  runOnThreadPool([ui, scene, id, r, value, proxy] {
+  auto& ticket = thumbnailTickets_[id];
+  if (!ticket) ticket = std::make_shared<std::atomic<int>>(0);
+  const int mine = ++*ticket;
+  runOnThreadPool([ui, scene, id, r, value, proxy, ticket, mine, stats = thumbnailStats_] {
+    if (ticket->load() != mine) {  // a newer result for this node is queued behind this one
+      ++stats->skipped;
+      return;
+    }
+    ++stats->drawn;
     DisplayOptions o;
     o.maxSide = 192;
     QImage picture = displayImage(*value, o);

@@ -4,8 +4,10 @@
 // nodes to move them) into model edits. It never edits the Graph itself and
 // never computes: statuses and thumbnails come from the CookScheduler.
 
+#include <atomic>
 #include <functional>
 #include <map>
+#include <memory>
 #include <set>
 #include <string>
 
@@ -44,6 +46,15 @@ public:
   void editFrameComment(int index, const QString& comment);
   void removeFrame(int index);
 
+  // Draws the node's thumbnail from its current result, on the background
+  // pool (called as each result arrives). A request that a newer one for the
+  // same node has superseded before it ran is skipped: after a cook delivers
+  // proxies and then full results, the pool no longer draws every obsolete
+  // proxy picture first while the "proxy" tag waits on the full one.
+  void updateThumbnail(const std::string& id);
+  int thumbnailsDrawn() const { return thumbnailStats_->drawn; }
+  int thumbnailsSkipped() const { return thumbnailStats_->skipped; }
+
 Q_SIGNALS:
   void message(const QString& text);  // why an edit was refused, for the status bar
   void nodeSelectionChanged();
@@ -65,13 +76,18 @@ private:
   void syncPosition(const std::string& id);
   void rebuildFrames();
   void editFrame(int index, const QString& label, const std::function<void(nlohmann::json& frames)>& edit);
-  void updateThumbnail(const std::string& id);
   void endConnection(QPointF scenePos);
   PortItem* portAt(QPointF scenePos) const;
 
   EditorModel& model_;
   CookScheduler& scheduler_;
   std::map<std::string, NodeItem*> nodes_;
+  // The latest thumbnail request per node, shared with the pool's tasks.
+  std::map<std::string, std::shared_ptr<std::atomic<int>>> thumbnailTickets_;
+  struct ThumbnailStats {
+    std::atomic<int> drawn{0}, skipped{0};
+  };
+  std::shared_ptr<ThumbnailStats> thumbnailStats_ = std::make_shared<ThumbnailStats>();
   std::vector<LinkItem*> links_;
   std::vector<FrameItem*> frames_;
   // Connection drag

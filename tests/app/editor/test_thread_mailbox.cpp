@@ -1,6 +1,7 @@
 // The editor's background pool (thumbnail pictures): its work runs below the
-// cooks' priority, it says when it is busy, and what it posts back reaches the
-// UI thread in order.
+// cooks' priority, it says when it is busy, what it posts back reaches the
+// UI thread in order, and a thumbnail request superseded before it runs is
+// skipped.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -14,6 +15,8 @@
 #endif
 
 #include "EditorTestSupport.h"
+#include "GraphScene.h"
+#include "NodeItem.h"
 #include "ThreadMailbox.h"
 
 using namespace skg;
@@ -51,4 +54,28 @@ TEST(BackgroundPool, IsBusyWhileWorkRunsAndPostsBackInOrder) {
   release = true;
   ASSERT_TRUE(waitFor([&] { return !threadPoolBusy() && delivered.size() == 5; }, 10));
   EXPECT_EQ(delivered, (std::vector<int>{0, 1, 2, 3, 4}));
+}
+
+TEST(BackgroundPool, AThumbnailRequestSupersededBeforeItRunsIsSkipped) {
+  auto w = openWindow(fixtures() / "editor_small.json");
+  ASSERT_TRUE(waitCooked(*w));
+  ASSERT_TRUE(waitFor([] { return !threadPoolBusy(); }, 30));
+  GraphScene& scene = w->scene();
+  // Hold every pool thread, so that requests queue as they do behind a burst of results.
+  std::atomic<bool> release{false};
+  std::atomic<int> holding{0};
+  const int threads = std::max(1, QThread::idealThreadCount());
+  for (int i = 0; i < threads; ++i)
+    runOnThreadPool([&] {
+      ++holding;
+      while (!release) QThread::msleep(1);
+    });
+  ASSERT_TRUE(waitFor([&] { return holding == threads; }, 10));
+  const int drawn = scene.thumbnailsDrawn(), skipped = scene.thumbnailsSkipped();
+  for (int i = 0; i < 3; ++i) scene.updateThumbnail("mold");
+  release = true;
+  ASSERT_TRUE(waitFor([] { return !threadPoolBusy(); }, 30));
+  EXPECT_EQ(scene.thumbnailsDrawn() - drawn, 1) << "only the latest request is drawn";
+  EXPECT_EQ(scene.thumbnailsSkipped() - skipped, 2);
+  EXPECT_TRUE(waitFor([&] { return scene.nodeItem("mold")->hasThumbnail(); }, 10));
 }
