@@ -179,8 +179,28 @@ QString PreviewWidget::statusText() const {
   if (!glError_.empty()) return "preview error: " + QString::fromStdString(glError_);
   if (view_.empty()) return "no LafortuneView node in the graph";
   QString s = QString("%1 · frame %2 ms").arg(QString::fromStdString(view_)).arg(frameMs_, 0, 'f', 1);
-  if (!hasHead_) s += " · cooking the head…";
-  else if (!hasNormals_ && !inputValue("normals")) s += " · cooking the face map…";
+  // Why there is no head yet: nothing linked, something upstream failed, or still cooking.
+  // The failure to name is the first one: a failed node none of whose inputs failed.
+  std::string failed;
+  if (const Graph& g = model_.graph(); g.hasNode(view_))
+    for (const std::string& id : g.upstream({view_})) {
+      const NodeStatus st = scheduler_.status(id);
+      if (st.state != NodeState::Error) continue;
+      const auto& ins = g.node(id).inputs;
+      if (std::any_of(ins.begin(), ins.end(), [&](const Link& l) { return scheduler_.status(l.fromNode).state == NodeState::Error; }))
+        continue;
+      failed = id + ": " + st.message;
+      break;
+    }
+  if (!hasHead_) {
+    if (!linked("mesh") || !linked("frames")) s += " · no head: link a mesh and its frames (TangentBake) to this node";
+    else if (!failed.empty()) s += " · no head: " + QString::fromStdString(failed);
+    else s += " · cooking the head…";
+  } else if (!hasNormals_ && !inputValue("normals")) {
+    if (!linked("normals")) s += " · no normal map linked: the head is shown flat";
+    else if (!failed.empty()) s += " · no face map: " + QString::fromStdString(failed);
+    else s += " · cooking the face map…";
+  }
   if (model_.graph().hasNode(view_))
     for (const Link& l : model_.graph().node(view_).inputs)
       if (scheduler_.isProxy(l.fromNode)) {
