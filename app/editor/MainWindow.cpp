@@ -156,6 +156,8 @@ void MainWindow::buildDocks() {
   specular_->addItems({"pixel", "vertex"});
   specular_->setToolTip("Lafortune lobes on the per-pixel normal, or on vertex normals (the paper's 2001 hardware)");
   previewStatus_ = new QLabel;
+  // A long status (a failure's reason) must not widen the dock and so resize the view: it is cut, whole in the tooltip.
+  previewStatus_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
   bar->addWidget(fineStructure_);
   bar->addWidget(new QLabel("Specular:"));
   bar->addWidget(specular_);
@@ -179,7 +181,11 @@ void MainWindow::buildDocks() {
   connect(specular_, &QComboBox::currentTextChanged, this, [this](const QString& t) {
     if (!preview_->viewNode().empty()) model_->setParam(preview_->viewNode(), "specular", ParamValue(t.toStdString()));
   });
-  connect(preview_, &PreviewWidget::frameDrawn, this, [this] { previewStatus_->setText(preview_->statusText()); });
+  connect(preview_, &PreviewWidget::frameDrawn, this, [this] {
+    const QString text = preview_->statusText();
+    previewStatus_->setText(text);
+    previewStatus_->setToolTip(text);
+  });
   dock("3D Preview", previewPane, Qt::RightDockWidgetArea);
   dock("Inspector", inspector_, Qt::RightDockWidgetArea);
   QDockWidget* v = dock("2D Viewer", viewer_, Qt::LeftDockWidgetArea);

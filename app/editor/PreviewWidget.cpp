@@ -3,6 +3,8 @@
 
 #include "PreviewWidget.h"
 
+#include <algorithm>
+
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
