@@ -164,16 +164,27 @@ ImageViewer::ImageViewer(EditorModel& model, CookScheduler& scheduler, QWidget* 
     model_.setParam(node_, "points", ParamValue(pts), 2);
     if (finished) model_.endMerge();
   });
-  connect(canvas_, &ImageCanvas::hovered, this, [this](QPoint px) {
-    const QImage& img = canvas_->image();
-    QString text = port_->itemData(port_->currentIndex(), Qt::UserRole + 1).toString();
-    if (img.valid(px)) {
+  connect(canvas_, &ImageCanvas::hovered, this, [this](QPoint px) { info_->setText(readoutAt(px)); });
+}
+
+QString ImageViewer::readoutAt(QPoint px) const {
+  const QImage& img = canvas_->image();
+  QString text = port_->itemData(port_->currentIndex(), Qt::UserRole + 1).toString();
+  if (img.valid(px)) {
+    // The stored value where the picture can say it; the display bytes otherwise (a RegionMask's overlay).
+    QString value;
+    const CachedResultPtr r = scheduler_.result(node_);
+    const int port = std::max(0, port_->currentIndex());
+    if (r && std::size_t(port) < r->outputs.size())
+      value = describePixel(*r->outputs[std::size_t(port)], QPointF((px.x() + 0.5) / img.width(), (px.y() + 0.5) / img.height()));
+    if (value.isEmpty()) {
       const QColor c = img.pixelColor(px);
-      text += QString("   (%1, %2)  display %3 %4 %5").arg(px.x()).arg(px.y()).arg(c.red()).arg(c.green()).arg(c.blue());
+      value = QString("(%1, %2)  display %3 %4 %5").arg(px.x()).arg(px.y()).arg(c.red()).arg(c.green()).arg(c.blue());
     }
-    text += QString("   zoom %1 %").arg(int(canvas_->zoom() * 100));
-    info_->setText(text);
-  });
+    text += "   " + value;
+  }
+  text += QString("   zoom %1 %").arg(int(canvas_->zoom() * 100));
+  return text;
 }
 
 std::string ImageViewer::albedoSource() const {

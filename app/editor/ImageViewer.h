@@ -65,6 +65,9 @@ public:
   ImageViewer(EditorModel& model, CookScheduler& scheduler, QWidget* parent = nullptr);
   void showNode(const std::string& id);
   ImageCanvas* canvas() const { return canvas_; }
+  // The info line for the mouse over a pixel of the picture: the output's
+  // description, the value there as stored (describePixel), and the zoom.
+  QString readoutAt(QPoint picturePixel) const;
 
 private:
   void refresh(bool keepView);

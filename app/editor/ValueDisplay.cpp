@@ -1,5 +1,9 @@
 #include "ValueDisplay.h"
 
+#include <algorithm>
+#include <cmath>
+
+#include <QStringList>
 #include <opencv2/imgproc.hpp>
 
 #include "graph_runtime/values/ImageValue.h"
@@ -119,6 +123,65 @@ QRgb regionColor(int label) {
                                  qRgb(0, 114, 178), qRgb(213, 94, 0),   qRgb(204, 121, 167), qRgb(160, 160, 160)};
   if (label < 0) return qRgb(40, 40, 40);
   return palette[label % 8];
+}
+
+namespace {
+
+// The value's pixel under `at`, or (-1, -1).
+QPoint pixelUnder(const cv::Mat& m, QPointF at) {
+  if (m.empty() || at.x() < 0 || at.y() < 0 || at.x() >= 1 || at.y() >= 1) return {-1, -1};
+  return {std::min(m.cols - 1, int(at.x() * m.cols)), std::min(m.rows - 1, int(at.y() * m.rows))};
+}
+
+QString floats(const cv::Mat& m, QPoint p) {
+  QStringList parts;
+  const float* px = m.ptr<float>(p.y()) + std::size_t(p.x()) * std::size_t(m.channels());
+  for (int c = 0; c < m.channels(); ++c) parts << QString::number(double(px[c]), 'f', 5);
+  return parts.join(" ");
+}
+
+}  // namespace
+
+QString describePixel(const Value& value, QPointF at) {
+  switch (value.type()) {
+    case ValueType::NormalMap: {
+      const cv::Mat& n = static_cast<const NormalMapValue&>(value).normals();
+      const QPoint p = pixelUnder(n, at);
+      if (p.x() < 0) return {};
+      const cv::Vec3f v = n.at<cv::Vec3f>(p.y(), p.x());
+      const double tilt = std::acos(std::clamp(double(v[2]), -1.0, 1.0)) * 180.0 / CV_PI;
+      const double azimuth = std::atan2(double(v[1]), double(v[0])) * 180.0 / CV_PI;
+      return QString("(%1, %2)  n (%3, %4, %5)  tilt %6°  azimuth %7°")
+          .arg(p.x())
+          .arg(p.y())
+          .arg(double(v[0]), 0, 'f', 5)
+          .arg(double(v[1]), 0, 'f', 5)
+          .arg(double(v[2]), 0, 'f', 5)
+          .arg(tilt, 0, 'f', 2)
+          .arg(azimuth, 0, 'f', 1);
+    }
+    case ValueType::Image:
+    case ValueType::PhotoSet: {
+      const cv::Mat* m = nullptr;
+      if (value.type() == ValueType::Image) {
+        m = &static_cast<const ImageValue&>(value).image();
+      } else if (const auto& photos = static_cast<const PhotoSetValue&>(value).images(); !photos.empty()) {
+        m = &photos.front();
+      }
+      if (!m || m->depth() != CV_32F) return {};
+      const QPoint p = pixelUnder(*m, at);
+      if (p.x() < 0) return {};
+      return QString("(%1, %2)  %3 %4").arg(p.x()).arg(p.y()).arg(m->channels() == 1 ? "value" : "linear").arg(floats(*m, p));
+    }
+    case ValueType::LabelMap: {
+      const cv::Mat& l = static_cast<const LabelMapValue&>(value).labels();
+      const QPoint p = pixelUnder(l, at);
+      if (p.x() < 0) return {};
+      return QString("(%1, %2)  label %3").arg(p.x()).arg(p.y()).arg(l.at<int>(p.y(), p.x()));
+    }
+    default:
+      return {};
+  }
 }
 
 QImage displayImage(const Value& value, const DisplayOptions& o) {

@@ -4,6 +4,7 @@
 // encoded (n * 0.5 + 0.5) or as shaded relief; label maps in region colours.
 
 #include <QImage>
+#include <QPointF>
 #include <QString>
 
 #include "graph_runtime/NodeType.h"
@@ -24,6 +25,13 @@ struct DisplayOptions {
 QImage displayImage(const Value& value, const DisplayOptions& options = {});
 // One line: type and size ("NormalMap 4096 x 2048", "Mesh: 12928 vertices, 25600 triangles").
 QString describeValue(const Value& value);
+// The value under a point of its picture, as stored (float32, linear), not
+// the display bytes: "(x, y)" in the value's own pixels, then for a normal
+// map "n (x, y, z)" with its tilt from +Z and azimuth in degrees, for an
+// image its channels (a photo set: its first photograph's), for a label map
+// the label. `at` is in [0, 1)^2 of the picture; empty outside or for
+// values without pixels.
+QString describePixel(const Value& value, QPointF at);
 // Which output of a node type its thumbnail shows: the first with a picture
 // (Image, NormalMap, LabelMap, PhotoSet), or -1 for none, for sinks and for
 // renders (those live in the 3D preview).

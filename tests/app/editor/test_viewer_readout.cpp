@@ -1,0 +1,52 @@
+// The 2D viewer's readout: the value under the cursor as stored (float32),
+// not the display bytes: a normal's xyz with its tilt and azimuth, an
+// image's linear channels, a label; and in the viewer, for a loaded EXR of
+// known pixels.
+#include <gtest/gtest.h>
+
+#include "EditorTestSupport.h"
+#include "GraphScene.h"
+#include "ImageViewer.h"
+#include "ValueDisplay.h"
+#include "graph_runtime/GraphFile.h"
+#include "graph_runtime/values/ImageValue.h"
+#include "graph_runtime/values/LabelMapValue.h"
+#include "graph_runtime/values/NormalMapValue.h"
+#include "io/ImageFile.h"
+
+using namespace skg;
+using namespace skg::test;
+
+TEST(ViewerReadout, ShowsStoredValuesWithTheNormalsAngles) {
+  cv::Mat n(2, 4, CV_32FC3, cv::Scalar(0, 0, 1));
+  const float s = std::sqrt(0.5f);
+  n.at<cv::Vec3f>(1, 3) = cv::Vec3f(0, s, s);  // tilted 45° towards +y
+  const NormalMapValue normals(n);
+  EXPECT_EQ(describePixel(normals, {0.9, 0.9}), QString("(3, 1)  n (0.00000, 0.70711, 0.70711)  tilt 45.00°  azimuth 90.0°"));
+  EXPECT_TRUE(describePixel(normals, {0.1, 0.1}).contains("tilt 0.00°"));
+  EXPECT_TRUE(describePixel(normals, {1.0, 0.5}).isEmpty()) << "outside the picture";
+
+  cv::Mat img(3, 3, CV_32FC3, cv::Scalar(0.25, 0.5, 2.0));  // linear, above 1 too: not what a screen byte can say
+  EXPECT_EQ(describePixel(ImageValue(img), {0.5, 0.5}), QString("(1, 1)  linear 0.25000 0.50000 2.00000"));
+  cv::Mat labels(2, 2, CV_32SC1, cv::Scalar(3));
+  EXPECT_EQ(describePixel(LabelMapValue(labels, {}), {0.2, 0.7}), QString("(0, 1)  label 3"));
+}
+
+TEST(ViewerReadout, TheViewerReadsTheFloatsOfALoadedExr) {
+  TempDir dir;
+  cv::Mat img(16, 32, CV_32FC3, cv::Scalar(0.125, 0.375, 1.5));
+  img.at<cv::Vec3f>(0, 0) = cv::Vec3f(0.0625f, 0.75f, 3.0f);
+  ImageWriteOptions o;
+  o.isData = true;
+  writeImageFile(dir / "known.exr", img, o);
+  writeBytes(dir / "g.json", R"({"format": "skingraph", "version": 2, "nodes": [
+    {"id": "known", "type": "LoadImage", "params": {"path": "known.exr"}, "ui": {"x": 0, "y": 0}}], "links": []})");
+  auto w = openWindow(dir / "g.json");
+  w->scene().selectNodes({"known"});
+  ASSERT_TRUE(waitFor([&] { return !w->viewer().canvas()->image().isNull(); }, 60));
+  const QString at00 = w->viewer().readoutAt(QPoint(0, 0));
+  EXPECT_TRUE(at00.contains("(0, 0)  linear 0.06250 0.75000 3.00000")) << at00.toStdString();
+  const QImage& picture = w->viewer().canvas()->image();
+  const QString last = w->viewer().readoutAt(QPoint(picture.width() - 1, picture.height() - 1));
+  EXPECT_TRUE(last.contains("(31, 15)  linear 0.12500 0.37500 1.50000")) << last.toStdString();
+}
