@@ -41,6 +41,7 @@ add_library(skingraph_editor_lib STATIC
   editor/FrameItem.cpp
   editor/AutoLayout.cpp
   editor/GraphScene.cpp
+  editor/Histogram.cpp
   editor/GraphView.cpp
   editor/ImageViewer.cpp
   editor/Inspector.cpp

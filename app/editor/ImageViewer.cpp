@@ -1,5 +1,6 @@
 #include "ImageViewer.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -11,7 +12,10 @@
 #include "CookScheduler.h"
 #include "EditorModel.h"
 #include "ValueDisplay.h"
+#include "graph_runtime/values/ImageValue.h"
 #include "graph_runtime/values/LabelMapValue.h"
+#include "graph_runtime/values/NormalMapValue.h"
+#include "graph_runtime/values/PhotoSetValue.h"
 
 namespace skg {
 
@@ -124,7 +128,8 @@ void ImageCanvas::resizeEvent(QResizeEvent*) {
 
 ImageViewer::ImageViewer(EditorModel& model, CookScheduler& scheduler, QWidget* parent)
     : QWidget(parent), model_(model), scheduler_(scheduler), port_(new QComboBox(this)), channel_(new QComboBox(this)),
-      normals_(new QComboBox(this)), info_(new QLabel(this)), canvas_(new ImageCanvas(this)) {
+      normals_(new QComboBox(this)), tile_(new QCheckBox("2×2", this)), info_(new QLabel(this)), canvas_(new ImageCanvas(this)),
+      histogram_(new HistogramWidget(this)) {
   setObjectName("imageViewer");
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
@@ -137,15 +142,20 @@ ImageViewer::ImageViewer(EditorModel& model, CookScheduler& scheduler, QWidget* 
   bar->addWidget(channel_);
   bar->addWidget(normals_);
   bar->addWidget(fit);
+  tile_->setObjectName("tile");
+  tile_->setToolTip("Show the picture 2×2, to judge how a grown map tiles");
+  bar->addWidget(tile_);
   bar->addStretch();
   layout->addLayout(bar);
   layout->addWidget(canvas_, 1);
+  layout->addWidget(histogram_);
   info_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   layout->addWidget(info_);
   connect(fit, &QPushButton::clicked, canvas_, &ImageCanvas::fit);
   connect(port_, &QComboBox::currentIndexChanged, this, [this] { refresh(false); });
   connect(channel_, &QComboBox::currentIndexChanged, this, [this] { refresh(true); });
   connect(normals_, &QComboBox::currentIndexChanged, this, [this] { refresh(true); });
+  connect(tile_, &QCheckBox::toggled, this, [this] { refresh(false); });
   connect(&scheduler_, &CookScheduler::resultReady, this, &ImageViewer::onResult);
   connect(&scheduler_, &CookScheduler::statusChanged, this, [this](const std::string& node) {
     if (node == node_ && !scheduler_.result(node_)) refresh(true);  // "cooking…" becomes the error, or progress
@@ -170,13 +180,18 @@ ImageViewer::ImageViewer(EditorModel& model, CookScheduler& scheduler, QWidget* 
 QString ImageViewer::readoutAt(QPoint px) const {
   const QImage& img = canvas_->image();
   QString text = port_->itemData(port_->currentIndex(), Qt::UserRole + 1).toString();
+  QSize one = img.size();  // one copy of the picture
+  if (tiled_ && img.valid(px)) {
+    one = QSize(img.width() / 2, img.height() / 2);
+    px = QPoint(px.x() % one.width(), px.y() % one.height());
+  }
   if (img.valid(px)) {
     // The stored value where the picture can say it; the display bytes otherwise (a RegionMask's overlay).
     QString value;
     const CachedResultPtr r = scheduler_.result(node_);
     const int port = std::max(0, port_->currentIndex());
     if (r && std::size_t(port) < r->outputs.size())
-      value = describePixel(*r->outputs[std::size_t(port)], QPointF((px.x() + 0.5) / img.width(), (px.y() + 0.5) / img.height()));
+      value = describePixel(*r->outputs[std::size_t(port)], QPointF((px.x() + 0.5) / one.width(), (px.y() + 0.5) / one.height()));
     if (value.isEmpty()) {
       const QColor c = img.pixelColor(px);
       value = QString("(%1, %2)  display %3 %4 %5").arg(px.x()).arg(px.y()).arg(c.red()).arg(c.green()).arg(c.blue());
@@ -262,6 +277,26 @@ void ImageViewer::refresh(bool keepView) {
   if (n.type->name == "RegionMask")
     for (const NamedPoint& pt : n.params.getPoints("points"))
       points.emplace_back(QString::fromStdString(pt.name), QPointF(pt.position.x, pt.position.y));
+  // The histogram of the values as stored.
+  ChannelHistogram hist;
+  if (r && std::size_t(port) < r->outputs.size()) {
+    const Value& v = *r->outputs[std::size_t(port)];
+    if (v.type() == ValueType::NormalMap) hist = histogramOf(static_cast<const NormalMapValue&>(v).normals(), 64, true);
+    else if (v.type() == ValueType::Image) hist = histogramOf(static_cast<const ImageValue&>(v).image(), 64, false);
+    else if (v.type() == ValueType::PhotoSet && !static_cast<const PhotoSetValue&>(v).images().empty())
+      hist = histogramOf(static_cast<const PhotoSetValue&>(v).images().front(), 64, false);
+  }
+  histogram_->setHistogram(std::move(hist));
+  // 2x2, for judging seams of anything grown (not with RegionMask's points on top).
+  tiled_ = tile_->isChecked() && points.empty() && !image.isNull();
+  if (tiled_) {
+    QImage four(image.width() * 2, image.height() * 2, image.format());
+    QPainter p(&four);
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) p.drawImage(i * image.width(), j * image.height(), image);
+    p.end();
+    image = four;
+  }
   // While a node recooks after an edit its last picture stays up (a point drag keeps its canvas).
   if (!image.isNull() || !keepView) canvas_->setImage(image, keepView);
   canvas_->setPoints(points);

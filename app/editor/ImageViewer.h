@@ -8,11 +8,15 @@
 #include <QImage>
 #include <QWidget>
 
+#include "Histogram.h"
+
 #include "graph_runtime/Value.h"
 #include "ValueDisplay.h"
 
 class QComboBox;
 class QLabel;
+
+class QCheckBox;
 
 namespace skg {
 
@@ -65,6 +69,8 @@ public:
   ImageViewer(EditorModel& model, CookScheduler& scheduler, QWidget* parent = nullptr);
   void showNode(const std::string& id);
   ImageCanvas* canvas() const { return canvas_; }
+  HistogramWidget* histogram() const { return histogram_; }
+  QCheckBox* tileToggle() const { return tile_; }
   // The info line for the mouse over a pixel of the picture: the output's
   // description, the value there as stored (describePixel), and the zoom.
   QString readoutAt(QPoint picturePixel) const;
@@ -77,8 +83,11 @@ private:
   CookScheduler& scheduler_;
   std::string node_;
   QComboBox *port_, *channel_, *normals_;
+  QCheckBox* tile_;  // the picture 2x2, to judge how a grown map tiles
+  bool tiled_ = false;  // the canvas shows the picture 2x2 now
   QLabel* info_;
   ImageCanvas* canvas_;
+  HistogramWidget* histogram_;
 };
 
 }  // namespace skg
