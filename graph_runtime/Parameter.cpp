@@ -1,5 +1,7 @@
 #include "Parameter.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <sstream>
 
@@ -326,7 +328,62 @@ json describeParamSpec(const ParamSpec& spec) {
     if (!spec.fileFilter.empty()) d["filter"] = spec.fileFilter;
     if (spec.optionalPath) d["optional"] = true;
   }
+  d["label"] = displayLabel(spec);
+  if (!spec.group.empty()) d["group"] = spec.group;
+  if (!spec.whenParam.empty()) d["shown_when"] = {{"param", spec.whenParam}, {"values", spec.whenValues}};
   return d;
+}
+
+std::string displayLabel(const ParamSpec& spec) {
+  if (!spec.label.empty()) return spec.label;
+  // Words split at '_', a trailing number split off ("lobe0" -> "lobe 0"), units as symbols.
+  std::vector<std::string> words;
+  std::string word;
+  auto flush = [&] {
+    if (word.empty()) return;
+    std::size_t digits = word.size();
+    while (digits > 0 && std::isdigit(static_cast<unsigned char>(word[digits - 1]))) --digits;
+    if (digits > 0 && digits < word.size()) {
+      words.push_back(word.substr(0, digits));
+      words.push_back(word.substr(digits));
+    } else {
+      words.push_back(word);
+    }
+    word.clear();
+  };
+  for (char c : spec.name) {
+    if (c == '_') flush();
+    else word += c;
+  }
+  flush();
+  std::string out;
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    std::string w = words[i];
+    if (i + 1 == words.size() && i > 0) {
+      if (w == "deg") w = "(°)";
+      else if (w == "px") w = "(px)";
+      else if (w == "mm") w = "(mm)";
+      else if (w == "mb") w = "(MiB)";
+    }
+    if (i == 0 && !w.empty()) w[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(w[0])));
+    // A component name after a lobe or light number reads as a symbol ("Lobe 0 Cxy").
+    if (i == words.size() - 1 && i >= 2 && std::isdigit(static_cast<unsigned char>(words[i - 1][0])) && words[0] == "lobe")
+      w[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(w[0])));
+    if (!out.empty()) out += ' ';
+    out += w;
+  }
+  return out;
+}
+
+bool paramApplies(const ParamSpec& spec, const ParamSet& values) {
+  if (spec.whenParam.empty()) return true;
+  const ParamValue* v = values.find(spec.whenParam);
+  if (!v) return true;
+  std::string text;
+  if (const auto* s = std::get_if<std::string>(v)) text = *s;
+  else if (const auto* b = std::get_if<bool>(v)) text = *b ? "true" : "false";
+  else return true;
+  return std::find(spec.whenValues.begin(), spec.whenValues.end(), text) != spec.whenValues.end();
 }
 
 const ParamValue* ParamSet::find(const std::string& name) const {

@@ -39,6 +39,8 @@ using ParamValue = std::variant<bool, std::int64_t, double, std::string, glm::dv
 // against the output folder and hashed as that absolute path.
 enum class FileRole { Read, ReadFolder, Write };
 
+class ParamSet;
+
 struct ParamSpec {
   std::string name;
   ParamType type = ParamType::Float;
@@ -53,9 +55,30 @@ struct ParamSpec {
   // output's width, a patch, a margin, a curve's wavelength). A proxy cook
   // scales every such value (graph_runtime/Proxy.h); nothing else reads it.
   bool resolution = false;
+  // How the editor's inspector presents it (nothing else reads these):
+  std::string label;  // shown name; empty: derived from the name (displayLabel)
+  std::string group;  // a heading it is listed under ("Camera", "Lobes"); consecutive specs share one
+  // Shown only while another parameter (an Enum or a Bool, by its text
+  // "true"/"false") has one of these values: Synthesize's `search` only with
+  // `method` wei_levoy. Empty `whenParam`: always shown.
+  std::string whenParam;
+  std::vector<std::string> whenValues;
 
   ParamSpec asResolution() && {
     resolution = true;
+    return std::move(*this);
+  }
+  ParamSpec labelled(std::string text) && {
+    label = std::move(text);
+    return std::move(*this);
+  }
+  ParamSpec inGroup(std::string name) && {
+    group = std::move(name);
+    return std::move(*this);
+  }
+  ParamSpec shownWhen(std::string param, std::vector<std::string> values) && {
+    whenParam = std::move(param);
+    whenValues = std::move(values);
     return std::move(*this);
   }
 
@@ -85,6 +108,13 @@ void validateParam(const ParamSpec& spec, const ParamValue& value);
 void hashParam(Hasher& h, const ParamValue& value);
 
 nlohmann::json describeParamSpec(const ParamSpec& spec);
+
+// The label the inspector shows: the spec's own, or its name made readable
+// ("curvature_deg" -> "Curvature (°)", "lobe0_cxy" -> "Lobe 0 Cxy",
+// "light1_position" -> "Light 1 position").
+std::string displayLabel(const ParamSpec& spec);
+// Whether the spec applies given the node's other values (whenParam).
+bool paramApplies(const ParamSpec& spec, const ParamSet& values);
 
 // A node's parameter values by name, with typed getters for kernels. Getters
 // throw std::logic_error when the name or type is wrong: that is a bug in the

@@ -102,7 +102,8 @@ add_executable(test_editor
   app/editor/test_editor_layout.cpp
   app/editor/test_editor_rename.cpp
   app/editor/test_editor_preview_status.cpp
-  app/editor/test_viewer_readout.cpp)
+  app/editor/test_viewer_readout.cpp
+  app/editor/test_inspector.cpp)
 target_include_directories(test_editor PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app/editor)
 target_link_libraries(test_editor PRIVATE skingraph_test_support skingraph_editor_lib Qt6::Test GTest::gtest skingraph_warnings)
 target_compile_definitions(test_editor PRIVATE SKINGRAPH_EDITOR_EXE="$<TARGET_FILE:skingraph>")

@@ -49,7 +49,18 @@ void Inspector::rebuild() {
   outer->addWidget(title);
   auto* form = new QFormLayout;
   form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+  // In a narrow dock a label goes above its field rather than pushing the row wider than the dock.
+  form->setRowWrapPolicy(QFormLayout::WrapLongRows);
+  form_ = form;
+  rows_.clear();
+  std::string group;
   for (const ParamSpec& spec : n.type->params) {
+    if (!spec.group.empty() && spec.group != group) {  // a heading per group
+      group = spec.group;
+      auto* heading = new QLabel("<b>" + QString::fromStdString(group).toHtmlEscaped() + "</b>", page);
+      heading->setObjectName(QString::fromStdString("group_" + group));
+      form->addRow(heading);
+    }
     ParamEditor* e = createParamEditor(spec, page);
     e->setObjectName(QString::fromStdString("param_" + spec.name));
     e->setValue(*n.params.find(spec.name));
@@ -76,11 +87,13 @@ void Inspector::rebuild() {
       if (!why.empty()) Q_EMIT message(QString::fromStdString(why));
     });
     h->addWidget(reset);
-    auto* label = new QLabel(QString::fromStdString(spec.name), page);
-    label->setToolTip(QString::fromStdString(spec.doc));
+    auto* label = new QLabel(QString::fromStdString(displayLabel(spec)), page);
+    label->setToolTip(QString::fromStdString(spec.name + ": " + spec.doc));  // the id, for --set
+    rows_[spec.name] = form->rowCount();
     form->addRow(label, cell);
     editors_[spec.name] = e;
   }
+  applyVisibility();
   outer->addLayout(form);
   outer->addStretch();
   setWidget(page);
@@ -89,6 +102,19 @@ void Inspector::rebuild() {
 void Inspector::refresh(const std::string& node, const std::string& param) {
   if (node != node_) return;
   if (ParamEditor* e = editor(param)) e->setValue(*model_.graph().node(node).params.find(param));
+  applyVisibility();
+}
+
+void Inspector::applyVisibility() {
+  if (!form_ || node_.empty() || !model_.graph().hasNode(node_)) return;
+  const GraphNode& n = model_.graph().node(node_);
+  for (const ParamSpec& spec : n.type->params)
+    if (auto it = rows_.find(spec.name); it != rows_.end()) form_->setRowVisible(it->second, paramApplies(spec, n.params));
+}
+
+bool Inspector::rowShown(const std::string& param) const {
+  auto it = rows_.find(param);
+  return it != rows_.end() && form_ && form_->isRowVisible(it->second);
 }
 
 }  // namespace skg

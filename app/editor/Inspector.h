@@ -9,6 +9,8 @@
 
 #include <QScrollArea>
 
+class QFormLayout;
+
 namespace skg {
 
 class EditorModel;
@@ -21,6 +23,8 @@ public:
   void showNode(const std::string& id);  // empty: nothing selected
   const std::string& node() const { return node_; }
   ParamEditor* editor(const std::string& param) const;
+  // Whether the parameter's row is shown (visibility rules: ParamSpec::shownWhen).
+  bool rowShown(const std::string& param) const;
 
 Q_SIGNALS:
   void message(const QString& text);
@@ -28,9 +32,13 @@ Q_SIGNALS:
 private:
   void rebuild();
   void refresh(const std::string& node, const std::string& param);
+  // Hides the rows whose parameter does not apply to the node's other values.
+  void applyVisibility();
   EditorModel& model_;
   std::string node_;
   std::map<std::string, ParamEditor*> editors_;
+  QFormLayout* form_ = nullptr;
+  std::map<std::string, int> rows_;  // parameter -> its row in form_
 };
 
 }  // namespace skg

@@ -27,6 +27,14 @@ QHBoxLayout* row(QWidget* w) {
   return l;
 }
 
+// A spin box's size hint fits its widest possible text (-1000000.0000 for an
+// open range), which made an inspector row wider than its dock. It may shrink
+// to what a typical value needs and shares the row's width with the others.
+void compact(QAbstractSpinBox* box) {
+  box->setMinimumWidth(box->fontMetrics().horizontalAdvance("-0.00000") + 24);
+  box->setSizePolicy(QSizePolicy::Ignored, box->sizePolicy().verticalPolicy());
+}
+
 class BoolEditor final : public ParamEditor {
 public:
   BoolEditor(const ParamSpec& s, QWidget* p) : ParamEditor(s, p), box_(new QCheckBox(this)) {
@@ -57,6 +65,7 @@ public:
     if (isInt_) {
       auto* spin = new QSpinBox(this);
       spin->setRange(int(std::max(lo_, -2e9)), int(std::min(hi_, 2e9)));
+      compact(spin);
       field_ = spin;
       connect(spin, &QSpinBox::valueChanged, this, [this](int v) { fieldEdited(v); });
     } else {
@@ -64,6 +73,7 @@ public:
       spin->setRange(lo_, hi_);
       spin->setDecimals(4);
       spin->setSingleStep(std::max(1e-4, (hi_ - lo_) / 200.0));
+      compact(spin);
       field_ = spin;
       connect(spin, &QDoubleSpinBox::valueChanged, this, [this](double v) { fieldEdited(v); });
     }
@@ -221,6 +231,7 @@ public:
       f->setRange(-1e6, 1e6);
       f->setDecimals(4);
       f->setSingleStep(0.01);
+      compact(f);
       l->addWidget(f);
       fields_.push_back(f);
       connect(f, &QDoubleSpinBox::valueChanged, this, [this] { Q_EMIT edited(current(), false); });

@@ -81,6 +81,20 @@ NodeTypeInfo makeLafortuneViewNode() {
   t.params.push_back(ParamSpec::real("exposure", 2.5, 0.0, 100.0, "multiplies the radiance before tone mapping"));
   t.params.push_back(ParamSpec::boolean("tone_map", true, "filmic tone mapping (off: raw linear radiance)"));
   t.params.push_back(ParamSpec::choice("backend", "auto", {"auto", "egl", "osmesa"}, "headless OpenGL: EGL surfaceless or OSMesa"));
+  // The inspector's headings, in the order above.
+  for (ParamSpec& spec : t.params) {
+    const std::string& n = spec.name;
+    spec.group = n == "width" || n == "height" || n == "samples"                ? "Image"
+                 : n == "specular" || n == "fine_structure" || n == "diffuse_scale" ? "Shading"
+                 : n.rfind("lobe", 0) == 0                                          ? "BRDF lobes (measured skin)"
+                 : n.rfind("light1", 0) == 0                                        ? "Light 1"
+                 : n.rfind("light2", 0) == 0                                        ? "Light 2"
+                 : n == "exposure" || n == "tone_map" || n == "backend"             ? "Output"
+                                                                                    : "Camera";
+  }
+  for (const std::string light : {"light1", "light2"})
+    for (ParamSpec& spec : t.params)
+      if (spec.name == light + "_position") spec.label = "Position / direction";
   t.kernel = std::make_shared<FunctionKernel>([](ComputeContext& ctx) {
     const ParamSet& p = ctx.params();
     const PreviewSettings s = previewSettingsFromParams(p);

@@ -57,13 +57,18 @@ NodeTypeInfo makeSynthesizeNode() {
   t.params = {
       ParamSpec::choice("method", "patch", {"patch", "wei_levoy"},
                         "patch: fast patch-based quilting for production sizes; wei_levoy: the paper's pixel-based multiresolution method"),
-      ParamSpec::choice("search", "tsvq", {"tsvq", "exhaustive"}, "wei_levoy: tree-structured vector quantisation, or the exact search"),
+      ParamSpec::choice("search", "tsvq", {"tsvq", "exhaustive"}, "wei_levoy: tree-structured vector quantisation, or the exact search")
+          .shownWhen("method", {"wei_levoy"}),
       ParamSpec::integer("width", 1024, 16, 16384, "output width, pixels").asResolution(),
       ParamSpec::integer("height", 1024, 16, 16384, "output height, pixels").asResolution(),
       ParamSpec::integer("seed", 1, 0, 1000000000, "random seed: the same seed gives the same output, bit for bit"),
-      ParamSpec::integer("levels", 0, 0, 8, "wei_levoy: pyramid levels (0 = automatic)"),
-      ParamSpec::integer("neighborhood", 7, 3, 15, "wei_levoy: side of the causal neighbourhood on the current level (odd)"),
-      ParamSpec::integer("patch", 32, 8, 256, "patch: patch side in pixels (larger keeps bigger structures whole)").asResolution(),
+      ParamSpec::integer("levels", 0, 0, 8, "wei_levoy: pyramid levels (0 = automatic)").shownWhen("method", {"wei_levoy"}),
+      ParamSpec::integer("neighborhood", 7, 3, 15, "wei_levoy: side of the causal neighbourhood on the current level (odd)")
+          .shownWhen("method", {"wei_levoy"}),
+      ParamSpec::integer("patch", 32, 8, 256, "patch: patch side in pixels (larger keeps bigger structures whole)")
+          .asResolution()
+          .labelled("Patch (px)")
+          .shownWhen("method", {"patch"}),
       ParamSpec::real("exemplar_scale", 1.0, 0.05, 1.0,
                       "resample the exemplar by this factor first (< 1: coarser texels, e.g. a proxy cook's quarter resolution)")
           .asResolution(),

@@ -121,3 +121,27 @@ TEST(Parameters, BytesThatAreNotUtf8AreRefusedWithAMessageThatNeverThrows) {
   const ParamSpec path = ParamSpec::file("path", "x", FileRole::Read, "");
   EXPECT_EQ(std::get<std::string>(paramFromText(path, "caf\xe9.png")), "caf\xe9.png");
 }
+
+TEST(ParamPresentation, LabelsAreReadableAndVisibilityRulesFollowTheControllingValue) {
+  EXPECT_EQ(displayLabel(ParamSpec::real("curvature_deg", 1, 0, 2, "")), "Curvature (°)");
+  EXPECT_EQ(displayLabel(ParamSpec::vec3("lobe0_cxy", {}, "")), "Lobe 0 Cxy");
+  EXPECT_EQ(displayLabel(ParamSpec::vec3("light1_position", {}, "")), "Light 1 position");
+  EXPECT_EQ(displayLabel(ParamSpec::real("diffuse_scale", 1, 0, 2, "")), "Diffuse scale");
+  EXPECT_EQ(displayLabel(ParamSpec::integer("patch", 32, 8, 256, "").labelled("Patch (px)")), "Patch (px)");
+
+  const ParamSpec search = ParamSpec::choice("search", "tsvq", {"tsvq", "exhaustive"}, "").shownWhen("method", {"wei_levoy"});
+  const ParamSpec flag = ParamSpec::real("gain", 1, 0, 2, "").shownWhen("enabled", {"true"});
+  ParamSet values;
+  values.set("method", ParamValue(std::string("patch")));
+  values.set("enabled", ParamValue(false));
+  EXPECT_FALSE(paramApplies(search, values));
+  EXPECT_FALSE(paramApplies(flag, values));
+  values.set("method", ParamValue(std::string("wei_levoy")));
+  values.set("enabled", ParamValue(true));
+  EXPECT_TRUE(paramApplies(search, values));
+  EXPECT_TRUE(paramApplies(flag, values));
+  EXPECT_TRUE(paramApplies(ParamSpec::real("always", 1, 0, 2, ""), values));
+  const nlohmann::json d = describeParamSpec(search);
+  EXPECT_EQ(d["label"], "Search");
+  EXPECT_EQ(d["shown_when"]["param"], "method");
+}
