@@ -19,6 +19,24 @@
 using namespace skg;
 using namespace skg::test;
 
+namespace {
+
+// A 32x16 EXR of 0.125 0.375 1.5 with (0.0625, 0.75, 3) at (0, 0), loaded and selected in the viewer.
+std::unique_ptr<MainWindow> openKnownExr(const TempDir& dir) {
+  cv::Mat img(16, 32, CV_32FC3, cv::Scalar(0.125, 0.375, 1.5));
+  img.at<cv::Vec3f>(0, 0) = cv::Vec3f(0.0625f, 0.75f, 3.0f);
+  ImageWriteOptions o;
+  o.isData = true;
+  writeImageFile(dir / "known.exr", img, o);
+  writeBytes(dir / "g.json", R"({"format": "skingraph", "version": 2, "nodes": [
+    {"id": "known", "type": "LoadImage", "params": {"path": "known.exr"}, "ui": {"x": 0, "y": 0}}], "links": []})");
+  auto w = openWindow(dir / "g.json");
+  w->scene().selectNodes({"known"});
+  return w;
+}
+
+}  // namespace
+
 TEST(ViewerReadout, ShowsStoredValuesWithTheNormalsAngles) {
   cv::Mat n(2, 4, CV_32FC3, cv::Scalar(0, 0, 1));
   const float s = std::sqrt(0.5f);
@@ -36,15 +54,7 @@ TEST(ViewerReadout, ShowsStoredValuesWithTheNormalsAngles) {
 
 TEST(ViewerReadout, TheViewerReadsTheFloatsOfALoadedExr) {
   TempDir dir;
-  cv::Mat img(16, 32, CV_32FC3, cv::Scalar(0.125, 0.375, 1.5));
-  img.at<cv::Vec3f>(0, 0) = cv::Vec3f(0.0625f, 0.75f, 3.0f);
-  ImageWriteOptions o;
-  o.isData = true;
-  writeImageFile(dir / "known.exr", img, o);
-  writeBytes(dir / "g.json", R"({"format": "skingraph", "version": 2, "nodes": [
-    {"id": "known", "type": "LoadImage", "params": {"path": "known.exr"}, "ui": {"x": 0, "y": 0}}], "links": []})");
-  auto w = openWindow(dir / "g.json");
-  w->scene().selectNodes({"known"});
+  auto w = openKnownExr(dir);
   ASSERT_TRUE(waitFor([&] { return !w->viewer().canvas()->image().isNull(); }, 60));
   const QString at00 = w->viewer().readoutAt(QPoint(0, 0));
   EXPECT_TRUE(at00.contains("(0, 0)  linear 0.06250 0.75000 3.00000")) << at00.toStdString();
@@ -55,15 +65,7 @@ TEST(ViewerReadout, TheViewerReadsTheFloatsOfALoadedExr) {
 
 TEST(ViewerReadout, TwoByTwoTilingRepeatsThePictureAndTheReadoutFollows) {
   TempDir dir;
-  cv::Mat img(16, 32, CV_32FC3, cv::Scalar(0.125, 0.375, 1.5));
-  img.at<cv::Vec3f>(0, 0) = cv::Vec3f(0.0625f, 0.75f, 3.0f);
-  ImageWriteOptions o;
-  o.isData = true;
-  writeImageFile(dir / "known.exr", img, o);
-  writeBytes(dir / "g.json", R"({"format": "skingraph", "version": 2, "nodes": [
-    {"id": "known", "type": "LoadImage", "params": {"path": "known.exr"}, "ui": {"x": 0, "y": 0}}], "links": []})");
-  auto w = openWindow(dir / "g.json");
-  w->scene().selectNodes({"known"});
+  auto w = openKnownExr(dir);
   ASSERT_TRUE(waitFor([&] { return !w->viewer().canvas()->image().isNull(); }, 60));
   const QSize one = w->viewer().canvas()->image().size();
   w->viewer().tileToggle()->setChecked(true);
