@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <QPainter>
 #include <QStringList>
 #include <opencv2/imgproc.hpp>
 
@@ -94,6 +95,32 @@ QImage normalPicture(const NormalMapValue& v, const DisplayOptions& o) {
   }
   if (o.channel != DisplayChannel::RGB && o.normals == NormalDisplay::Encoded) out = pickChannel(out, o.channel);
   return toQImage(out);
+}
+
+// The mesh's UV layout: every triangle's edges in [0, 1]^2 (v up, as a
+// texture is seen), what shows where the maps land and how islands sit.
+QImage uvLayoutPicture(const MeshData& mesh, int side) {
+  QImage img(side, side, QImage::Format_RGB32);
+  img.fill(QColor(30, 30, 32));
+  if (mesh.uvs.size() != mesh.positions.size() || mesh.uvs.empty()) return img;
+  QPainter p(&img);
+  p.setPen(QPen(QColor(120, 120, 128), 0));
+  p.drawRect(0, 0, side - 1, side - 1);
+  p.setPen(QPen(QColor(110, 200, 255), 0));  // cosmetic: one pixel at any size
+  auto at = [&](unsigned i) {
+    const glm::vec2 uv = mesh.uvs[i];
+    return QPointF(double(uv.x) * side, (1.0 - double(uv.y)) * side);
+  };
+  std::vector<QLineF> lines;
+  lines.reserve(mesh.triangles.size() * 3);
+  for (const glm::uvec3& t : mesh.triangles) {
+    if (t.x >= mesh.uvs.size() || t.y >= mesh.uvs.size() || t.z >= mesh.uvs.size()) continue;
+    lines.emplace_back(at(t.x), at(t.y));
+    lines.emplace_back(at(t.y), at(t.z));
+    lines.emplace_back(at(t.z), at(t.x));
+  }
+  p.drawLines(lines.data(), int(lines.size()));
+  return img;
 }
 
 QImage labelPicture(const LabelMapValue& v, const DisplayOptions& o) {
@@ -196,6 +223,8 @@ QImage displayImage(const Value& value, const DisplayOptions& o) {
       const auto& images = static_cast<const PhotoSetValue&>(value).images();
       return images.empty() ? QImage() : imagePicture(images.front(), o);
     }
+    case ValueType::Mesh:
+      return uvLayoutPicture(static_cast<const MeshValue&>(value).mesh(), o.maxSide > 0 ? o.maxSide : 1024);
     default:
       return {};
   }

@@ -11,6 +11,7 @@
 #include "graph_runtime/GraphFile.h"
 #include "graph_runtime/values/ImageValue.h"
 #include "graph_runtime/values/LabelMapValue.h"
+#include "graph_runtime/values/MeshValue.h"
 #include "graph_runtime/values/NormalMapValue.h"
 #include "io/ImageFile.h"
 
@@ -95,4 +96,19 @@ TEST(ViewerReadout, HistogramOfANormalMapSpansMinusOneToOne) {
   const ChannelHistogram big = histogramOf(cv::Mat(4096, 4096, CV_32FC1, cv::Scalar(0.5)), 8, false);
   EXPECT_LE(big.samples, 1000000) << "a large map is sampled";
   EXPECT_GE(big.samples, 250000) << "but not much sparser than it must be";
+}
+
+TEST(ViewerReadout, AMeshShowsItsUvLayout) {
+  MeshData m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  m.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+  m.uvs = {{0.25f, 0.25f}, {0.75f, 0.25f}, {0.25f, 0.75f}};
+  m.triangles = {{0, 1, 2}};
+  DisplayOptions o;
+  o.maxSide = 64;
+  const QImage img = displayImage(MeshValue(m), o);
+  ASSERT_EQ(img.size(), QSize(64, 64)) << "meshes have a picture now, not 'no picture yet'";
+  EXPECT_GT(qBlue(img.pixel(32, 48)), 200) << "the edge along v = 0.25 (drawn with v up)";
+  EXPECT_GT(qBlue(img.pixel(16, 32)), 200) << "the edge along u = 0.25";
+  EXPECT_LT(qBlue(img.pixel(44, 20)), 60) << "outside the triangle stays dark";
 }
