@@ -120,18 +120,15 @@ void encodeChunk(const cv::Mat& pixels, bool half, const std::vector<int>& order
     split[i] = static_cast<unsigned char>(d);
   }
   // The slot holds n bytes: the stream when it is smaller, else the raw bytes.
-  const std::size_t first = (n + 1) / 2, limit = n - 1 - 4;  // less the Adler-32 checksum
   std::size_t packed = 0;
-  if (n > 8) {
-    chunk.data[0] = 0x78;  // zlib header: deflate, 32 KiB window, fastest level
-    chunk.data[1] = 0x01;
-    const std::size_t a = deflateLiteralsAndRuns(split.data(), first, n == first, chunk.data + 2, limit - 2);
-    const std::size_t b = a == 0 || n == first ? 0 : libdeflate_deflate_compress(z, split.data() + first, n - first, chunk.data + 2 + a, limit - 2 - a);
-    if (a && (b || n == first)) {
-      packed = 2 + a + b;
-      const std::uint32_t adler = libdeflate_adler32(1, split.data(), n);
-      for (int k = 3; k >= 0; --k) chunk.data[packed++] = static_cast<unsigned char>(adler >> (8 * k));
-    }
+  if (n > 8) {  // so both halves hold bytes, and there is room for the framing
+    const std::size_t first = (n + 1) / 2;
+    const std::size_t room = n - 1 - kZlibHeaderBytes - kZlibTrailerBytes;  // a stream is kept only when smaller than raw
+    putZlibHeader(chunk.data);
+    unsigned char* body = chunk.data + kZlibHeaderBytes;
+    const std::size_t a = deflateLiteralsAndRuns(split.data(), first, false, body, room);
+    const std::size_t b = a ? libdeflate_deflate_compress(z, split.data() + first, n - first, body + a, room - a) : 0;
+    if (b) packed = static_cast<std::size_t>(putZlibTrailer(split.data(), n, body + a + b) - chunk.data);
   }
   if (packed == 0) {
     std::memcpy(chunk.data, raw.data(), n);

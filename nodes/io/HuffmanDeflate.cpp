@@ -248,6 +248,17 @@ void limitedCodeLengths(const unsigned* counts, int symbols, int maxLength, unsi
       if (w) w = (w + 1) / 2;
 }
 
+void putZlibHeader(unsigned char* out) {
+  out[0] = 0x78;  // deflate, 32 KiB window
+  out[1] = 0x01;  // fastest-compression flag; (0x78 * 256 + 0x01) is a multiple of 31
+}
+
+unsigned char* putZlibTrailer(const unsigned char* data, std::size_t n, unsigned char* out) {
+  const std::uint32_t adler = libdeflate_adler32(1, data, n);
+  for (int k = 3; k >= 0; --k) *out++ = static_cast<unsigned char>(adler >> (8 * k));
+  return out;
+}
+
 std::size_t deflateLiteralsAndRuns(const unsigned char* data, std::size_t n, bool final, unsigned char* out, std::size_t capacity) {
   if (n == 0) return 0;
   const BlockPlan plan = planBlock(data, n);
@@ -276,21 +287,17 @@ std::size_t zlibLiteralsAndRuns(const unsigned char* data, std::size_t n, std::s
     bits += plans.back().bits;
     start = end;
   }
-  const std::uint64_t size = 2 + (bits + 7) / 8 + 4;
+  const std::uint64_t size = kZlibHeaderBytes + (bits + 7) / 8 + kZlibTrailerBytes;
   if (size > capacity) return 0;
 
-  out[0] = 0x78;  // deflate, 32 KiB window
-  out[1] = 0x01;  // fastest-compression flag; (0x78 * 256 + 0x01) is a multiple of 31
-  BitWriter w(out + 2);
+  putZlibHeader(out);
+  BitWriter w(out + kZlibHeaderBytes);
   start = 0;
   for (std::size_t b = 0; b < blockEnds.size(); ++b) {
     writeBlock(w, plans[b], data + start, blockEnds[b] - start, b + 1 == blockEnds.size());
     start = blockEnds[b];
   }
-  unsigned char* end = w.finish();
-  const std::uint32_t adler = libdeflate_adler32(1, data, n);
-  for (int k = 3; k >= 0; --k) *end++ = static_cast<unsigned char>(adler >> (8 * k));
-  return static_cast<std::size_t>(end - out);
+  return static_cast<std::size_t>(putZlibTrailer(data, n, w.finish()) - out);
 }
 
 }  // namespace skg

@@ -36,6 +36,15 @@ std::size_t zlibLiteralsAndRuns(const unsigned char* data, std::size_t n, std::s
 // deflater starts afresh). Returns the size, or 0 as above.
 std::size_t deflateLiteralsAndRuns(const unsigned char* data, std::size_t n, bool final, unsigned char* out, std::size_t capacity);
 
+// zlib's framing around raw deflate data (RFC 1950): a 2-byte header
+// (deflate, 32 KiB window, fastest level), and after the deflate data the
+// big-endian Adler-32 of the uncompressed bytes. For streams put together
+// from several deflaters' blocks, as the EXR writer's chunks are.
+constexpr std::size_t kZlibHeaderBytes = 2, kZlibTrailerBytes = 4;
+void putZlibHeader(unsigned char* out);
+// Writes the trailer for data[0, n) at out; returns the end of the stream.
+unsigned char* putZlibTrailer(const unsigned char* data, std::size_t n, unsigned char* out);
+
 // Deflate code lengths for symbols with these counts, none longer than
 // maxLength (<= 15): optimal Huffman lengths when they fit, else those of
 // the counts halved until they fit. Symbols with count 0 get length 0,
