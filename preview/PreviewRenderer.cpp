@@ -114,8 +114,8 @@ void PreviewRenderer::setNormalMap(const cv::Mat& normals) {
   // One pass encodes and flips (GL's rows run bottom-up), where convertTo,
   // cvtColor and a flip took three. On one thread on purpose: this runs on
   // the editor's UI thread while the scheduler's cook fills TBB's workers,
-  // and a parallel loop there lets the UI thread pick up a stripe of that
-  // cook while it waits for its own (the proxy's frame came 40-80 ms later).
+  // and a parallel loop there would let the UI thread pick up a stripe of
+  // that cook while it waits for its own.
   cv::Mat rgba(normals.size(), CV_8UC4);
   const int rows = normals.rows, cols = normals.cols;
   for (int y = 0; y < rows; ++y) {
