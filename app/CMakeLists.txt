@@ -31,6 +31,8 @@ add_library(skingraph_editor_lib STATIC
   editor/actions/UndoFromAnyWidget.cpp
   editor/actions/LayoutActions.cpp
   editor/actions/RenameNodeAction.cpp
+  editor/actions/BypassAction.cpp
+  editor/actions/ExposeParamAction.cpp
   editor/actions/OutputActions.cpp
   editor/actions/OutputCook.cpp
   editor/Document.cpp
@@ -50,6 +52,9 @@ add_library(skingraph_editor_lib STATIC
   editor/NodeItem.cpp
   editor/NodePalette.cpp
   editor/ParamEditors.cpp
+  editor/GraphParamsPanel.cpp
+  editor/PreviewPane.cpp
+  editor/PreviewSources.cpp
   editor/PreviewWidget.cpp
   editor/ValueDisplay.cpp
 )

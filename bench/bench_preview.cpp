@@ -1,13 +1,18 @@
 // The preview on this machine's llvmpipe, headless (EGL or OSMesa, whichever
 // createHeadlessContext picks; SKINGRAPH_GL_BACKEND forces one):
 //   1280x720, 4096x2048 normal map, 15k-vertex head, pixel specular >= 60 fps;
-//   640x480 >= 120 fps; uploading the normal map <= 0.5 s; BRDF edit to next frame <= 20 ms.
+//   640x480 >= 120 fps; uploading the normal map <= 0.5 s; BRDF edit to next frame <= 20 ms;
+//   with image-based lighting on (studio environment, no lights), the editor dock's default
+//   size (448x369 in a 1600x950 window) >= 30 fps; a BRDF edit's next frame there costs the frame
+//   and the two tables' rebuild (pixel lobes, lobe albedo), not a new prefilter.
 // Frames are drawn to the display format (RGBA8, sRGB in the shader), 1 sample,
 // and finished (glFinish), as an interactive frame; fps = 1 / time.
 #include "BenchMain.h"
 #include "mesh/DefaultHead.h"
 #include "mesh/TangentBake.h"
 #include "preview/HeadlessContext.h"
+#include "preview/EnvironmentLighting.h"
+#include "preview/EnvironmentPresets.h"
 #include "preview/LobeTable.h"
 #include "preview/PreviewRenderer.h"
 #include "synthesis/PatchSynthesis.h"
@@ -37,6 +42,9 @@ struct Scene {
     normals = synthesizePatches(normalsFromHeight(moldHeight(mo)), {}, po);
     renderer->setNormalMap(normals);
     renderer->setAlbedo(makeHeadAlbedo(2048, 1024, 1));
+    cv::Mat studio = studioEnvironment(512);
+    normaliseEnvironment(studio);
+    renderer->setEnvironment(prefilterEnvironment(studio, 64));
   }
 };
 
@@ -113,6 +121,56 @@ void BM_BrdfEditToNextFrame(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_BrdfEditToNextFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Image-based lighting as the editor's preset shows it: the environment
+// instead of the lights, at the 3D dock's default size and at 640x480.
+PreviewSettings environmentFrame(int w, int h) {
+  PreviewSettings s = frame(w, h);
+  s.lights.clear();
+  s.environment.enabled = true;
+  return s;
+}
+
+// Third argument: 0 the node's light and no environment (the comparison), 1 the environment
+// with the flat background, 2 the environment behind the head too.
+void BM_EnvironmentFrame(benchmark::State& state) {
+  const int w = int(state.range(0)), h = int(state.range(1)), mode = int(state.range(2));
+  PreviewSettings s = mode == 0 ? frame(w, h) : environmentFrame(w, h);
+  s.environment.background = mode == 2;
+  scene().renderer->renderFrame(s);
+  for (auto _ : state) scene().renderer->renderFrame(s);
+  state.counters["fps"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+  static const char* labels[] = {"one light, no environment", "environment, flat background", "environment, environment background"};
+  state.SetLabel(labels[mode]);
+}
+BENCHMARK(BM_EnvironmentFrame)
+    ->Args({448, 369, 0})->Args({448, 369, 1})->Args({448, 369, 2})->Args({640, 480, 0})->Args({640, 480, 1})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_EnvironmentBrdfEditToNextFrame(benchmark::State& state) {
+  PreviewSettings s = environmentFrame(448, 369);
+  float n = 40.0f;
+  for (auto _ : state) {
+    // Both tables (pixel lobes, lobe albedo) rebuilt; the environment is not prefiltered again.
+    s.brdf.lobes[2].n = glm::vec3(n += 0.5f);
+    scene().renderer->renderFrame(s);
+  }
+}
+BENCHMARK(BM_EnvironmentBrdfEditToNextFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Preparing an environment once (what a preset or file change costs, off the UI thread).
+void BM_PrefilterEnvironment(benchmark::State& state) {
+  cv::Mat studio = studioEnvironment(512);
+  normaliseEnvironment(studio);
+  for (auto _ : state) benchmark::DoNotOptimize(prefilterEnvironment(studio, 64));
+}
+BENCHMARK(BM_PrefilterEnvironment)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_TabulateLobeAlbedo(benchmark::State& state) {
+  const LafortuneBrdf skin = LafortuneBrdf::measuredSkin();
+  for (auto _ : state) benchmark::DoNotOptimize(tabulateLobeAlbedo(skin));
+}
+BENCHMARK(BM_TabulateLobeAlbedo)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The table alone (LobeTable.h), on the CPU's two cores.
 void BM_TabulateLobes256(benchmark::State& state) {

@@ -8,6 +8,8 @@ add_library(skingraph_runtime STATIC
   SinkLedger.cpp
   InstallLayout.cpp
   Evaluator.cpp
+  Bypass.cpp
+  ExposeParam.cpp
   Graph.cpp
   GraphFile.cpp
   FileReferences.cpp

@@ -11,6 +11,7 @@
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
+#include "Bypass.h"
 #include "Errors.h"
 #include "NodeHash.h"
 #include "ThreadHandoff.h"
@@ -90,14 +91,19 @@ private:
     inputs.reserve(n.inputs.size());
     std::vector<InputHash> hashes;
     hashes.reserve(n.inputs.size());
+    // A bypassed node reads only the inputs it passes through (the first link into each such port).
+    const std::vector<std::string> through = n.bypassed ? bypassInputs(*n.type) : std::vector<std::string>{};
+    std::set<std::string> taken;
     for (const Link& l : n.inputs) {
+      if (n.bypassed && (std::find(through.begin(), through.end(), l.toPort) == through.end() || !taken.insert(l.toPort).second))
+        continue;
       const int s = index_.at(l.fromNode);
       inputs.push_back({&l, s, outputIndex(*plan[s].node->type, l.fromPort)});
       hashes.push_back({&l, plan[s].hash});
     }
     PlanNode p;
     p.node = &n;
-    p.hash = hashNode(n, hashes, graph_.baseDir, outputDir_, mode_);
+    p.hash = n.bypassed ? hashBypassedNode(n, hashes) : hashNode(n, hashes, graph_.baseDir, outputDir_, mode_);
     p.inputs = std::move(inputs);
     index_.emplace(id, static_cast<int>(plan.size()));
     plan.push_back(std::move(p));
@@ -175,6 +181,10 @@ private:
     if (p.needed) return;
     p.needed = true;
     p.status.hash = p.hash;
+    if (p.node->bypassed) {
+      needBypassed(p, work);
+      return;
+    }
     if (const std::string missing = missingRequiredInput(*p.node); !missing.empty()) {
       finalize(p, NodeState::Error, ResultSource::None, missing);
       return;
@@ -205,6 +215,45 @@ private:
     }
     p.compute = true;
     for (const PlanInput& in : p.inputs) work.push_back(in.source);
+  }
+
+  // A bypassed sink writes nothing; any other bypassed node passes its inputs
+  // through, which costs nothing, so it is never looked up in a cache.
+  void needBypassed(PlanNode& p, std::vector<int>& work) {
+    if (p.node->type->sink) {
+      p.result = std::make_shared<CachedResult>();
+      p.status.report = "bypassed: nothing written";
+      finalize(p, NodeState::Clean, ResultSource::UpToDate, {});
+      return;
+    }
+    for (const std::string& port : bypassInputs(*p.node->type))
+      if (std::none_of(p.inputs.begin(), p.inputs.end(), [&](const PlanInput& in) { return in.link->toPort == port; })) {
+        finalize(p, NodeState::Error, ResultSource::None, "bypassed, but input '" + port + "' (passed through) is not connected");
+        return;
+      }
+    p.compute = true;
+    for (const PlanInput& in : p.inputs) work.push_back(in.source);
+  }
+
+  // What a bypassed node's outputs are: each the value on the input passed through to it.
+  void passThrough(PlanNode& p) {
+    const std::vector<std::string> ports = bypassInputs(*p.node->type);
+    auto result = std::make_shared<CachedResult>();
+    for (std::size_t o = 0; o < ports.size(); ++o) {
+      const auto in = std::find_if(p.inputs.begin(), p.inputs.end(), [&](const PlanInput& i) { return i.link->toPort == ports[o]; });
+      const PlanNode& src = (*plan_)[in->source];
+      const ValueType carried = src.node->type->outputs[std::size_t(in->output)].type, wanted = p.node->type->outputs[o].type;
+      if (carried != wanted) {
+        finalize(p, NodeState::Error, ResultSource::None,
+                 "bypassed, but input '" + ports[o] + "' carries a " + std::string(valueTypeName(carried)) + " where output '" +
+                     p.node->type->outputs[o].name + "' needs a " + std::string(valueTypeName(wanted)));
+        return;
+      }
+      result->outputs.push_back(src.result->outputs[std::size_t(in->output)]);
+    }
+    p.result = std::move(result);
+    p.status.report = "bypassed";
+    finalize(p, NodeState::Clean, ResultSource::Computed, {});
   }
 
   void link() {
@@ -250,6 +299,7 @@ private:
     const bool cancelled = options_.cancel && options_.cancel->cancelled();
     if (cancelled) finalize(p, NodeState::Dirty, ResultSource::None, "cancelled");
     else if (!upstream.empty()) finalize(p, NodeState::Error, ResultSource::None, upstream);
+    else if (p.node->bypassed) passThrough(p);
     else compute(p);
     finish(i);
   }

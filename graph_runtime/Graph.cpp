@@ -1,5 +1,7 @@
 #include "Graph.h"
 
+#include "Bypass.h"
+
 #include <algorithm>
 #include <cctype>
 #include <functional>
@@ -255,6 +257,17 @@ void Graph::resetParam(const std::string& nodeId, const std::string& param) {
   setParam(nodeId, param, paramSpec(n, param).defaultValue);
 }
 
+void Graph::setBypassed(const std::string& nodeId, bool on) {
+  GraphNode& n = mutableNode(nodeId);
+  if (n.bypassed == on) return;
+  if (on) {
+    if (const std::string why = whyCannotBypass(*n.type); !why.empty()) throw GraphError("node '" + nodeId + "': " + why);
+  }
+  n.bypassed = on;
+  notify([&](GraphObserver& o) { o.bypassChanged(nodeId); });
+  notifyDirty(nodeId);
+}
+
 void Graph::setUi(const std::string& nodeId, nlohmann::json ui) {
   mutableNode(nodeId).ui = std::move(ui);
   notify([&](GraphObserver& o) { o.uiChanged(nodeId); });
@@ -326,8 +339,10 @@ std::vector<std::string> Graph::validate(const std::set<std::string>& only) cons
   std::vector<std::string> problems;
   for (const auto& [id, n] : nodes_) {
     if (!only.count(id)) continue;
+    // A bypassed node needs only the inputs it passes through; a bypassed sink, none.
+    const std::vector<std::string> through = n.bypassed ? bypassInputs(*n.type) : std::vector<std::string>{};
     for (const InputPortSpec& in : n.type->inputs) {
-      if (!in.required) continue;
+      if (n.bypassed ? std::find(through.begin(), through.end(), in.name) == through.end() : !in.required) continue;
       const bool linked = std::any_of(n.inputs.begin(), n.inputs.end(), [&](const Link& l) { return l.toPort == in.name; });
       if (!linked) problems.push_back("node '" + id + "' (" + n.type->name + "): required input '" + in.name + "' is not connected");
     }

@@ -31,6 +31,7 @@ struct GraphNode {
   ParamSet params;          // every declared parameter, always valid
   std::vector<Link> inputs; // links into this node, in insertion order
   nlohmann::json ui = nlohmann::json::object();  // editor state (position, colour...), preserved, never interpreted
+  bool bypassed = false;    // passes inputs through instead of computing (Bypass.h)
 };
 
 // Receives every edit after it has been applied.
@@ -43,6 +44,7 @@ public:
   virtual void linkRemoved(const Link&) {}
   virtual void paramChanged(const std::string& /*node*/, const std::string& /*param*/) {}
   virtual void uiChanged(const std::string& /*node*/) {}
+  virtual void bypassChanged(const std::string& /*node*/) {}
   // The nodes whose results an edit invalidated: the edited node and everything downstream.
   virtual void dirtied(const std::set<std::string>& /*ids*/) {}
 };
@@ -88,6 +90,8 @@ public:
   void setParamText(const std::string& node, const std::string& param, const std::string& text);
   void resetParam(const std::string& node, const std::string& param);
   void setUi(const std::string& node, nlohmann::json ui);
+  // Bypasses a node or brings it back (Bypass.h); a GraphError says why a type cannot be bypassed.
+  void setBypassed(const std::string& node, bool on);
 
   bool hasNode(const std::string& id) const { return nodes_.count(id) != 0; }
   const GraphNode& node(const std::string& id) const;  // throws GraphError naming the id

@@ -139,6 +139,11 @@ Graph graphFromCheckedJson(const json& input, const NodeRegistry& registry, cons
         if (!n["ui"].is_object()) throw GraphError("node '" + id + "' (" + at + "/ui): \"ui\" must be an object");
         g.setUi(id, n["ui"]);
       }
+      if (n.contains("bypass")) {
+        if (!n["bypass"].is_boolean())
+          throw GraphError("node '" + id + "' (" + at + "/bypass): \"bypass\" must be true or false, not " + jsonForMessage(n["bypass"]));
+        g.setBypassed(id, n["bypass"].get<bool>());
+      }
     } catch (const GraphError& e) {
       throw GraphError(source + ": " + e.what());
     }
@@ -183,6 +188,7 @@ json graphToJson(const Graph& g) {
     for (const auto& [name, value] : n.params.values()) params[name] = paramToJson(value);
     json node = {{"id", id}, {"type", n.type->name}, {"type_version", n.type->version}, {"params", params}};
     if (!n.ui.empty()) node["ui"] = n.ui;
+    if (n.bypassed) node["bypass"] = true;
     nodes.push_back(std::move(node));
     for (const Link& l : n.inputs) {
       json link = {{"from", l.fromNode + "." + l.fromPort}, {"to", l.toNode + "." + l.toPort}};

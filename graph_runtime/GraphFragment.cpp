@@ -20,6 +20,7 @@ Graph extractFragment(const Graph& graph, const std::set<std::string>& ids) {
     fragment.addNode(n.type->name, id);
     copyParams(fragment, id, n);
     fragment.setUi(id, n.ui);
+    fragment.setBypassed(id, n.bypassed);
   }
   for (const std::string& id : ids)
     for (const Link& l : graph.node(id).inputs)
@@ -71,6 +72,7 @@ std::map<std::string, std::string> addFragment(Graph& graph, const Graph& fragme
       if (ui.contains("x") && ui["x"].is_number()) ui["x"] = ui["x"].get<double>() + dx;
       if (ui.contains("y") && ui["y"].is_number()) ui["y"] = ui["y"].get<double>() + dy;
       graph.setUi(ids.at(id), std::move(ui));
+      graph.setBypassed(ids.at(id), n.bypassed);
     }
     for (const Link& l : fragment.links())
       graph.connect(ids.at(l.fromNode), l.fromPort, ids.at(l.toNode), l.toPort, l.key);

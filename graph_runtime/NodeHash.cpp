@@ -70,6 +70,35 @@ void fingerprintPath(Hasher& h, const std::filesystem::path& path, bool folder, 
   }
 }
 
+namespace {
+
+// Inputs in a canonical order, so link insertion order does not matter.
+void appendInputs(Hasher& h, const std::vector<InputHash>& inputs) {
+  std::vector<const InputHash*> sorted;
+  for (const InputHash& in : inputs) sorted.push_back(&in);
+  std::sort(sorted.begin(), sorted.end(), [](const InputHash* a, const InputHash* b) {
+    return std::tie(a->link->toPort, a->link->key) < std::tie(b->link->toPort, b->link->key);
+  });
+  h.append(static_cast<std::uint64_t>(sorted.size()));
+  for (const InputHash* in : sorted) {
+    h.append(std::string_view(in->link->toPort));
+    h.append(std::string_view(in->link->key));
+    h.append(in->sourceHash);
+    h.append(std::string_view(in->link->fromPort));
+  }
+}
+
+}  // namespace
+
+Hash128 hashBypassedNode(const GraphNode& node, const std::vector<InputHash>& passedThrough) {
+  Hasher h;
+  h.append(std::string_view("skingraph-bypassed-node"));
+  h.append(std::string_view(node.type->name));
+  h.append(static_cast<std::int64_t>(node.type->version));
+  appendInputs(h, passedThrough);
+  return h.finish();
+}
+
 Hash128 hashNode(const GraphNode& node, const std::vector<InputHash>& inputs, const std::filesystem::path& baseDir,
                  const std::filesystem::path& outputDir, FingerprintMode mode) {
   Hasher h;
@@ -97,19 +126,7 @@ Hash128 hashNode(const GraphNode& node, const std::vector<InputHash>& inputs, co
       fingerprintPath(h, resolveAgainst(baseDir, path), spec->fileRole == FileRole::ReadFolder, mode);
     }
   }
-  // Inputs in a canonical order, so link insertion order does not matter.
-  std::vector<const InputHash*> sorted;
-  for (const InputHash& in : inputs) sorted.push_back(&in);
-  std::sort(sorted.begin(), sorted.end(), [](const InputHash* a, const InputHash* b) {
-    return std::tie(a->link->toPort, a->link->key) < std::tie(b->link->toPort, b->link->key);
-  });
-  h.append(static_cast<std::uint64_t>(sorted.size()));
-  for (const InputHash* in : sorted) {
-    h.append(std::string_view(in->link->toPort));
-    h.append(std::string_view(in->link->key));
-    h.append(in->sourceHash);
-    h.append(std::string_view(in->link->fromPort));
-  }
+  appendInputs(h, inputs);
   return h.finish();
 }
 

@@ -28,6 +28,10 @@ enum class FingerprintMode { Stat, Content };
 Hash128 hashNode(const GraphNode& node, const std::vector<InputHash>& inputs, const std::filesystem::path& baseDir,
                  const std::filesystem::path& outputDir, FingerprintMode mode = FingerprintMode::Stat);
 
+// A bypassed node's hash (Bypass.h): its type, the bypass and the inputs it
+// passes through; its parameters do nothing while it is bypassed.
+Hash128 hashBypassedNode(const GraphNode& node, const std::vector<InputHash>& passedThrough);
+
 // The content hash of one output's value: its node's hash and the output's
 // index (what ComputeContext::inputHash() gives a consumer).
 Hash128 valueHash(const Hash128& node, std::size_t output);

@@ -23,9 +23,10 @@ PresetInfo presetInfo(const Graph& graph, const std::string& source) {
       ExposedParam p;
       p.name = e["name"].get<std::string>();
       const std::string at = " (/metadata/exposed/" + std::to_string(i);
-      if (e.contains("doc")) {
-        if (!e["doc"].is_string()) throw GraphError(where + at + "/doc): \"doc\" must be a string, not " + e["doc"].dump());
-        p.doc = e["doc"].get<std::string>();
+      for (const char* text : {"doc", "label"}) {
+        if (!e.contains(text)) continue;
+        if (!e[text].is_string()) throw GraphError(where + at + "/" + text + "): \"" + text + "\" must be a string, not " + e[text].dump());
+        (std::string(text) == "doc" ? p.doc : p.label) = e[text].get<std::string>();
       }
       for (const char* bound : {"min", "max"}) {
         if (!e.contains(bound)) continue;

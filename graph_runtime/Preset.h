@@ -5,7 +5,7 @@
 //
 // A preset is an ordinary graph file whose "metadata" carries
 //   "exposed": [{"name": "pore_scale", "targets": ["mold.scale"], "doc": "...",
-//                "min": 0.5, "max": 2.0}],   // default: the target's value; range: within the target's
+//                "label": "Pore scale", "min": 0.5, "max": 2.0}],   // default: the target's value; range: within the target's
 //   "outputs": [{"name": "normals", "from": "grow.normals"}],
 //   "inputs":  [{"name": "photos", "to": "ps.photos"}]   // optional: where a host graph plugs in
 // Presets are found on a search path: the install's presets/ folder, then the
@@ -28,6 +28,7 @@ struct ExposedParam {
   std::string name;
   std::vector<std::pair<std::string, std::string>> targets;  // (node, param), all of one type
   std::string doc;
+  std::string label;               // what the editor shows (default: the name)
   std::optional<double> min, max;  // narrower than the target's range, optional
 };
 

@@ -39,6 +39,7 @@ void renameNode(Graph& graph, const std::string& from, const std::string& to) {
   const std::string type = old.type->name;
   const ParamSet params = old.params;
   const nlohmann::json ui = old.ui;
+  const bool bypassed = old.bypassed;
   std::vector<Link> links = old.inputs;
   for (const auto& [id, n] : graph.nodes())
     for (const Link& l : n.inputs)
@@ -48,6 +49,7 @@ void renameNode(Graph& graph, const std::string& from, const std::string& to) {
   graph.addNode(type, to);
   for (const auto& [name, value] : params.values()) graph.setParam(to, name, value);
   graph.setUi(to, ui);
+  graph.setBypassed(to, bypassed);
   for (Link l : links) {
     if (l.fromNode == from) l.fromNode = to;
     if (l.toNode == from) l.toNode = to;

@@ -26,6 +26,11 @@
 // read), so the hashes of a whole graph are recomputed at every cook rather
 // than stored and invalidated.
 //
+// Bypass. A bypassed node (GraphNode::bypassed, Bypass.h) runs no kernel:
+// each output is the value on the first input of its type, and only those
+// inputs are cooked; its hash covers its type and those inputs, not its
+// parameters. A bypassed sink writes nothing.
+//
 // Compute. NodeKernel::compute(ctx) is pure: it reads its parameters and
 // inputs through the ComputeContext, sets every output, and neither keeps
 // state between calls nor modifies its inputs (values are immutable and
@@ -96,6 +101,7 @@
 #include "NodeStatus.h"
 #include "NodeType.h"
 #include "Parameter.h"
+#include "ExposeParam.h"
 #include "Preset.h"
 #include "Value.h"
 #include "values/ImageValue.h"

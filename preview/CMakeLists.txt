@@ -3,6 +3,9 @@
 # program made current (GLFunctions.h).
 add_library(skingraph_preview STATIC
   ClusterCulling.cpp
+  EnvironmentLighting.cpp
+  EnvironmentPass.cpp
+  EnvironmentPresets.cpp
   GLFunctions.cpp
   Lafortune.cpp
   LobeTable.cpp

@@ -26,13 +26,13 @@ struct Functions {
   X(PFNGLGETPROGRAMIVPROC, GetProgramiv) X(PFNGLGETPROGRAMINFOLOGPROC, GetProgramInfoLog)                            \
   X(PFNGLDELETEPROGRAMPROC, DeleteProgram) X(PFNGLUSEPROGRAMPROC, UseProgram)                                        \
   X(PFNGLBINDATTRIBLOCATIONPROC, BindAttribLocation) X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)             \
-  X(PFNGLUNIFORM1IPROC, Uniform1i) X(PFNGLUNIFORM1FPROC, Uniform1f) X(PFNGLUNIFORM3FVPROC, Uniform3fv)               \
+  X(PFNGLUNIFORM1IPROC, Uniform1i) X(PFNGLUNIFORM1FPROC, Uniform1f) X(PFNGLUNIFORM2FPROC, Uniform2f) X(PFNGLUNIFORM3FVPROC, Uniform3fv)               \
   X(PFNGLUNIFORM4FVPROC, Uniform4fv) X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                                  \
   X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays) X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                          \
   X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays) X(PFNGLGENBUFFERSPROC, GenBuffers) X(PFNGLBINDBUFFERPROC, BindBuffer) \
   X(PFNGLBUFFERDATAPROC, BufferData) X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                                        \
   X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer) X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)  \
-  X(PFNGLDRAWELEMENTSPROC, DrawElements) X(PFNGLMULTIDRAWELEMENTSPROC, MultiDrawElements) X(PFNGLGENTEXTURESPROC, GenTextures) X(PFNGLBINDTEXTUREPROC, BindTexture)   \
+  X(PFNGLDRAWELEMENTSPROC, DrawElements) X(PFNGLDRAWARRAYSPROC, DrawArrays) X(PFNGLUNIFORMMATRIX3FVPROC, UniformMatrix3fv) X(PFNGLDEPTHMASKPROC, DepthMask) X(PFNGLMULTIDRAWELEMENTSPROC, MultiDrawElements) X(PFNGLGENTEXTURESPROC, GenTextures) X(PFNGLBINDTEXTUREPROC, BindTexture)   \
   X(PFNGLDELETETEXTURESPROC, DeleteTextures) X(PFNGLTEXIMAGE2DPROC, TexImage2D) X(PFNGLTEXPARAMETERIPROC, TexParameteri) \
   X(PFNGLTEXPARAMETERFPROC, TexParameterf) X(PFNGLGENERATEMIPMAPPROC, GenerateMipmap) X(PFNGLACTIVETEXTUREPROC, ActiveTexture) \
   X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers) X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                         \
@@ -47,5 +47,14 @@ struct Functions {
   // Resolves every entry point; throws std::runtime_error naming the first missing one.
   void load(const ProcLoader& getProc);
 };
+
+// Uploads a width x height RGBA32F table into `texture` (made when 0) on
+// texture unit `unit`: bilinear, no mipmaps, clamped at the edges (lookup
+// tables whose domain ends at the edge texels' centres). Unit 0 is active after.
+void uploadFloatTable(const Functions& gl, unsigned& texture, GLenum unit, int width, int height, const float* rgba);
+
+// Compiles and links a program from vertex and fragment sources; throws
+// std::runtime_error with the driver's log when either fails.
+unsigned buildProgram(const Functions& gl, const std::string& vertexSource, const std::string& fragmentSource);
 
 }  // namespace skg::gl

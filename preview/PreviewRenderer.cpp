@@ -37,7 +37,7 @@ cv::Mat flipForUpload(const cv::Mat& m) {
 
 struct PreviewRenderer::Program {
   GLuint id = 0;
-  GLint viewProj, model, cameraObj, lightObj, lightE, cxy, cz, n, normalMap, albedo, diffuseScale, exposure, toneMap, lobeTable, lobeTableScale;
+  GLint viewProj, model, cameraObj, lightObj, lightE, cxy, cz, n, normalMap, albedo, diffuseScale, exposure, toneMap, lobeTable, lobeTableScale, normalRepeat, albedoRepeat;
 };
 
 PreviewRenderer::PreviewRenderer(const gl::ProcLoader& getProc) {
@@ -145,6 +145,8 @@ void PreviewRenderer::setNormalMap(const cv::Mat& normals) {
   ++uploads_;
 }
 
+void PreviewRenderer::setEnvironment(const PrefilteredEnvironment& environment) { environment_.upload(environment); }
+
 void PreviewRenderer::setAlbedo(const cv::Mat& albedo) {
   if (albedo.depth() != CV_32F || albedo.channels() < 3) throw std::runtime_error("the albedo must be float32 RGB or RGBA");
   std::vector<cv::Mat> ch;
@@ -195,24 +197,14 @@ void PreviewRenderer::uploadMipmapped(unsigned texture, unsigned internalFormat,
 void PreviewRenderer::updateLobeTable(const LafortuneBrdf& brdf) {
   if (lobeTableBuilds_ > 0 && brdf == lobeTableBrdf_) return;
   const LobeTable t = tabulateLobes(brdf, kLobeTableSize);
-  if (!lobeTex_) gl_.GenTextures(1, &lobeTex_);
-  gl_.ActiveTexture(GL_TEXTURE2);
-  gl_.BindTexture(GL_TEXTURE_2D, lobeTex_);
-  gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, t.size, t.size, 0, GL_RGBA, GL_FLOAT, t.log2Rgba.data());
-  // Bilinear, no mipmaps; the domain ends at the edge texels' centres.
-  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  gl_.ActiveTexture(GL_TEXTURE0);
+  gl::uploadFloatTable(gl_, lobeTex_, GL_TEXTURE2, t.size, t.size, t.log2Rgba.data());
   lobeTableBrdf_ = brdf;
   ++lobeTableBuilds_;
 }
 
 PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
   const int lights = std::clamp(static_cast<int>(s.lights.size()), 1, 4);
-  const int index = 32 * (mikkTSpace_ ? 1 : 0) + 8 * (lights - 1) + (s.specular == SpecularMode::Pixel ? 4 : 0) +
+  const int index = 64 * (environmentOn(s) ? 1 : 0) + 32 * (mikkTSpace_ ? 1 : 0) + 8 * (lights - 1) + (s.specular == SpecularMode::Pixel ? 4 : 0) +
                     (s.fineStructure ? 2 : 0) + (s.output == PreviewOutput::Display ? 1 : 0);
   if (programs_[index]) return *programs_[index];
   std::string defines = "#version 330 core\n#define LIGHT_COUNT " + std::to_string(lights) + "\n";
@@ -220,36 +212,10 @@ PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
   if (s.fineStructure) defines += "#define FINE_STRUCTURE\n";
   if (s.output == PreviewOutput::Display) defines += "#define DISPLAY_OUTPUT\n";
   if (mikkTSpace_) defines += "#define BASIS_MIKKTSPACE\n";
-  auto compile = [&](GLenum type, const std::string& src) {
-    const GLuint sh = gl_.CreateShader(type);
-    const char* text = src.c_str();
-    gl_.ShaderSource(sh, 1, &text, nullptr);
-    gl_.CompileShader(sh);
-    GLint ok = 0;
-    gl_.GetShaderiv(sh, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-      char log[4096];
-      gl_.GetShaderInfoLog(sh, sizeof log, nullptr, log);
-      throw std::runtime_error(std::string("preview shader does not compile: ") + log);
-    }
-    return sh;
-  };
-  const GLuint vs = compile(GL_VERTEX_SHADER, defines + shaders::kLafortune + shaders::kVertex);
-  const GLuint fs = compile(GL_FRAGMENT_SHADER, defines + shaders::kLobeTable + shaders::kFragment);
+  if (environmentOn(s)) defines += "#define ENVIRONMENT\n";
   auto p = std::make_unique<Program>();
-  p->id = gl_.CreateProgram();
-  gl_.AttachShader(p->id, vs);
-  gl_.AttachShader(p->id, fs);
-  gl_.LinkProgram(p->id);
-  gl_.DeleteShader(vs);
-  gl_.DeleteShader(fs);
-  GLint ok = 0;
-  gl_.GetProgramiv(p->id, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[4096];
-    gl_.GetProgramInfoLog(p->id, sizeof log, nullptr, log);
-    throw std::runtime_error(std::string("preview program does not link: ") + log);
-  }
+  p->id = gl::buildProgram(gl_, defines + shaders::kLafortune + shaders::kVertex,
+                           defines + shaders::kLobeTable + shaders::kToneMap + shaders::kEnvironment + shaders::kFragment);
   auto loc = [&](const char* name) { return gl_.GetUniformLocation(p->id, name); };
   p->viewProj = loc("uViewProj");
   p->model = loc("uModel");
@@ -266,6 +232,8 @@ PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
   p->toneMap = loc("uToneMap");
   p->lobeTable = loc("uLobeTable");
   p->lobeTableScale = loc("uLobeTableScale");
+  p->normalRepeat = loc("uNormalRepeat");
+  p->albedoRepeat = loc("uAlbedoRepeat");
   programs_[index] = std::move(p);
   return *programs_[index];
 }
@@ -293,6 +261,9 @@ void PreviewRenderer::draw(const PreviewSettings& s) {
   gl_.Enable(GL_CULL_FACE);
   gl_.ClearColor(s.background.x, s.background.y, s.background.z, 1.0f);
   gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  if (environmentOn(s) && s.environment.background)
+    environment_.drawBackground(viewProjection(s), cameraPosition(s), s.environment, s.exposure, s.toneMap,
+                                s.output == PreviewOutput::Display);
   if (indexCount_ == 0) return;
   gl_.UseProgram(p.id);
   const glm::mat4 model(1.0f), modelInv = glm::inverse(model);
@@ -328,6 +299,10 @@ void PreviewRenderer::draw(const PreviewSettings& s) {
   gl_.ActiveTexture(GL_TEXTURE0);
   gl_.BindTexture(GL_TEXTURE_2D, normalTex_);
   gl_.Uniform1i(p.normalMap, 0);
+  // A face map wraps around the head in u only; a tiled map repeats in v too.
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, s.normalMapRepeat.y != 1.0f ? GL_REPEAT : GL_CLAMP_TO_EDGE);
+  gl_.Uniform2f(p.normalRepeat, s.normalMapRepeat.x, s.normalMapRepeat.y);
+  gl_.Uniform2f(p.albedoRepeat, s.albedoRepeat.x, s.albedoRepeat.y);
   gl_.ActiveTexture(GL_TEXTURE1);
   gl_.BindTexture(GL_TEXTURE_2D, albedoTex_);
   gl_.Uniform1i(p.albedo, 1);
@@ -339,6 +314,7 @@ void PreviewRenderer::draw(const PreviewSettings& s) {
     gl_.Uniform1f(p.lobeTableScale, lobeTableScale(kLobeTableSize));
     gl_.ActiveTexture(GL_TEXTURE0);
   }
+  if (environmentOn(s)) environment_.bindForShading(p.id, s.brdf, s.environment);
   gl_.BindVertexArray(vao_);
   // The model matrix is the identity: the camera is already in object space.
   const std::vector<glm::ivec2> runs =

@@ -22,7 +22,8 @@
 //
 // Textures and vertex buffers are uploaded by setMesh / setNormalMap /
 // setAlbedo only: a BRDF, light or camera change re-renders without
-// re-uploading anything.
+// re-uploading anything. Image-based lighting (EnvironmentPass.h) adds the
+// environment's diffuse and per-lobe specular to the lights when it is on.
 
 #include <array>
 #include <memory>
@@ -32,6 +33,7 @@
 #include <opencv2/core.hpp>
 
 #include "ClusterCulling.h"
+#include "EnvironmentPass.h"
 #include "GLFunctions.h"
 #include "Lafortune.h"
 #include "graph_runtime/values/MeshValue.h"
@@ -71,6 +73,10 @@ struct PreviewSettings {
   int samples = 4;  // multisampling (1 = off)
   glm::vec3 background{0.02f};
   PreviewOutput output = PreviewOutput::Linear;
+  // Texture-coordinate scales: a map smaller than the face map tiled over the head (the editor's map preview).
+  glm::vec2 normalMapRepeat{1.0f}, albedoRepeat{1.0f};
+  // Image-based lighting, added to the lights (used once setEnvironment has been called).
+  EnvironmentSettings environment;
 };
 
 class PreviewRenderer {
@@ -88,6 +94,11 @@ public:
   void setNormalMap(const cv::Mat& normals);
   // Linear RGB(A) float, row 0 at the top.
   void setAlbedo(const cv::Mat& albedo);
+  // The environment for image-based lighting (prefilterEnvironment's result, made off the GL thread).
+  void setEnvironment(const PrefilteredEnvironment& environment);
+  bool hasEnvironment() const { return environment_.ready(); }
+  // How often the lobes' directional-albedo table was built (once, then per BRDF edit with the environment on).
+  int lobeAlbedoBuilds() const { return environment_.lobeAlbedoBuilds(); }
 
   // Renders into the renderer's own (multisampled) framebuffer and reads it
   // back: CV_32FC3 linear, row 0 at the top.
@@ -118,9 +129,11 @@ private:
   // RGBA8 rows already bottom-up (flipForUpload), then every mip level by the driver.
   void uploadMipmapped(unsigned texture, unsigned internalFormat, const cv::Mat& flippedRgba8);
   void updateLobeTable(const LafortuneBrdf& brdf);
+  bool environmentOn(const PreviewSettings& s) const { return s.environment.enabled && environment_.ready(); }
 
   gl::Functions gl_;
-  std::array<std::unique_ptr<Program>, 64> programs_;  // basis x lights x specular x fine x output
+  EnvironmentPass environment_{gl_};
+  std::array<std::unique_ptr<Program>, 128> programs_;  // environment x basis x lights x specular x fine x output
   bool mikkTSpace_ = false;  // the mesh's frames are MikkTSpace (BASIS_MIKKTSPACE), not texture-space
   unsigned vao_ = 0, buffers_[3] = {0, 0, 0};
   unsigned normalTex_ = 0, albedoTex_ = 0;

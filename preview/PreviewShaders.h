@@ -1,6 +1,7 @@
 #pragma once
 // GLSL 3.30 core sources of the preview, specialised by #defines:
-// SPECULAR_VERTEX or SPECULAR_PIXEL, FINE_STRUCTURE, DISPLAY_OUTPUT,
+// SPECULAR_VERTEX or SPECULAR_PIXEL, FINE_STRUCTURE, DISPLAY_OUTPUT, ENVIRONMENT
+// (image-based lighting added to the lights, kEnvironment),
 // BASIS_MIKKTSPACE (a tangent-space map shaded as Blender, Unreal and glTF
 // clients do: the map's normal is taken through the interpolated,
 // unnormalised T and N with B = sign * cross(N, T); without it, through the
@@ -28,6 +29,98 @@ vec3 lafortune(vec3 u, vec3 v, vec3 n) {
     f += mix(vec3(0.0), pow(max(base, vec3(1e-30)), uN[i]), step(vec3(1e-30), base));
   }
   return f;
+}
+)";
+
+// ACES tone mapping and the sRGB encoding, shared by the head and the environment's background.
+inline constexpr const char* kToneMap = R"(
+vec3 aces(vec3 x) { return clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0); }
+// sRGB encoding without pow: a degree-5 fit in sqrt(c) of the power segment
+// (within 0.09 of an 8-bit level; fitted to minimise the largest error), the
+// exact linear segment below 0.0031308. pow is ~100 instructions a channel on llvmpipe.
+vec3 srgb(vec3 c) {
+  vec3 t = sqrt(c);
+  vec3 p = -0.040107205 + t * (1.517893225 + t * (-1.402347353 + t * (2.030545370 + t * (-1.622506946 + t * 0.516845645))));
+  return mix(c * 12.92, p, step(vec3(0.0031308), c));
+}
+// Radiance (after exposure) to what the target stores: tone mapped unless
+// uToneMap is 0, then sRGB-encoded for a display or kept linear.
+uniform int uToneMap;
+vec4 outputColour(vec3 c) {
+  if (uToneMap != 0) c = aces(c);
+#ifdef DISPLAY_OUTPUT
+  return vec4(srgb(clamp(c, 0.0, 1.0)), 1.0);
+#else
+  return vec4(c, 1.0);
+#endif
+}
+)";
+
+// Image-based lighting (EnvironmentLighting.h): nine SH coefficients of the
+// irradiance for the diffuse, and per Lafortune lobe its directional albedo
+// (a 3-row table over n.v) times the prefiltered cube read along the lobe's
+// peak at the level of its exponent. Directions go through uEnvRotation
+// (object space to the environment's frame).
+inline constexpr const char* kEnvironment = R"(
+#ifdef ENVIRONMENT
+uniform samplerCube uEnvironment;
+uniform sampler2D uLobeAlbedo;
+uniform vec3 uIrradianceSH[9];
+uniform vec3 uLobeShape[3];  // the lobe's green C_xy, green C_z, and its cube level
+uniform mat3 uEnvRotation;
+uniform float uEnvIntensity;
+uniform vec2 uLobeAlbedoCoord;  // n.v to the table's coordinate: scale, offset
+vec3 environmentDiffuse(vec3 N) {
+  vec3 n = uEnvRotation * N;
+  vec3 e = uIrradianceSH[0] * 0.282095 + uIrradianceSH[1] * (0.488603 * n.y) + uIrradianceSH[2] * (0.488603 * n.z) +
+           uIrradianceSH[3] * (0.488603 * n.x) + uIrradianceSH[4] * (1.092548 * n.x * n.y) +
+           uIrradianceSH[5] * (1.092548 * n.y * n.z) + uIrradianceSH[6] * (0.315392 * (3.0 * n.z * n.z - 1.0)) +
+           uIrradianceSH[7] * (1.092548 * n.x * n.z) + uIrradianceSH[8] * (0.546274 * (n.x * n.x - n.y * n.y));
+  return max(e, vec3(0.0));
+}
+vec3 environmentSpecular(vec3 N, vec3 V) {
+  float vz = clamp(dot(N, V), 0.0, 1.0);
+  vec3 vh = V - vz * N;
+  vec3 s = vec3(0.0);
+  for (int i = 0; i < 3; ++i) {
+    vec3 w = uLobeShape[i].x * vh + uLobeShape[i].y * vz * N;
+    float wn = dot(w, N);
+    // The peak, lifted to just above the horizon when it lies below (cube lookups need no normalising).
+    vec3 d = w - wn * N + max(wn, 0.05 * length(w) + 1e-6) * N;
+    vec3 a = texture(uLobeAlbedo, vec2(vz * uLobeAlbedoCoord.x + uLobeAlbedoCoord.y, (float(i) + 0.5) / 3.0)).rgb;
+    s += a * textureLod(uEnvironment, uEnvRotation * d, uLobeShape[i].z).rgb;
+  }
+  return s;
+}
+#endif
+)";
+
+// The environment seen behind the head: a full-screen triangle whose rays
+// read the cube at a chosen level (a slightly blurred backdrop keeps the eye on the head).
+inline constexpr const char* kBackgroundVertex = R"(
+out vec2 vNdc;
+void main() {
+  vec2 p = vec2(gl_VertexID == 1 ? 3.0 : -1.0, gl_VertexID == 2 ? 3.0 : -1.0);
+  vNdc = p;
+  gl_Position = vec4(p, 1.0, 1.0);
+}
+)";
+
+inline constexpr const char* kBackgroundFragment = R"(
+in vec2 vNdc;
+uniform samplerCube uEnvironment;
+uniform mat4 uInverseViewProj;
+uniform vec3 uCamera;
+uniform mat3 uEnvRotation;
+uniform float uEnvIntensity;
+uniform float uLevel;
+uniform float uExposure;
+out vec4 fragColor;
+void main() {
+  vec4 far = uInverseViewProj * vec4(vNdc, 1.0, 1.0);
+  vec3 dir = far.xyz / far.w - uCamera;
+  vec3 c = textureLod(uEnvironment, uEnvRotation * dir, uLevel).rgb * uEnvIntensity * uExposure;
+  fragColor = outputColour(c);
 }
 )";
 
@@ -113,12 +206,11 @@ in vec3 vB;
 in vec3 vN;
 uniform sampler2D uNormalMap;
 uniform sampler2D uAlbedo;
+uniform vec2 uNormalRepeat, uAlbedoRepeat;
 uniform vec3 uLightE[LIGHT_COUNT];
 uniform float uDiffuseScale;
 uniform float uExposure;
-uniform int uToneMap;
 out vec4 fragColor;
-vec3 aces(vec3 x) { return clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0); }
 // The albedo texture holds sRGB-encoded RGBA8 (PreviewRenderer::setAlbedo):
 // decoded with a degree-4 fit of the power segment (within 0.3 % of the
 // exact decode on every 8-bit value; exact at 0 and 1) and the linear toe.
@@ -126,17 +218,9 @@ vec3 albedoLinear(vec3 e) {
   vec3 p = 0.000955284 + e * (0.031196612 + e * (0.540962955 + e * (0.571737426 + e * -0.144852278)));
   return mix(e / 12.92, p, step(vec3(0.04045), e));
 }
-// sRGB encoding without pow: a degree-5 fit in sqrt(c) of the power segment
-// (within 0.09 of an 8-bit level; fitted to minimise the largest error), the
-// exact linear segment below 0.0031308. pow is ~100 instructions a channel on llvmpipe.
-vec3 srgb(vec3 c) {
-  vec3 t = sqrt(c);
-  vec3 p = -0.040107205 + t * (1.517893225 + t * (-1.402347353 + t * (2.030545370 + t * (-1.622506946 + t * 0.516845645))));
-  return mix(c * 12.92, p, step(vec3(0.0031308), c));
-}
 void main() {
 #ifdef FINE_STRUCTURE
-  vec3 t = texture(uNormalMap, vUv).xyz * 2.0 - 1.0;
+  vec3 t = texture(uNormalMap, vUv * uNormalRepeat).xyz * 2.0 - 1.0;
 #ifdef BASIS_MIKKTSPACE
   vec3 B = vSign * cross(vN, vT);
 #else
@@ -147,7 +231,7 @@ void main() {
   vec3 N = normalize(vN);
 #endif
   vec3 V = normalize(uCameraObj - vPosition);
-  vec3 albedo = albedoLinear(texture(uAlbedo, vUv).rgb);
+  vec3 albedo = albedoLinear(texture(uAlbedo, vUv * uAlbedoRepeat).rgb);
   vec3 c = vec3(0.0);
   for (int i = 0; i < LIGHT_COUNT; ++i) {
     vec3 L = normalize(uLightObj[i].xyz - vPosition * uLightObj[i].w);
@@ -163,13 +247,16 @@ void main() {
 #ifdef SPECULAR_VERTEX
   c += vSpecular;
 #endif
-  c *= uExposure;
-  if (uToneMap != 0) c = aces(c);
-#ifdef DISPLAY_OUTPUT
-  fragColor = vec4(srgb(clamp(c, 0.0, 1.0)), 1.0);
+#ifdef ENVIRONMENT
+#ifdef SPECULAR_VERTEX
+  vec3 specularNormal = normalize(vN);
 #else
-  fragColor = vec4(c, 1.0);
+  vec3 specularNormal = N;
 #endif
+  c += uEnvIntensity * (albedo * (uDiffuseScale / 3.14159265) * environmentDiffuse(N) + environmentSpecular(specularNormal, V));
+#endif
+  c *= uExposure;
+  fragColor = outputColour(c);
 }
 )";
 

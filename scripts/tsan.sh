@@ -8,7 +8,9 @@
 #      capture preset, the DiLiGenT folder and the default face as a proxy,
 #      so every kernel on those paths runs its parallel loops under TSan;
 #   4. the editor's scheduler tests: the real editor under xvfb-run cooking
-#      previews (proxy then full), edits cancelling cooks, Cook Outputs.
+#      previews (proxy then full), edits cancelling cooks, Cook Outputs, the
+#      map preview (the default head and environments built on the background
+#      pool), bypass and graph parameters.
 # Fails on any report. Debian's TBB and Qt are not instrumented: the orders
 # they give are stated to TSan where SkinGraph relies on them
 # (graph_runtime/ThreadHandoff.h, nodes/common/Parallel.h,
@@ -52,6 +54,6 @@ echo "tsan: the canary's race is reported"
   --gtest_filter='CookCli.*:Presets.Capture*:Presets.FullFaceCooksAsAProxy*'
 if [ "$editor" = 1 ]; then
   "${sanitizer_run[@]}" bash tests/app/editor/run-under-xvfb.sh build-tsan/tests/test_editor --gtest_brief=1 \
-    --gtest_filter='EditorWindow.OpensTheDefaultGraph*:EditorWindow.PreviewsCook*:EditorWindow.ABrdfEdit*:EditorWindow.UnlinkingTheNormalMap*:EditorWindow.AFailingNode*:EditorOutputs.*'
+    --gtest_filter='EditorWindow.OpensTheDefaultGraph*:EditorWindow.PreviewsCook*:EditorWindow.ABrdfEdit*:EditorWindow.UnlinkingTheNormalMap*:EditorWindow.AFailingNode*:EditorOutputs.*:EditorMapPreview.*:EditorBypass.*:EditorGraphParams.*'
 fi
 echo "tsan: the runtime's, the cook's and the editor scheduler's tests ran with no ThreadSanitizer report"

@@ -33,7 +33,8 @@ skingraph_test(test_graph_runtime
     graph_runtime/test_output_paths.cpp
     graph_runtime/test_cost_limits.cpp
     graph_runtime/test_file_references.cpp
-    graph_runtime/test_rename_node.cpp)
+    graph_runtime/test_rename_node.cpp
+    graph_runtime/test_bypass.cpp)
 
 skingraph_test(test_nodes
   SOURCES
@@ -62,6 +63,8 @@ skingraph_test(test_preview
   SOURCES
     preview/test_preview.cpp
     preview/test_lobe_table.cpp
+    preview/test_environment_lighting.cpp
+    preview/test_environment_preview.cpp
     preview/test_cluster_culling.cpp
     preview/test_mikktspace_preview.cpp
   LIBS skingraph_nodes skingraph_preview_headless OpenEXR::IlmThread)
@@ -102,7 +105,12 @@ add_executable(test_editor
   app/editor/test_editor_layout.cpp
   app/editor/test_editor_rename.cpp
   app/editor/test_editor_preview_status.cpp
+  app/editor/test_editor_map_preview.cpp
+  app/editor/test_editor_bypass.cpp
+  app/editor/test_editor_graph_params.cpp
+  app/editor/test_editor_drag_trail.cpp
   app/editor/test_viewer_readout.cpp
+  app/editor/test_viewer_compare.cpp
   app/editor/test_inspector.cpp)
 target_include_directories(test_editor PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app/editor)
 target_link_libraries(test_editor PRIVATE skingraph_test_support skingraph_editor_lib Qt6::Test GTest::gtest skingraph_warnings)

@@ -1,5 +1,7 @@
 #include "EditCommands.h"
 
+#include "graph_runtime/ExposeParam.h"
+
 #include "EditorModel.h"
 #include "graph_runtime/GraphFragment.h"
 #include "graph_runtime/RenameNode.h"
@@ -27,19 +29,31 @@ void AddFragmentCommand::undo() {
 }
 
 RemoveNodesCommand::RemoveNodesCommand(EditorModel& model, const std::set<std::string>& ids)
-    : model_(model), removed_(extractFragment(model.graph(), ids)), cut_(boundaryLinks(model.graph(), ids)) {
+    : model_(model),
+      removed_(extractFragment(model.graph(), ids)),
+      cut_(boundaryLinks(model.graph(), ids)),
+      metadataBefore_(model.graph().metadata),
+      metadataAfter_(metadataWithoutNodes(model.graph().metadata, ids)) {
   setText(ids.size() == 1 ? QString("Delete %1").arg(QString::fromStdString(*ids.begin()))
                           : QString("Delete %1 nodes").arg(ids.size()));
 }
 
 void RemoveNodesCommand::redo() {
   for (const auto& [id, n] : removed_.nodes()) model_.mutableGraph().removeNode(id);
+  if (metadataAfter_ != metadataBefore_) {
+    model_.mutableGraph().metadata = metadataAfter_;
+    Q_EMIT model_.metadataChanged();
+  }
 }
 
 void RemoveNodesCommand::undo() {
   Graph& g = model_.mutableGraph();
   skg::addFragment(g, removed_, true);
   for (const Link& l : cut_) g.connect(l.fromNode, l.fromPort, l.toNode, l.toPort, l.key);
+  if (metadataAfter_ != metadataBefore_) {
+    g.metadata = metadataBefore_;
+    Q_EMIT model_.metadataChanged();
+  }
 }
 
 ConnectCommand::ConnectCommand(EditorModel& model, Link link, std::vector<Link> replaced)
@@ -69,25 +83,28 @@ void DisconnectCommand::undo() {
   model_.mutableGraph().connect(link_.fromNode, link_.fromPort, link_.toNode, link_.toPort, link_.key);
 }
 
-SetParamCommand::SetParamCommand(EditorModel& model, std::string node, std::vector<Change> changes, int mergeSerial)
-    : model_(model), node_(std::move(node)), changes_(std::move(changes)), mergeSerial_(mergeSerial) {
+SetParamCommand::SetParamCommand(EditorModel& model, std::vector<Change> changes, int mergeSerial)
+    : model_(model), changes_(std::move(changes)), mergeSerial_(mergeSerial) {
+  std::set<std::string> nodes, params;
+  for (const Change& c : changes_) nodes.insert(c.node), params.insert(c.param);
   QStringList names;
-  for (const Change& c : changes_) names << QString::fromStdString(c.param);
-  setText(QString("Set %1.%2").arg(QString::fromStdString(node_), names.join(", ")));
+  for (const std::string& p : params) names << QString::fromStdString(p);
+  if (nodes.size() == 1) setText(QString("Set %1.%2").arg(QString::fromStdString(*nodes.begin()), names.join(", ")));
+  else setText(QString("Set %1 on %2 nodes").arg(names.join(", ")).arg(nodes.size()));
 }
 
 void SetParamCommand::redo() {
-  for (const Change& c : changes_) model_.mutableGraph().setParam(node_, c.param, c.after);
+  for (const Change& c : changes_) model_.mutableGraph().setParam(c.node, c.param, c.after);
 }
 void SetParamCommand::undo() {
-  for (auto it = changes_.rbegin(); it != changes_.rend(); ++it) model_.mutableGraph().setParam(node_, it->param, it->before);
+  for (auto it = changes_.rbegin(); it != changes_.rend(); ++it) model_.mutableGraph().setParam(it->node, it->param, it->before);
 }
 
 bool SetParamCommand::mergeWith(const QUndoCommand* other) {
   const auto* o = dynamic_cast<const SetParamCommand*>(other);
-  if (!o || o->mergeSerial_ != mergeSerial_ || o->node_ != node_ || o->changes_.size() != changes_.size()) return false;
+  if (!o || o->mergeSerial_ != mergeSerial_ || o->changes_.size() != changes_.size()) return false;
   for (std::size_t i = 0; i < changes_.size(); ++i)
-    if (o->changes_[i].param != changes_[i].param) return false;
+    if (o->changes_[i].node != changes_[i].node || o->changes_[i].param != changes_[i].param) return false;
   for (std::size_t i = 0; i < changes_.size(); ++i) changes_[i].after = o->changes_[i].after;
   return true;
 }
@@ -118,6 +135,18 @@ void RenameNodeCommand::apply(const std::string& from, const std::string& to) {
 }
 void RenameNodeCommand::redo() { apply(from_, to_); }
 void RenameNodeCommand::undo() { apply(to_, from_); }
+
+SetBypassCommand::SetBypassCommand(EditorModel& model, std::set<std::string> ids, bool on)
+    : model_(model), ids_(std::move(ids)), on_(on) {
+  const QString what = ids_.size() == 1 ? QString::fromStdString(*ids_.begin()) : QString("%1 nodes").arg(ids_.size());
+  setText(QString(on_ ? "Bypass %1" : "Restore %1").arg(what));
+}
+
+void SetBypassCommand::apply(bool on) {
+  for (const std::string& id : ids_) model_.mutableGraph().setBypassed(id, on);  // checked by EditorModel::setBypassed
+}
+void SetBypassCommand::redo() { apply(on_); }
+void SetBypassCommand::undo() { apply(!on_); }
 
 SetMetadataCommand::SetMetadataCommand(EditorModel& model, nlohmann::json before, nlohmann::json after,
                                        const QString& label)

@@ -40,6 +40,8 @@ private:
   EditorModel& model_;
   Graph removed_;
   std::vector<Link> cut_;
+  // The metadata before, and without references to the removed nodes (exposed targets, named ports).
+  nlohmann::json metadataBefore_, metadataAfter_;
 };
 
 // Connects two ports; undo restores the link the input had before, if any.
@@ -72,10 +74,11 @@ private:
 class SetParamCommand : public QUndoCommand {
 public:
   struct Change {
-    std::string param;
+    std::string node, param;
     ParamValue before, after;
   };
-  SetParamCommand(EditorModel& model, std::string node, std::vector<Change> changes, int mergeSerial);
+  // Changes to one node, or to one parameter of several nodes (a multi-selection's edit).
+  SetParamCommand(EditorModel& model, std::vector<Change> changes, int mergeSerial);
   void redo() override;
   void undo() override;
   int id() const override { return mergeSerial_ ? 1 : -1; }
@@ -83,7 +86,6 @@ public:
 
 private:
   EditorModel& model_;
-  std::string node_;
   std::vector<Change> changes_;
   int mergeSerial_;
 };
@@ -111,6 +113,20 @@ private:
   void apply(const std::string& from, const std::string& to);
   EditorModel& model_;
   std::string from_, to_;
+};
+
+// Nodes bypassed or brought back together (graph_runtime/Bypass.h).
+class SetBypassCommand : public QUndoCommand {
+public:
+  SetBypassCommand(EditorModel& model, std::set<std::string> ids, bool on);
+  void redo() override;
+  void undo() override;
+
+private:
+  void apply(bool on);
+  EditorModel& model_;
+  std::set<std::string> ids_;
+  bool on_;
 };
 
 class SetMetadataCommand : public QUndoCommand {

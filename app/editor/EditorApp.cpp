@@ -11,6 +11,7 @@
 #include "CookScheduler.h"
 #include "EditorModel.h"
 #include "MainWindow.h"
+#include "ThreadMailbox.h"
 #include "PreviewWidget.h"
 #include "graph_runtime/Memory.h"
 
@@ -27,14 +28,20 @@ void prepareEditorProcess() {
 }
 
 std::string editorUsage() {
-  return "usage: skingraph [GRAPH.json] [--select NODE] [--screenshot FILE.png [--timeout SECONDS]] [--version]\n"
+  return "usage: skingraph [GRAPH.json] [--select NODE] [--lighting PRESET|FILE] [--background B]\n"
+         "                 [--screenshot FILE.png [--timeout SECONDS]] [--version]\n"
          "  Opens the node editor on GRAPH.json (default: presets/full_face.json).\n"
          "  --screenshot FILE.png  cook until the preview is complete, save the whole window, exit:\n"
-         "                         0 all cooked, 1 a node failed (named on stderr; the picture shows it)\n"
-         "                         or the graph cannot be opened, 2 a bad --select, 3 timed out (the\n"
+         "                         0 all cooked, 1 a node failed (named on stderr; the picture shows it),\n"
+         "                         the --lighting file could not be used, or the graph cannot be\n"
+         "                         opened, 2 a bad --select, 3 timed out (the\n"
          "                         picture shows the unfinished graph)\n"
          "  --timeout SECONDS      give up waiting after this long (exit 3; default 600)\n"
-         "  --select NODE          select a node at start (the inspector and the 2D viewer show it)\n"
+         "  --select NODE          select a node at start (the inspector and the 2D viewer show it,\n"
+         "                         and the 3D preview shows its map on the head)\n"
+         "  --lighting PRESET|FILE the 3D preview's lighting: graph (the LafortuneView's lights), studio,\n"
+         "                         overcast, flash, or an equirectangular .exr/.hdr environment file\n"
+         "  --background B         the 3D preview's background: dark, grey or environment\n"
          "  --version              print the version and exit (needs no display)\n";
 }
 
@@ -50,6 +57,17 @@ EditorCommandLine parseEditorCommandLine(const std::vector<std::string>& args) {
     else if (a == "--version") cl.version = true;
     else if (a == "--screenshot") cl.screenshot = value("a file name");
     else if (a == "--select") cl.select = value("a node id");
+    else if (a == "--lighting") {
+      cl.lighting = value("a lighting preset or an environment file");
+      const bool preset = cl.lighting == "graph" || cl.lighting == "studio" || cl.lighting == "overcast" || cl.lighting == "flash";
+      if (!preset && !std::filesystem::is_regular_file(cl.lighting))
+        throw std::invalid_argument("--lighting: '" + cl.lighting + "' is neither graph, studio, overcast, flash nor an environment file");
+    }
+    else if (a == "--background") {
+      cl.background = value("dark, grey or environment");
+      if (cl.background != "dark" && cl.background != "grey" && cl.background != "environment")
+        throw std::invalid_argument("--background: '" + cl.background + "' is not dark, grey or environment");
+    }
     else if (a == "--timeout") {
       const std::string v = value("a number of seconds");
       try {
@@ -76,8 +94,9 @@ bool waitUntilCooked(MainWindow& window, double timeoutSeconds) {
   while (t.elapsed() < timeoutSeconds * 1000) {
     QApplication::processEvents(QEventLoop::AllEvents, 50);
     // Idle with the head shown, or idle with a failure that keeps it from showing.
-    const bool done = !window.scheduler().busy() &&
-                      (window.preview().viewNode().empty() || window.preview().hasHead() || !nodesInError(window).empty());
+    // The preview's head and lighting are made on the background pool: wait for them too.
+    const bool done = !window.scheduler().busy() && !threadPoolBusy() && window.preview().lightingReady() &&
+                      (!window.preview().expectsHead() || window.preview().hasHead() || !nodesInError(window).empty());
     quietChecks = done ? quietChecks + 1 : 0;
     if (quietChecks >= 5) {
       window.preview().update();

@@ -20,6 +20,8 @@ struct EditorCommandLine {
   std::filesystem::path screenshot;  // --screenshot FILE.png: cook, save the window, exit
   double timeoutSeconds = 600;       // --timeout for --screenshot
   std::string select;                // --select NODE: selected at start (inspector and 2D viewer show it)
+  std::string lighting;                // --lighting: a LightingPreset name or an environment file
+  std::string background;              // --background: dark, grey or environment
   bool help = false;
   bool version = false;
 };

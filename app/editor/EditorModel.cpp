@@ -1,5 +1,7 @@
 #include "EditorModel.h"
 
+#include "graph_runtime/Bypass.h"
+
 #include <limits>
 
 #include "EditCommands.h"
@@ -17,6 +19,7 @@ struct EditorModel::Relay final : GraphObserver {
   void linkRemoved(const Link& l) override { Q_EMIT model.linkRemoved(l); }
   void paramChanged(const std::string& n, const std::string& p) override { Q_EMIT model.paramChanged(n, p); }
   void uiChanged(const std::string& n) override { Q_EMIT model.uiChanged(n); }
+  void bypassChanged(const std::string& n) override { Q_EMIT model.bypassChanged(n); }
   void dirtied(const std::set<std::string>& ids) override {
     ++model.generation_;
     Q_EMIT model.dirtied(ids);
@@ -100,30 +103,62 @@ std::string EditorModel::setParam(const std::string& node, const std::string& pa
 
 std::string EditorModel::setParams(const std::string& node, const std::vector<std::pair<std::string, ParamValue>>& values,
                                    int mergeKey) {
-  std::string current;
-  try {
-    const GraphNode& n = graph_.node(node);
-    std::vector<SetParamCommand::Change> changes;
-    for (const auto& [param, value] : values) {
-      current = param;
-      const ParamSpec* spec = n.type->findParam(param);
-      if (!spec) throw GraphError("no parameter '" + param + "'");
-      validateParam(*spec, value);
-      const ParamValue* before = n.params.find(param);
-      changes.push_back({param, *before, value});
+  std::vector<ParamEdit> edits;
+  for (const auto& [param, value] : values) edits.push_back({node, param, value});
+  return pushParamEdits(edits, mergeKey);
+}
+
+std::string EditorModel::setParamOnNodes(const std::vector<std::string>& nodes, const std::string& param, const ParamValue& value,
+                                         int mergeKey) {
+  std::vector<ParamEdit> edits;
+  for (const std::string& node : nodes) edits.push_back({node, param, value});
+  return pushParamEdits(edits, mergeKey);
+}
+
+std::string EditorModel::setParamTargets(const std::vector<std::pair<std::string, std::string>>& targets, const ParamValue& value,
+                                         int mergeKey) {
+  std::vector<ParamEdit> edits;
+  for (const auto& [node, param] : targets) edits.push_back({node, param, value});
+  return pushParamEdits(edits, mergeKey);
+}
+
+// Every edit validated first (all or nothing); one step when any value changes. Unchanged
+// entries stay in the step, so a gesture's successive steps keep one shape and merge.
+std::string EditorModel::pushParamEdits(const std::vector<ParamEdit>& edits, int mergeKey) {
+  std::vector<SetParamCommand::Change> changes;
+  for (const ParamEdit& e : edits) {
+    try {
+      const GraphNode& n = graph_.node(e.node);
+      const ParamSpec* spec = n.type->findParam(e.param);
+      if (!spec) throw GraphError("no parameter '" + e.param + "'");
+      validateParam(*spec, e.value);
+      changes.push_back({e.node, e.param, *n.params.find(e.param), e.value});
+    } catch (const std::exception& ex) {
+      return "node '" + e.node + "', parameter '" + e.param + "': " + ex.what();
     }
-    if (std::all_of(changes.begin(), changes.end(), [](const auto& c) { return c.before == c.after; })) return {};
-    undo_.push(new SetParamCommand(*this, node, std::move(changes), mergeKey ? mergeSerial_ * 64 + mergeKey : 0));
-    return {};
-  } catch (const std::exception& e) {
-    return "node '" + node + "', parameter '" + current + "': " + e.what();
   }
+  if (std::all_of(changes.begin(), changes.end(), [](const auto& c) { return c.before == c.after; })) return {};
+  undo_.push(new SetParamCommand(*this, std::move(changes), mergeKey ? mergeSerial_ * 64 + mergeKey : 0));
+  return {};
 }
 
 std::string EditorModel::resetParam(const std::string& node, const std::string& param) {
   const ParamSpec* spec = graph_.node(node).type->findParam(param);
   if (!spec) return node + ": no parameter '" + param + "'";
   return setParam(node, param, spec->defaultValue);
+}
+
+std::string EditorModel::setBypassed(const std::set<std::string>& ids, bool on) {
+  std::set<std::string> change;
+  for (const std::string& id : ids) {
+    const GraphNode& n = graph_.node(id);
+    if (n.bypassed == on) continue;
+    if (const std::string why = on ? whyCannotBypass(*n.type) : std::string(); !why.empty()) return "node '" + id + "': " + why;
+    change.insert(id);
+  }
+  if (change.empty()) return {};
+  undo_.push(new SetBypassCommand(*this, change, on));
+  return {};
 }
 
 std::string EditorModel::renameNode(const std::string& from, const std::string& to) {

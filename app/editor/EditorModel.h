@@ -51,10 +51,19 @@ public:
   // Several parameters of one node as one step (an orbit moves azimuth and elevation together).
   std::string setParams(const std::string& node, const std::vector<std::pair<std::string, ParamValue>>& values,
                         int mergeKey = 0);
+  // One parameter set on several nodes (a multi-selection in the inspector) as one step; all or nothing.
+  std::string setParamOnNodes(const std::vector<std::string>& nodes, const std::string& param, const ParamValue& value,
+                              int mergeKey = 0);
+  // One value set on several (node, parameter) targets (an exposed graph parameter) as one step.
+  std::string setParamTargets(const std::vector<std::pair<std::string, std::string>>& targets, const ParamValue& value,
+                              int mergeKey = 0);
   std::string resetParam(const std::string& node, const std::string& param);
   // Renames a node; links, a preset's exposed targets and named outputs
   // follow (one undo step). Returns why not, or empty.
   std::string renameNode(const std::string& from, const std::string& to);
+  // Bypasses the nodes (or brings them back) as one undo step; returns why not
+  // (a type that cannot be bypassed: nothing is changed), or empty.
+  std::string setBypassed(const std::set<std::string>& ids, bool on);
   void endMerge() { ++mergeSerial_; }
   int mergeSerial() const { return mergeSerial_; }
   void moveNodes(const std::map<std::string, QPointF>& from, const std::map<std::string, QPointF>& to);
@@ -77,11 +86,17 @@ Q_SIGNALS:
   void linkRemoved(const skg::Link& link);
   void paramChanged(const std::string& node, const std::string& param);
   void uiChanged(const std::string& node);
+  void bypassChanged(const std::string& node);
   void metadataChanged();
   void dirtied(const std::set<std::string>& ids);
   void pathChanged();
 
 private:
+  struct ParamEdit {
+    std::string node, param;
+    ParamValue value;
+  };
+  std::string pushParamEdits(const std::vector<ParamEdit>& edits, int mergeKey);
   // Turns the Graph's observer calls into this model's signals (a separate
   // object: GraphObserver's method names are the signals' names).
   struct Relay;

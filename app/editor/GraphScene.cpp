@@ -33,6 +33,9 @@ GraphScene::GraphScene(EditorModel& model, CookScheduler& scheduler, QObject* pa
   connect(&model_, &EditorModel::linkAdded, this, &GraphScene::addLinkItem);
   connect(&model_, &EditorModel::linkRemoved, this, &GraphScene::removeLinkItem);
   connect(&model_, &EditorModel::uiChanged, this, &GraphScene::syncPosition);
+  connect(&model_, &EditorModel::bypassChanged, this, [this](const std::string& id) {
+    if (NodeItem* item = nodeItem(id)) item->setBypassed(model_.graph().node(id).bypassed);
+  });
   connect(&model_, &EditorModel::metadataChanged, this, &GraphScene::rebuildFrames);
   // After the items are made (graphReset, nodeAdded above), so new ones are marked too.
   connect(&model_, &EditorModel::graphReset, this, &GraphScene::refreshFileProblems);

@@ -194,6 +194,12 @@ void GraphView::keyPressEvent(QKeyEvent* e) {
         return;
       }
       break;
+    case Qt::Key_B:
+      if (e->modifiers() == Qt::NoModifier) {
+        Q_EMIT bypassRequested();
+        return;
+      }
+      break;
     case Qt::Key_A:
     case Qt::Key_Home:
       if (e->modifiers() == Qt::NoModifier) {

@@ -57,6 +57,7 @@ Q_SIGNALS:
   void contextMenuRequested(QPoint globalPos, QPointF scenePos);
   void autoLayoutRequested();  // L
   void renameRequested();      // F2
+  void bypassRequested();      // B
 
 protected:
   void wheelEvent(QWheelEvent* e) override;

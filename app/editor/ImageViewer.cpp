@@ -14,8 +14,10 @@
 #include "ValueDisplay.h"
 #include "graph_runtime/values/ImageValue.h"
 #include "graph_runtime/values/LabelMapValue.h"
+#include "graph_runtime/values/MeshValue.h"
 #include "graph_runtime/values/NormalMapValue.h"
 #include "graph_runtime/values/PhotoSetValue.h"
+#include "graph_runtime/values/TangentFramesValue.h"
 
 namespace skg {
 
@@ -36,6 +38,16 @@ void ImageCanvas::setImage(const QImage& image, bool keepView) {
 
 void ImageCanvas::setPoints(std::vector<std::pair<QString, QPointF>> uvPoints) {
   points_ = std::move(uvPoints);
+  update();
+}
+
+void ImageCanvas::setCompare(const QImage& b) {
+  compare_ = b;
+  update();
+}
+
+void ImageCanvas::setWipe(double fraction) {
+  wipe_ = std::clamp(fraction, 0.0, 1.0);
   update();
 }
 
@@ -64,7 +76,20 @@ void ImageCanvas::paintEvent(QPaintEvent*) {
   }
   // Magnified texels stay crisp; minified ones are filtered.
   p.setRenderHint(QPainter::SmoothPixmapTransform, zoom_ < 1.0);
-  p.drawImage(QRectF(offset_, QSizeF(image_.width() * zoom_, image_.height() * zoom_)), image_);
+  const QRectF shown(offset_, QSizeF(image_.width() * zoom_, image_.height() * zoom_));
+  p.drawImage(shown, image_);
+  if (!compare_.isNull()) {
+    // B right of the wipe, A left of it, each labelled.
+    const double x = shown.left() + wipe_ * shown.width();
+    p.save();
+    p.setClipRect(QRectF(QPointF(x, shown.top()), shown.bottomRight()));
+    p.drawImage(shown, compare_);
+    p.restore();
+    p.setPen(QPen(Qt::white, 1.5));
+    p.drawLine(QPointF(x, shown.top()), QPointF(x, shown.bottom()));
+    p.drawText(QPointF(x - 16, shown.top() + 14), "A");
+    p.drawText(QPointF(x + 6, shown.top() + 14), "B");
+  }
   p.setRenderHint(QPainter::Antialiasing);
   for (std::size_t i = 0; i < points_.size(); ++i) {
     const QPointF w = uvToWidget(points_[i].second);
@@ -87,6 +112,10 @@ void ImageCanvas::wheelEvent(QWheelEvent* e) {
 
 void ImageCanvas::mousePressEvent(QMouseEvent* e) {
   lastMouse_ = e->pos();
+  if (!compare_.isNull() && std::abs(e->position().x() - imageToWidget(QPointF(wipe_ * image_.width(), 0)).x()) < 6) {
+    draggingWipe_ = true;
+    return;
+  }
   for (std::size_t i = 0; i < points_.size(); ++i)
     if (QLineF(uvToWidget(points_[i].second), e->position()).length() < 9) {
       dragPoint_ = int(i);
@@ -97,7 +126,9 @@ void ImageCanvas::mousePressEvent(QMouseEvent* e) {
 }
 
 void ImageCanvas::mouseMoveEvent(QMouseEvent* e) {
-  if (dragPoint_ >= 0) {
+  if (draggingWipe_) {
+    setWipe(widgetToImage(e->position()).x() / std::max(1, image_.width()));
+  } else if (dragPoint_ >= 0) {
     const QPointF img = widgetToImage(e->position());
     QPointF uv(img.x() / image_.width(), 1.0 - img.y() / image_.height());
     uv = QPointF(std::clamp(uv.x(), 0.0, 1.0), std::clamp(uv.y(), 0.0, 1.0));
@@ -117,6 +148,7 @@ void ImageCanvas::mouseReleaseEvent(QMouseEvent*) {
   if (dragPoint_ >= 0) Q_EMIT pointDragged(dragPoint_, points_[std::size_t(dragPoint_)].second, true);
   dragPoint_ = -1;
   panning_ = false;
+  draggingWipe_ = false;
   update();
 }
 
@@ -145,8 +177,19 @@ ImageViewer::ImageViewer(EditorModel& model, CookScheduler& scheduler, QWidget* 
   tile_->setObjectName("tile");
   tile_->setToolTip("Show the picture 2×2, to judge how a grown map tiles");
   bar->addWidget(tile_);
+  compare_ = new QComboBox(this);
+  compare_->setObjectName("compare");
+  compare_->setToolTip("A/B: wipe between this output (A, left) and another (B, right); drag the line");
+  // On a row of its own, so long "B: node.port" entries do not widen the dock (and narrow the graph view).
+  compare_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  compare_->setMinimumContentsLength(12);
+  compare_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
   bar->addStretch();
   layout->addLayout(bar);
+  auto* compareRow = new QHBoxLayout;
+  compareRow->addWidget(new QLabel("A/B:", this));
+  compareRow->addWidget(compare_, 1);
+  layout->addLayout(compareRow);
   layout->addWidget(canvas_, 1);
   layout->addWidget(histogram_);
   info_->setTextInteractionFlags(Qt::TextSelectableByMouse);
@@ -156,6 +199,17 @@ ImageViewer::ImageViewer(EditorModel& model, CookScheduler& scheduler, QWidget* 
   connect(channel_, &QComboBox::currentIndexChanged, this, [this] { refresh(true); });
   connect(normals_, &QComboBox::currentIndexChanged, this, [this] { refresh(true); });
   connect(tile_, &QCheckBox::toggled, this, [this] { refresh(false); });
+  connect(compare_, &QComboBox::activated, this, [this](int i) {
+    const QStringList target = compare_->itemData(i).toStringList();
+    if (target.size() == 2) setCompare(target[0].toStdString(), target[1].toInt());
+    else setCompare({}, -1);
+  });
+  for (auto signal : {&EditorModel::nodeAdded, &EditorModel::nodeRemoved})
+    connect(&model_, signal, this, [this](const std::string&) { fillCompareChoices(); });
+  connect(&model_, &EditorModel::graphReset, this, [this] {
+    setCompare({}, -1);
+    fillCompareChoices();
+  });
   connect(&scheduler_, &CookScheduler::resultReady, this, &ImageViewer::onResult);
   connect(&scheduler_, &CookScheduler::statusChanged, this, [this](const std::string& node) {
     if (node == node_ && !scheduler_.result(node_)) refresh(true);  // "cooking…" becomes the error, or progress
@@ -165,6 +219,7 @@ ImageViewer::ImageViewer(EditorModel& model, CookScheduler& scheduler, QWidget* 
   });
   connect(&model_, &EditorModel::nodeRemoved, this, [this](const std::string& id) {
     if (id == node_) showNode({});
+    if (id == compareNode_) setCompare({}, -1);
   });
   connect(canvas_, &ImageCanvas::pointDragged, this, [this](int index, QPointF uv, bool finished) {
     if (!model_.graph().hasNode(node_)) return;
@@ -187,9 +242,12 @@ QString ImageViewer::readoutAt(QPoint px) const {
   }
   if (img.valid(px)) {
     // The stored value where the picture can say it; the display bytes otherwise (a RegionMask's overlay).
+    // Right of an A/B wipe, B's value (at the same place of B's own pixels).
     QString value;
-    const CachedResultPtr r = scheduler_.result(node_);
-    const int port = std::max(0, port_->currentIndex());
+    const bool onB = canvas_->comparing() && px.x() >= canvas_->wipe() * img.width();
+    const CachedResultPtr r = scheduler_.result(onB ? compareNode_ : node_);
+    const int port = onB ? comparePort_ : std::max(0, port_->currentIndex());
+    if (onB) text = "B " + QString::fromStdString(compareNode_) + ":";
     if (r && std::size_t(port) < r->outputs.size())
       value = describePixel(*r->outputs[std::size_t(port)], QPointF((px.x() + 0.5) / one.width(), (px.y() + 0.5) / one.height()));
     if (value.isEmpty()) {
@@ -209,6 +267,47 @@ std::string ImageViewer::albedoSource() const {
   return {};
 }
 
+void ImageViewer::fillCompareChoices() {
+  QSignalBlocker b(compare_);
+  compare_->clear();
+  compare_->addItem("off");
+  for (const auto& [id, n] : model_.graph().nodes())
+    for (std::size_t i = 0; i < n.type->outputs.size(); ++i) {
+      const ValueType t = n.type->outputs[i].type;
+      if (t != ValueType::Image && t != ValueType::NormalMap && t != ValueType::LabelMap && t != ValueType::PhotoSet) continue;
+      compare_->addItem(QString("B: %1.%2").arg(QString::fromStdString(id), QString::fromStdString(n.type->outputs[i].name)),
+                        QStringList{QString::fromStdString(id), QString::number(i)});
+      if (id == compareNode_ && int(i) == comparePort_) compare_->setCurrentIndex(compare_->count() - 1);
+    }
+}
+
+void ImageViewer::setCompare(const std::string& node, int port) {
+  const bool valid = model_.graph().hasNode(node) && port >= 0 && std::size_t(port) < model_.graph().node(node).type->outputs.size();
+  compareNode_ = valid ? node : std::string();
+  comparePort_ = valid ? port : -1;
+  fillCompareChoices();
+  updateWanted();
+  refresh(true);
+}
+
+void ImageViewer::updateWanted() {
+  std::vector<std::string> wanted;
+  if (!node_.empty()) wanted.push_back(node_);
+  if (const std::string a = albedoSource(); !a.empty() && model_.graph().node(node_).type->name == "RegionMask")
+    wanted.push_back(a);
+  if (!compareNode_.empty()) wanted.push_back(compareNode_);
+  scheduler_.setWanted("viewer", 1, wanted);
+}
+
+// A value's picture; tangent frames are drawn over their node's mesh output.
+QImage ImageViewer::pictureOf(const Value& v, const CachedResult& result, const DisplayOptions& o) const {
+  if (v.type() == ValueType::TangentFrames)
+    for (const ValuePtr& out : result.outputs)
+      if (out && out->type() == ValueType::Mesh)
+        return framesPicture(static_cast<const MeshValue&>(*out).mesh(), static_cast<const TangentFramesValue&>(v).frames(), 1024);
+  return displayImage(v, o);
+}
+
 void ImageViewer::showNode(const std::string& id) {
   node_ = model_.graph().hasNode(id) ? id : std::string();
   {
@@ -219,16 +318,12 @@ void ImageViewer::showNode(const std::string& id) {
       for (std::size_t i = 0; i < outs.size(); ++i) port_->addItem(QString::fromStdString(outs[i].name), int(i));
     }
   }
-  std::vector<std::string> wanted;
-  if (!node_.empty()) wanted.push_back(node_);
-  if (const std::string a = albedoSource(); !a.empty() && model_.graph().node(node_).type->name == "RegionMask")
-    wanted.push_back(a);
-  scheduler_.setWanted("viewer", 1, wanted);
+  updateWanted();
   refresh(false);
 }
 
 void ImageViewer::onResult(const std::string& node) {
-  if (node == node_ || node == albedoSource()) refresh(true);
+  if (node == node_ || node == albedoSource() || node == compareNode_) refresh(true);
 }
 
 void ImageViewer::refresh(bool keepView) {
@@ -248,7 +343,7 @@ void ImageViewer::refresh(bool keepView) {
   QString text;
   if (r && std::size_t(port) < r->outputs.size()) {
     const Value& v = *r->outputs[std::size_t(port)];
-    image = displayImage(v, o);
+    image = pictureOf(v, *r, o);
     text = describeValue(v);
     if (scheduler_.isProxy(node_)) text += "  (quarter-resolution proxy, refining…)";
     // RegionMask: the labels over the albedo they were made from, and its points.
@@ -297,8 +392,22 @@ void ImageViewer::refresh(bool keepView) {
     p.end();
     image = four;
   }
+  // B of the wipe at A's size, tiled as A is.
+  QImage b;
+  if (CachedResultPtr rb = scheduler_.result(compareNode_); rb && !image.isNull() && std::size_t(comparePort_) < rb->outputs.size()) {
+    const QImage one = pictureOf(*rb->outputs[std::size_t(comparePort_)], *rb, o);
+    if (!one.isNull()) {
+      const QSize size = tiled_ ? image.size() / 2 : image.size();
+      const QImage scaled = one.scaled(size, Qt::IgnoreAspectRatio, Qt::SmoothTransformation);
+      b = QImage(image.size(), image.format());
+      QPainter p(&b);
+      for (int j = 0; j < (tiled_ ? 2 : 1); ++j)
+        for (int i = 0; i < (tiled_ ? 2 : 1); ++i) p.drawImage(i * size.width(), j * size.height(), scaled);
+    }
+  }
   // While a node recooks after an edit its last picture stays up (a point drag keeps its canvas).
   if (!image.isNull() || !keepView) canvas_->setImage(image, keepView);
+  if (!image.isNull() || compareNode_.empty()) canvas_->setCompare(b);
   canvas_->setPoints(points);
   port_->setItemData(port, text, Qt::UserRole + 1);
   info_->setText(text);

@@ -32,6 +32,10 @@
 #include "Inspector.h"
 #include "NodeItem.h"
 #include "NodePalette.h"
+#include "GraphParamsPanel.h"
+#include "PreviewPane.h"
+#include "actions/BypassAction.h"
+#include "graph_runtime/Bypass.h"
 #include "PreviewWidget.h"
 #include "ValueDisplay.h"
 #include "graph_runtime/FileReferences.h"
@@ -77,6 +81,12 @@ MainWindow::MainWindow(const NodeRegistry& registry, EditorOptions options, QWid
       menu.addAction("Copy", this, &MainWindow::copySelection);
       menu.addAction("Delete", this, &MainWindow::deleteSelection);
       menu.addAction("Frame selection in a backdrop", this, [this] { scene_->frameSelection("Frame"); });
+      QAction* bypass = menu.addAction(node->bypassed() ? "Restore (un-bypass)" : "Bypass", this,
+                                       [this] { showMessage(toggleBypassOfSelection(*model_, *scene_)); });
+      if (const std::string why = whyCannotBypass(node->nodeType()); !why.empty()) {
+        bypass->setEnabled(false);
+        bypass->setToolTip(QString::fromStdString(why));
+      }
       if (node->nodeType().name == "LafortuneView")
         menu.addAction("Show in the 3D preview", this, [this, id = node->id()] { preview_->setViewNode(id); });
       menu.addSeparator();
@@ -129,6 +139,7 @@ MainWindow::~MainWindow() {
   delete preview_;
   delete viewer_;
   delete inspector_;
+  delete graphParams_;
   scheduler_.reset();
 }
 
@@ -143,51 +154,16 @@ void MainWindow::buildDocks() {
     addDockWidget(area, d);
     return d;
   };
-  // 3D preview with its toggles and frame time.
-  auto* previewPane = new QWidget;
-  auto* pl = new QVBoxLayout(previewPane);
-  pl->setContentsMargins(0, 0, 0, 0);
-  auto* bar = new QHBoxLayout;
-  fineStructure_ = new QCheckBox("Fine structure");
-  fineStructure_->setObjectName("fineStructure");
-  fineStructure_->setChecked(true);
-  specular_ = new QComboBox;
-  specular_->setObjectName("specularMode");
-  specular_->addItems({"pixel", "vertex"});
-  specular_->setToolTip("Lafortune lobes on the per-pixel normal, or on vertex normals (the paper's 2001 hardware)");
-  previewStatus_ = new QLabel;
-  // A long status (a failure's reason) must not widen the dock and so resize the view: it is cut, whole in the tooltip.
-  previewStatus_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
-  bar->addWidget(fineStructure_);
-  bar->addWidget(new QLabel("Specular:"));
-  bar->addWidget(specular_);
-  bar->addStretch();
-  pl->addLayout(bar);
-  pl->addWidget(preview_, 1);
-  pl->addWidget(previewStatus_);
-  auto syncToggles = [this] {
-    const std::string v = preview_->viewNode();
-    if (!model_->graph().hasNode(v)) return;
-    const ParamSet& p = model_->graph().node(v).params;
-    QSignalBlocker a(fineStructure_), b(specular_);
-    fineStructure_->setChecked(p.getBool("fine_structure"));
-    specular_->setCurrentText(QString::fromStdString(p.getString("specular")));
-  };
-  connect(model_.get(), &EditorModel::paramChanged, this, syncToggles);
-  connect(model_.get(), &EditorModel::graphReset, this, syncToggles);
-  connect(fineStructure_, &QCheckBox::toggled, this, [this](bool on) {
-    if (!preview_->viewNode().empty()) model_->setParam(preview_->viewNode(), "fine_structure", ParamValue(on));
-  });
-  connect(specular_, &QComboBox::currentTextChanged, this, [this](const QString& t) {
-    if (!preview_->viewNode().empty()) model_->setParam(preview_->viewNode(), "specular", ParamValue(t.toStdString()));
-  });
-  connect(preview_, &PreviewWidget::frameDrawn, this, [this] {
-    const QString text = preview_->statusText();
-    previewStatus_->setText(text);
-    previewStatus_->setToolTip(text);
-  });
-  dock("3D Preview", previewPane, Qt::RightDockWidgetArea);
-  dock("Inspector", inspector_, Qt::RightDockWidgetArea);
+  auto* previewPane = new PreviewPane(*model_, preview_);
+  QDockWidget* p = dock("3D Preview", previewPane, Qt::RightDockWidgetArea);
+  QDockWidget* i = dock("Inspector", inspector_, Qt::RightDockWidgetArea);
+  // Half the right column each: about a dozen inspector rows at 1600x950, where the dock's
+  // default split left four beside a preview taller than it is wide.
+  resizeDocks({p, i}, {50, 50}, Qt::Vertical);
+  graphParams_ = new GraphParamsPanel(*model_);
+  connect(graphParams_, &GraphParamsPanel::message, this, [this](const QString& m) { showMessage(m); });
+  tabifyDockWidget(i, dock("Graph Parameters", graphParams_, Qt::RightDockWidgetArea));
+  i->raise();
   QDockWidget* v = dock("2D Viewer", viewer_, Qt::LeftDockWidgetArea);
   v->setMinimumWidth(360);
 }
@@ -235,6 +211,9 @@ void MainWindow::buildMenus() {
   };
   edit->addAction("&Rename…\tF2", this, rename);
   connect(view_, &GraphView::renameRequested, this, rename);
+  auto bypass = [this] { showMessage(toggleBypassOfSelection(*model_, *scene_)); };
+  edit->addAction("&Bypass\tB", this, bypass);
+  connect(view_, &GraphView::bypassRequested, this, bypass);
   QAction* del = edit->addAction("&Delete", this, &MainWindow::deleteSelection);
   del->setShortcuts({QKeySequence::Delete, QKeySequence(Qt::Key_Backspace)});
   edit->addAction("Select &All", QKeySequence::SelectAll, this, [this] {
@@ -284,8 +263,9 @@ void MainWindow::updateThumbnailWants() {
 void MainWindow::onSelectionChanged() {
   const auto sel = scene_->selectedNodes();
   const std::string id = sel.size() == 1 ? *sel.begin() : std::string();
-  inspector_->showNode(id);
+  inspector_->showNodes(sel);
   if (!id.empty()) viewer_->showNode(id);
+  preview_->showSelection(id);
 }
 
 // --- Files ----------------------------------------------------------------------

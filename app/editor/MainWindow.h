@@ -29,6 +29,7 @@ class Inspector;
 class NodePalette;
 class NodeRegistry;
 class OutputActions;
+class GraphParamsPanel;
 class PreviewWidget;
 
 struct EditorOptions {
@@ -80,6 +81,7 @@ public:
   Inspector& inspector() { return *inspector_; }
   ImageViewer& viewer() { return *viewer_; }
   PreviewWidget& preview() { return *preview_; }
+  GraphParamsPanel& graphParams() { return *graphParams_; }
   NodePalette& palette() { return *palette_; }
   OutputActions& outputs() { return *outputs_; }
   QString lastMessage() const { return lastMessage_; }
@@ -111,9 +113,7 @@ private:
   Inspector* inspector_ = nullptr;
   ImageViewer* viewer_ = nullptr;
   PreviewWidget* preview_ = nullptr;
-  QCheckBox* fineStructure_ = nullptr;
-  QComboBox* specular_ = nullptr;
-  QLabel* previewStatus_ = nullptr;
+  GraphParamsPanel* graphParams_ = nullptr;
   QMenu* recentMenu_ = nullptr;
   QMenu* presetMenu_ = nullptr;
   QTimer autosaveTimer_;

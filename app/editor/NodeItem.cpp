@@ -1,5 +1,7 @@
 #include "NodeItem.h"
 
+#include "graph_runtime/Bypass.h"
+
 #include <QGraphicsScene>
 #include <QGraphicsSceneMouseEvent>
 #include <QPainter>
@@ -60,7 +62,14 @@ void PortItem::mousePressEvent(QGraphicsSceneMouseEvent* e) {
 void PortItem::hoverEnterEvent(QGraphicsSceneHoverEvent*) { setHighlighted(true); }
 void PortItem::hoverLeaveEvent(QGraphicsSceneHoverEvent*) { setHighlighted(false); }
 
-NodeItem::NodeItem(const GraphNode& node) : id_(node.id), type_(node.type) {
+void NodeItem::setBypassed(bool on) {
+  if (bypassed_ == on) return;
+  bypassed_ = on;
+  setOpacity(on ? 0.8 : 1.0);
+  update();
+}
+
+NodeItem::NodeItem(const GraphNode& node) : id_(node.id), type_(node.type), bypassed_(node.bypassed) {
   setFlags(ItemIsMovable | ItemIsSelectable | ItemSendsGeometryChanges);
   setDetailed(true);
   const auto& t = *node.type;
@@ -112,7 +121,7 @@ void NodeItem::paint(QPainter* p, const QStyleOptionGraphicsItem* o, QWidget*) {
   // Header
   QPainterPath header;
   header.addRoundedRect(QRectF(0, 0, width_, kHeader), 5, 5);
-  p->fillPath(header, categoryColor(type_->category));
+  p->fillPath(header, bypassed_ ? QColor(95, 95, 100) : categoryColor(type_->category));
   p->setPen(Qt::white);
   QFont f = p->font();
   f.setBold(true);
@@ -151,7 +160,17 @@ void NodeItem::paint(QPainter* p, const QStyleOptionGraphicsItem* o, QWidget*) {
       }
     }
   }
-  if (fileProblem_.isEmpty()) {
+  if (bypassed_) {
+    // Where each output's value comes from: its passed-through input.
+    const std::vector<std::string> through = bypassInputs(*type_);
+    p->setPen(QPen(QColor(235, 200, 90), 1.5, Qt::DashLine));
+    for (std::size_t k = 0; k < through.size() && k < type_->outputs.size(); ++k) {
+      const PortItem *in = input(through[k]), *out = output(type_->outputs[k].name);
+      if (in && out) p->drawLine(in->pos() + QPointF(6, 0), out->pos() - QPointF(6, 0));
+    }
+    p->setPen(QColor(235, 200, 90));
+    p->drawText(QRectF(6, height_ - 14, width_ - 12, 12), Qt::AlignCenter, "bypassed · " + QString::fromStdString(type_->name));
+  } else if (fileProblem_.isEmpty()) {
     p->drawText(QRectF(6, height_ - 14, width_ - 12, 12), Qt::AlignCenter, QString::fromStdString(type_->name));
   } else {  // a missing input file, where the type name is (the type stays in the tooltip)
     p->setPen(nodeStateColor(NodeState::Error).lighter(140));

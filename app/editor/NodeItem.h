@@ -65,6 +65,10 @@ public:
   // short form) in red where the type name is, the whole text in the
   // tooltip. Empty: none.
   void setFileProblem(const QString& text, const QString& label = {});
+  // Drawn bypassed: a greyed header, "bypassed" over the type name, a line
+  // from each passed-through input to its output (Bypass.h).
+  void setBypassed(bool on);
+  bool bypassed() const { return bypassed_; }
   const QString& fileProblem() const { return fileProblem_; }
   bool hasThumbnail() const { return !thumbnail_.isNull(); }
   // The output its thumbnail shows (see skg::thumbnailOutput in ValueDisplay.h), or -1.
@@ -85,6 +89,7 @@ private:
   QString fileProblem_, fileProblemLabel_;
   QImage thumbnail_;
   bool thumbnailProxy_ = false;
+  bool bypassed_ = false;
   int thumbnailOutput_ = -1;
   double width_ = 170, height_ = 0, bodyTop_ = 0;
 };

@@ -329,4 +329,21 @@ ParamEditor* createParamEditor(const ParamSpec& spec, QWidget* parent) {
   return nullptr;
 }
 
+QWidget* editorWithButton(ParamEditor* editor, const QString& text, const QString& tip, QToolButton*& button, QWidget* parent) {
+  auto* cell = new QWidget(parent);
+  auto* h = new QHBoxLayout(cell);
+  h->setContentsMargins(0, 0, 0, 0);
+  h->addWidget(editor, 1);
+  button = new QToolButton(cell);
+  button->setText(text);
+  button->setToolTip(tip);
+  h->addWidget(button);
+  return cell;
+}
+
+QString rowLabelText(const std::string& label, bool mixed) {
+  const QString l = QString::fromStdString(label).toHtmlEscaped();
+  return mixed ? "<i>" + l + " (mixed)</i>" : l;
+}
+
 }  // namespace skg

@@ -8,6 +8,8 @@
 
 #include "graph_runtime/Parameter.h"
 
+class QToolButton;
+
 namespace skg {
 
 class ParamEditor : public QWidget {
@@ -28,5 +30,11 @@ protected:
 };
 
 ParamEditor* createParamEditor(const ParamSpec& spec, QWidget* parent);
+
+// A parameter row's field: the editor, growing, and a small button beside it
+// (reset, unexpose), in one widget; the button is returned for connecting.
+QWidget* editorWithButton(ParamEditor* editor, const QString& text, const QString& tip, QToolButton*& button, QWidget* parent);
+// A row's label: plain, or in italics with "(mixed)" when the values it edits differ.
+QString rowLabelText(const std::string& label, bool mixed);
 
 }  // namespace skg

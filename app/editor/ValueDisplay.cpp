@@ -136,6 +136,55 @@ QImage labelPicture(const LabelMapValue& v, const DisplayOptions& o) {
 
 }  // namespace
 
+QImage framesPicture(const MeshData& mesh, const TangentFramesData& f, int side) {
+  const std::size_t n = mesh.positions.size();
+  if (f.dU.size() != n || f.dV.size() != n || f.normal.size() != n || mesh.uvs.size() != n) return {};
+  QImage img = uvLayoutPicture(mesh, side);
+  {  // the layout dimmed under the glyphs
+    QPainter dim(&img);
+    dim.fillRect(img.rect(), QColor(30, 30, 32, 170));
+  }
+  QPainter p(&img);
+  p.setRenderHint(QPainter::Antialiasing);
+  // One glyph per cell of a 32 x 32 grid over the UVs (the vertex nearest the
+  // cell's centre), so the field reads evenly whatever the mesh's density.
+  constexpr int kCells = 32;
+  std::vector<std::size_t> pick(kCells * kCells, n);
+  std::vector<float> best(kCells * kCells, 1e9f);
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::vec2 uv = mesh.uvs[i] * float(kCells);
+    if (!(uv.x >= 0 && uv.y >= 0 && uv.x < kCells && uv.y < kCells)) continue;
+    const int cx = int(uv.x), cy = int(uv.y);
+    const float d = glm::length(uv - glm::vec2(float(cx) + 0.5f, float(cy) + 0.5f));
+    if (d < best[std::size_t(cy * kCells + cx)]) best[std::size_t(cy * kCells + cx)] = d, pick[std::size_t(cy * kCells + cx)] = i;
+  }
+  const double length = 0.4 * side / kCells;
+  std::vector<QLineF> red, green, magenta;
+  for (const std::size_t i : pick) {
+    if (i == n) continue;
+    const glm::vec3 du = f.dU[i], dv = f.dV[i], nn = f.normal[i];
+    const float lu = glm::length(du), lv = glm::length(dv);
+    if (lu < 1e-12f || lv < 1e-12f) continue;
+    // dV in dU's frame of the tangent plane: angle from dU, signed by the frame's handedness.
+    const float cosine = std::clamp(glm::dot(du, dv) / (lu * lv), -1.0f, 1.0f);
+    const bool mirrored = glm::dot(nn, glm::cross(du, dv)) < 0.0f;
+    const double angle = std::acos(double(cosine));
+    const double ratio = std::clamp(double(lv / lu), 0.25, 2.0);
+    const QPointF at(double(mesh.uvs[i].x) * side, (1.0 - double(mesh.uvs[i].y)) * side);
+    red.emplace_back(at, at + QPointF(length, 0));
+    // Picture y runs down: +v (and a right-handed dV) points up.
+    const QPointF tip = at + QPointF(std::cos(angle), -std::sin(angle)) * (length * ratio);
+    (mirrored ? magenta : green).emplace_back(at, tip);
+  }
+  p.setPen(QPen(QColor(235, 70, 60), 1.2));
+  p.drawLines(red.data(), int(red.size()));
+  p.setPen(QPen(QColor(80, 220, 90), 1.2));
+  p.drawLines(green.data(), int(green.size()));
+  p.setPen(QPen(QColor(230, 80, 230), 1.2));
+  p.drawLines(magenta.data(), int(magenta.size()));
+  return img;
+}
+
 int thumbnailOutput(const NodeTypeInfo& type) {
   if (type.sink || type.category == "Render") return -1;
   for (std::size_t i = 0; i < type.outputs.size(); ++i) {

@@ -23,6 +23,16 @@ struct DisplayOptions {
 
 // A null QImage when the value has no picture (meshes, frames, reports).
 QImage displayImage(const Value& value, const DisplayOptions& options = {});
+struct MeshData;
+struct TangentFramesData;
+// The mesh's UV layout with its frames (TangentBake's outputs), a glyph per
+// cell of a 32 x 32 grid at its vertex nearest the centre: a red line along +u for dU, and a line for dV at
+// dV's angle from dU in the tangent plane, as long as |dV| / |dU| (clamped to
+// 1/4..2), green where the frame is right-handed (N.(dU x dV) > 0), magenta
+// where it is mirrored. A square, orthonormal frame is a red and a green line
+// at right angles; skew, stretch and mirrored islands show at a glance.
+// Empty when the frames do not match the mesh's vertices.
+QImage framesPicture(const MeshData& mesh, const TangentFramesData& frames, int side);
 // One line: type and size ("NormalMap 4096 x 2048", "Mesh: 12928 vertices, 25600 triangles").
 QString describeValue(const Value& value);
 // The value under a point of its picture, as stored (float32, linear), not

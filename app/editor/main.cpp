@@ -1,5 +1,6 @@
 // skingraph: the node editor. Opens the default full-face graph unless a
 // graph file is given; `--screenshot` cooks, saves the window and exits.
+#include <algorithm>
 #include <iostream>
 
 #include <QApplication>
@@ -10,6 +11,7 @@
 #include "GraphScene.h"
 #include "GraphView.h"
 #include "MainWindow.h"
+#include "PreviewWidget.h"
 #include "ProcessResources.h"
 #include "graph_runtime/InstallLayout.h"
 #include "graph_runtime/Version.h"
@@ -38,6 +40,17 @@ int runEditor(QApplication& app, const skg::EditorCommandLine& cl) {
     }
     window.scene().selectNodes({cl.select});
   }
+  if (!cl.lighting.empty()) {
+    const auto& names = skg::lightingPresetNames();
+    if (std::find(names.begin(), names.end(), cl.lighting) != names.end() && cl.lighting != "file")
+      window.preview().setLighting(skg::lightingPresetFromName(cl.lighting));
+    else
+      window.preview().setEnvironmentFile(cl.lighting);
+  }
+  if (!cl.background.empty())
+    window.preview().setBackground(cl.background == "grey"          ? skg::PreviewWidget::Background::Grey
+                                   : cl.background == "environment" ? skg::PreviewWidget::Background::Environment
+                                                                    : skg::PreviewWidget::Background::Dark);
   if (!cl.screenshot.empty()) {
     // The picture is written whatever happened (it shows the errors, or how
     // far the cook got); the exit code says whether it is the finished graph.
@@ -51,6 +64,11 @@ int runEditor(QApplication& app, const skg::EditorCommandLine& cl) {
     }
     const auto failed = skg::nodesInError(window);
     for (const auto& [id, why] : failed) std::cerr << "skingraph: node '" << id << "' failed: " << why << "\n";
+    // An environment file that could not be used: the picture has other lighting than asked for.
+    if (!window.preview().environmentError().empty()) {
+      std::cerr << "skingraph: --lighting: " << window.preview().environmentError() << "\n";
+      return 1;
+    }
     return failed.empty() ? 0 : 1;
   }
   return app.exec();

@@ -5,6 +5,7 @@
 #include <OpenEXR/IlmThreadPool.h>
 
 #include "GLTestContext.h"
+#include "TestQuad.h"
 #include "ProcessResources.h"
 #include "io/ImageFile.h"
 #include "mesh/DefaultHead.h"
@@ -22,17 +23,7 @@ namespace {
 
 HeadlessContext* context() { return test::glContext(); }
 
-// A unit quad in the z = 0 plane facing +z, UVs (x, y) + 0.5.
-MeshData quad() {
-  MeshData m;
-  for (auto [x, y] : {std::pair{-0.5f, -0.5f}, {0.5f, -0.5f}, {0.5f, 0.5f}, {-0.5f, 0.5f}}) {
-    m.positions.emplace_back(x, y, 0);
-    m.normals.emplace_back(0, 0, 1);
-    m.uvs.emplace_back(x + 0.5f, y + 0.5f);
-  }
-  m.triangles = {{0, 1, 2}, {0, 2, 3}};
-  return m;
-}
+MeshData quad() { return test::unitQuad(); }
 
 PreviewSettings rawSettings(int w, int h) {
   PreviewSettings s;

@@ -307,6 +307,11 @@ TEST(EditorFiles, CommandLineIsParsedWithClearErrors) {
   EXPECT_THROW(parseEditorCommandLine({"--timeout", "soon"}), std::invalid_argument);
   EXPECT_THROW(parseEditorCommandLine({"a.json", "b.json"}), std::invalid_argument);
   EXPECT_TRUE(parseEditorCommandLine({"--version"}).version);
+  const auto look = parseEditorCommandLine({"--lighting", "overcast", "--background", "environment"});
+  EXPECT_EQ(look.lighting, "overcast");
+  EXPECT_EQ(look.background, "environment");
+  EXPECT_THROW(parseEditorCommandLine({"--lighting", "sunset"}), std::invalid_argument);  // no such preset or file
+  EXPECT_THROW(parseEditorCommandLine({"--background", "black"}), std::invalid_argument);
 }
 
 TEST(EditorFiles, VersionIsPrintedWithoutADisplay) {
@@ -351,4 +356,10 @@ TEST(EditorFiles, ScreenshotOfAFailingGraphNamesTheNodeAndATimeoutStillWritesThe
   EXPECT_EQ(t.exitCode, 3) << t.output;
   EXPECT_NE(t.output.find("did not finish cooking"), std::string::npos) << t.output;
   EXPECT_FALSE(QImage(QString::fromStdString(late.string())).isNull());
+  // An environment file that is not an image: exit 1 naming it (the picture has the graph's lights).
+  writeBytes(dir / "sky.exr", "not an EXR");
+  const auto sky = runCommand(std::string(SKINGRAPH_EDITOR_EXE) + " " + smallGraph().string() + " --lighting " + (dir / "sky.exr").string() +
+                              " --screenshot " + (dir / "sky.png").string() + " --timeout 120 2>&1");
+  EXPECT_EQ(sky.exitCode, 1) << sky.output;
+  EXPECT_NE(sky.output.find("--lighting: environment " + (dir / "sky.exr").string()), std::string::npos) << sky.output;
 }

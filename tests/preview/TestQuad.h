@@ -1,0 +1,19 @@
+#pragma once
+// The renderer tests' simplest mesh: a unit quad in the z = 0 plane facing
+// +z, UVs (x, y) + 0.5, so a pixel's shading is known in closed form.
+#include "graph_runtime/values/MeshValue.h"
+
+namespace skg::test {
+
+inline MeshData unitQuad() {
+  MeshData m;
+  for (auto [x, y] : {std::pair{-0.5f, -0.5f}, {0.5f, -0.5f}, {0.5f, 0.5f}, {-0.5f, 0.5f}}) {
+    m.positions.emplace_back(x, y, 0);
+    m.normals.emplace_back(0, 0, 1);
+    m.uvs.emplace_back(x + 0.5f, y + 0.5f);
+  }
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return m;
+}
+
+}  // namespace skg::test
