@@ -6,6 +6,10 @@ namespace skg {
 
 std::vector<std::string> bypassInputs(const NodeTypeInfo& type) {
   std::vector<std::string> ports;
+  if (type.forwardsInputs) {
+    for (const InputPortSpec& in : type.inputs) ports.push_back(in.name);
+    return ports;
+  }
   for (const OutputPortSpec& out : type.outputs) {
     std::string port;
     for (const InputPortSpec& in : type.inputs)

@@ -12,6 +12,7 @@ add_library(skingraph_runtime STATIC
   ExposeParam.cpp
   Graph.cpp
   GraphFile.cpp
+  GraphInstance.cpp
   FileReferences.cpp
   GraphFragment.cpp
   Hash.cpp

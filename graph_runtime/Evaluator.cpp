@@ -13,6 +13,7 @@
 
 #include "Bypass.h"
 #include "Errors.h"
+#include "GraphInstance.h"
 #include "NodeHash.h"
 #include "ThreadHandoff.h"
 
@@ -105,7 +106,18 @@ private:
     p.node = &n;
     p.hash = n.bypassed ? hashBypassedNode(n, hashes) : hashNode(n, hashes, graph_.baseDir, outputDir_, mode_);
     p.inputs = std::move(inputs);
+    // Inner nodes of graph instances ("left/grow") with one hash are one
+    // computation: two instances of a preset with equal settings cook their
+    // shared part once. Top-level nodes keep their own entries (their ids
+    // carry statuses the user sees).
+    const bool shareable = !n.type->sink && !n.bypassed && id.find('/') != std::string::npos;
+    if (shareable)
+      if (const auto it = innerByHash_.find(p.hash); it != innerByHash_.end()) {
+        index_.emplace(id, it->second);
+        return;
+      }
     index_.emplace(id, static_cast<int>(plan.size()));
+    if (shareable) innerByHash_.emplace(p.hash, static_cast<int>(plan.size()));
     plan.push_back(std::move(p));
   }
 
@@ -113,6 +125,7 @@ private:
   const std::filesystem::path& outputDir_;
   FingerprintMode mode_;
   std::unordered_map<std::string, int> index_;
+  std::unordered_map<Hash128, int, Hash128Hasher> innerByHash_;
 };
 
 std::string missingRequiredInput(const GraphNode& n) {
@@ -432,13 +445,19 @@ private:
 }  // namespace
 
 CookResult Evaluator::cook(const Graph& graph, const std::vector<std::string>& targets, const CookOptions& options) {
+  if (hasInstances(graph)) {
+    const Graph flat = flattenInstances(graph);  // GraphInstance.h: inner nodes hash and cache as any other
+    CookRun run(flat, options, cache_, disk_, board_);
+    return run.run(targets);
+  }
   CookRun run(graph, options, cache_, disk_, board_);
   return run.run(targets);
 }
 
 Hash128 Evaluator::hashOf(const Graph& graph, const std::string& node, FingerprintMode mode,
                           const std::filesystem::path& outputRoot) const {
-  Planner planner(graph, outputRoot, mode);
+  const Graph flat = flattenInstances(graph);
+  Planner planner(flat, outputRoot, mode);
   return planner.plan[planner.visit(node)].hash;
 }
 

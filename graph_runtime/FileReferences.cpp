@@ -1,6 +1,7 @@
 #include "FileReferences.h"
 
 #include "ComputeContext.h"
+#include "GraphInstance.h"
 
 namespace skg {
 
@@ -8,14 +9,26 @@ namespace fs = std::filesystem;
 
 std::vector<FileReference> inputFileReferences(const Graph& graph) {
   std::vector<FileReference> refs;
-  for (const auto& [id, node] : graph.nodes()) {
-    if (!node.type) continue;
-    for (const ParamSpec& spec : node.type->params) {
-      if (spec.type != ParamType::FilePath || spec.fileRole == FileRole::Write) continue;
-      const ParamValue* v = node.params.find(spec.name);
-      const auto* text = v ? std::get_if<std::string>(v) : nullptr;
-      if (!text || text->empty()) continue;
-      refs.push_back({id, spec.name, *text, resolveAgainst(graph.baseDir, *text), spec.fileRole == FileRole::ReadFolder});
+  // Instances' contents, level by level (never recursion): (graph, id prefix, depth).
+  struct Level {
+    const Graph* graph;
+    std::string prefix;
+    int depth;
+  };
+  std::vector<Level> work{{&graph, "", 0}};
+  for (std::size_t w = 0; w < work.size(); ++w) {
+    const Level level = work[w];
+    for (const auto& [innerId, node] : level.graph->nodes()) {
+      const std::string id = level.prefix + innerId;
+      if (node.instance && level.depth < kMaxInstanceDepth) work.push_back({&node.instance->contents, id + "/", level.depth + 1});
+      if (!node.type) continue;
+      for (const ParamSpec& spec : node.type->params) {
+        if (spec.type != ParamType::FilePath || spec.fileRole == FileRole::Write) continue;
+        const ParamValue* v = node.params.find(spec.name);
+        const auto* text = v ? std::get_if<std::string>(v) : nullptr;
+        if (!text || text->empty()) continue;
+        refs.push_back({id, spec.name, *text, resolveAgainst(graph.baseDir, *text), spec.fileRole == FileRole::ReadFolder});
+      }
     }
   }
   return refs;
@@ -44,7 +57,12 @@ std::vector<PathChange> rebaseInputPaths(Graph& graph, const fs::path& newDir) {
   std::error_code ec;
   const fs::path to = fs::absolute(newDir, ec).lexically_normal();
   std::vector<PathChange> changes;
+  for (const auto& [id, node] : graph.nodes())
+    if (node.instance)
+      if (std::shared_ptr<const GraphInstance> r = rebasedInstance(*node.instance, graph.baseDir, to)) changes.push_back({id, {}, {}, {}, r});
+  for (const PathChange& c : changes) replaceInstance(graph, c.node, c.instance);
   for (const FileReference& ref : inputFileReferences(graph)) {
+    if (ref.node.find('/') != std::string::npos) continue;  // inside an instance: rebased above
     if (fs::path(ref.value).is_absolute()) continue;
     const fs::path target = fs::absolute(ref.resolved, ec).lexically_normal();
     fs::path rel = target.lexically_relative(to);
@@ -52,7 +70,7 @@ std::vector<PathChange> rebaseInputPaths(Graph& graph, const fs::path& newDir) {
     const std::string after = (rel.empty() ? target : rel).generic_string();
     if (after == fs::path(ref.value).lexically_normal().generic_string()) continue;
     graph.setParam(ref.node, ref.param, ParamValue(after));
-    changes.push_back({ref.node, ref.param, ref.value, after});
+    changes.push_back({ref.node, ref.param, ref.value, after, nullptr});
   }
   return changes;
 }

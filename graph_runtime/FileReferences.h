@@ -13,6 +13,7 @@
 // preset's copy does, rather than over the original's.
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,10 @@
 
 namespace skg {
 
+struct GraphInstance;
+
+// Paths inside a graph instance's contents resolve against the host graph's
+// folder (GraphInstance.h); their references name the node "instance/inner".
 struct FileReference {
   std::string node, param;
   std::string value;               // as written in the graph
@@ -38,10 +43,13 @@ std::string describeMissing(const FileReference& ref);
 
 struct PathChange {
   std::string node, param, before, after;
+  // For a graph instance whose contents changed: the rebased instance (param, before and after empty).
+  std::shared_ptr<const GraphInstance> instance;
 };
 
-// The relative input paths rewritten to name the same files from newDir;
-// returns what changed. Sets nothing else (baseDir included).
+// The relative input paths rewritten to name the same files from newDir,
+// inside graph instances too; returns what changed. Sets nothing else
+// (baseDir included).
 std::vector<PathChange> rebaseInputPaths(Graph& graph, const std::filesystem::path& newDir);
 
 }  // namespace skg

@@ -1,6 +1,7 @@
 #include "Graph.h"
 
 #include "Bypass.h"
+#include "GraphInstance.h"
 
 #include <algorithm>
 #include <cctype>
@@ -63,9 +64,27 @@ const GraphNode& Graph::node(const std::string& id) const {
 GraphNode& Graph::mutableNode(const std::string& id) { return const_cast<GraphNode&>(node(id)); }
 
 std::string Graph::addNode(const std::string& type, std::string id) {
-  const NodeTypeInfo& info = registry_->get(type);
+  GraphNode n;
+  n.type = &registry_->get(type);
+  return addTypedNode(std::move(n), defaultIdStem(type), std::move(id));
+}
+
+std::string Graph::addInstance(std::shared_ptr<const GraphInstance> instance, std::string id) {
+  if (!instance) throw GraphError("a graph instance needs contents");
+  GraphNode n;
+  n.ownType = std::shared_ptr<const NodeTypeInfo>(instance, &instance->type);
+  n.type = n.ownType.get();
+  const std::string stem = isValidNodeId(instance->preset) ? instance->preset : "instance";
+  n.instance = std::move(instance);
+  return addTypedNode(std::move(n), stem, std::move(id));
+}
+
+std::string Graph::addNodeLike(const GraphNode& like, std::string id) {
+  return like.instance ? addInstance(like.instance, std::move(id)) : addNode(like.type->name, std::move(id));
+}
+
+std::string Graph::addTypedNode(GraphNode n, const std::string& stem, std::string id) {
   if (id.empty()) {
-    const std::string stem = defaultIdStem(type);
     for (int i = 1;; ++i) {
       id = stem + std::to_string(i);
       if (!nodes_.count(id)) break;
@@ -73,10 +92,8 @@ std::string Graph::addNode(const std::string& type, std::string id) {
   }
   if (!isValidNodeId(id)) throw GraphError("'" + id + "' is not a valid node id: use letters, digits, '_' and '-'");
   if (nodes_.count(id)) throw GraphError("a node '" + id + "' already exists");
-  GraphNode n;
   n.id = id;
-  n.type = &info;
-  for (const ParamSpec& p : info.params) n.params.set(p.name, p.defaultValue);
+  for (const ParamSpec& p : n.type->params) n.params.set(p.name, p.defaultValue);
   nodes_.emplace(id, std::move(n));
   notify([&](GraphObserver& o) { o.nodeAdded(id); });
   notifyDirty(id);

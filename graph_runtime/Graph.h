@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <set>
 #include <string>
 #include <vector>
@@ -25,9 +26,15 @@ struct Link {
   friend bool operator==(const Link&, const Link&) = default;
 };
 
+struct GraphInstance;
+
 struct GraphNode {
   std::string id;
-  const NodeTypeInfo* type = nullptr;
+  const NodeTypeInfo* type = nullptr;  // the registry's, or ownType's
+  // A graph instance (GraphInstance.h): its contents, and the type made from
+  // its named ports and exposed parameters. Null for a node of a registry type.
+  std::shared_ptr<const GraphInstance> instance;
+  std::shared_ptr<const NodeTypeInfo> ownType;  // keeps `type` alive when it is not the registry's
   ParamSet params;          // every declared parameter, always valid
   std::vector<Link> inputs; // links into this node, in insertion order
   nlohmann::json ui = nlohmann::json::object();  // editor state (position, colour...), preserved, never interpreted
@@ -62,6 +69,11 @@ public:
   // Adds a node with default parameters. An empty id picks a fresh one from
   // the type name. Ids use letters, digits, '_' and '-'.
   std::string addNode(const std::string& type, std::string id = {});
+  // Adds a graph instance (GraphInstance.h) with its exposed parameters at
+  // their defaults. An empty id picks a fresh one from the preset's name.
+  std::string addInstance(std::shared_ptr<const GraphInstance> instance, std::string id = {});
+  // A node of the same type as `like` (a registry type or the same instance), with default parameters.
+  std::string addNodeLike(const GraphNode& like, std::string id = {});
   void removeNode(const std::string& id);
   void renameNode(const std::string& id, const std::string& newId);
 
@@ -123,6 +135,9 @@ private:
   void notify(F&& f) {
     for (GraphObserver* o : observers_) f(*o);
   }
+
+  std::string addTypedNode(GraphNode n, const std::string& stem, std::string id);
+  friend class InstanceFlattener;  // builds flattened graphs, whose inner ids hold '/'
 
   const NodeRegistry* registry_;
   std::map<std::string, GraphNode> nodes_;

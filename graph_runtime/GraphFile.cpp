@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "Errors.h"
+#include "GraphInstance.h"
 #include "JsonText.h"
 
 namespace skg {
@@ -21,15 +22,18 @@ using nlohmann::json;
 //   v2  nodes record "type_version", the version of their type their params
 //       were written for, so node types can upgrade their own parameters.
 //       Links into multi-inputs may carry "key".
+//   v3  a node may be a graph instance (GraphInstance.h): "instance" {preset,
+//       revision, source_hash, graph} in place of "type"; nothing older changes.
 void upgradeV1toV2(json& doc) {
   for (json& n : doc["nodes"])
     if (n.is_object() && !n.contains("type_version")) n["type_version"] = 1;
 }
+void upgradeV2toV3(json&) {}
 
 const std::vector<std::function<void(json&)>>& upgraders() {
   // upgraders()[v - 1] takes a document from version v to v + 1.
-  static const std::vector<std::function<void(json&)>> chain{upgradeV1toV2};
-  static_assert(kGraphFormatVersion == 2, "add an upgrader for the new format version");
+  static const std::vector<std::function<void(json&)>> chain{upgradeV1toV2, upgradeV2toV3};
+  static_assert(kGraphFormatVersion == 3, "add an upgrader for the new format version");
   return chain;
 }
 
@@ -79,7 +83,7 @@ json upgradeGraphDocument(json doc, const std::string& source) {
 }
 
 namespace {
-Graph graphFromCheckedJson(const json& input, const NodeRegistry& registry, const std::string& source);
+Graph graphFromCheckedJson(const json& input, const NodeRegistry& registry, const std::string& source, int depth);
 }  // namespace
 
 Graph graphFromJson(const json& input, const NodeRegistry& registry, const std::string& source) {
@@ -87,14 +91,41 @@ Graph graphFromJson(const json& input, const NodeRegistry& registry, const std::
   // checks, so a case they miss is still an error that names the file, never
   // an uncaught library exception.
   try {
-    return graphFromCheckedJson(input, registry, source);
+    return graphFromCheckedJson(input, registry, source, 0);
   } catch (const json::exception& e) {
     throw GraphError(source + ": " + e.what());
   }
 }
 
 namespace {
-Graph graphFromCheckedJson(const json& input, const NodeRegistry& registry, const std::string& source) {
+
+// "instance": {"preset": NAME, "revision": N, "source_hash": HEX, "graph": {a graph document}}.
+// Nesting is bounded (kMaxInstanceDepth), so this recursion is too.
+GraphInstancePtr instanceFromJson(const json& v, const NodeRegistry& registry, const std::function<std::string(const std::string&)>& at,
+                                  int depth) {
+  if (!v.is_object()) throw GraphError(at("") + ": \"instance\" must be an object with \"preset\" and \"graph\", not " + jsonForMessage(v));
+  if (depth >= kMaxInstanceDepth)
+    throw GraphError(at("") + ": graph instances nested more than " + std::to_string(kMaxInstanceDepth) + " levels deep");
+  if (!v.contains("preset") || !v["preset"].is_string())
+    throw GraphError(at("/preset") + ": \"preset\" must be a string (the preset's name), not " +
+                     (v.contains("preset") ? jsonForMessage(v["preset"]) : std::string("missing")));
+  const int revision = v.contains("revision") ? exactVersion(v["revision"], 1, 1000000000, at("/revision") + ": \"revision\"") : 1;
+  if (revision > 1000000000) throw GraphError(at("/revision") + ": \"revision\" is out of range");
+  if (v.contains("source_hash") && !v["source_hash"].is_string())
+    throw GraphError(at("/source_hash") + ": \"source_hash\" must be a string, not " + jsonForMessage(v["source_hash"]));
+  if (!v.contains("graph")) throw GraphError(at("/graph") + ": the instance's contents (\"graph\", a graph document) are missing");
+  Graph contents = graphFromCheckedJson(v["graph"], registry, at("/graph"), depth + 1);
+  return makeGraphInstance(std::move(contents), v["preset"].get<std::string>(), revision, v.value("source_hash", std::string()), at("/graph"));
+}
+
+json instanceToJson(const GraphInstance& inst) {
+  json v = {{"preset", inst.preset}, {"revision", inst.revision}};
+  if (!inst.sourceHash.empty()) v["source_hash"] = inst.sourceHash;
+  v["graph"] = graphToJson(inst.contents);
+  return v;
+}
+
+Graph graphFromCheckedJson(const json& input, const NodeRegistry& registry, const std::string& source, int depth) {
   const json doc = upgradeGraphDocument(input, source);
   Graph g(registry);
   if (doc.contains("metadata")) {
@@ -112,22 +143,36 @@ Graph graphFromCheckedJson(const json& input, const NodeRegistry& registry, cons
     if (!n.contains("id") || !n["id"].is_string()) throw GraphError(byIndex("/id") + ": \"id\" must be a string, not " + valueText("id"));
     const std::string id = n["id"].get<std::string>();
     auto byId = [&](const std::string& field) { return source + ": node '" + id + "' (" + at + field + ")"; };
-    if (!n.contains("type") || !n["type"].is_string())
-      throw GraphError(byId("/type") + ": \"type\" must be a string, not " + valueText("type"));
-    const std::string type = n["type"].get<std::string>();
-    const NodeTypeInfo* info = registry.find(type);
-    if (!info) throw GraphError(byId("/type") + ": unknown node type '" + type + "'");
     json params = n.value("params", json::object());
     if (!params.is_object()) throw GraphError(byId("/params") + ": \"params\" must be an object, not " + jsonForMessage(params));
-    const std::string versionAt = byId("/type_version");
-    const int typeVersion = n.contains("type_version") ? exactVersion(n["type_version"], 1, info->version, versionAt + ": \"type_version\"") : 1;
-    if (typeVersion > info->version)
-      throw GraphError(versionAt + ": written for " + type + " version " + n["type_version"].dump() + ", newer than this program's version " +
-                       std::to_string(info->version));
-    for (int v = typeVersion; v < info->version; ++v)
-      if (info->upgradeParams) info->upgradeParams(params, v);
+    if (n.contains("instance")) {
+      if (n.contains("type")) throw GraphError(byId("") + ": a node has a \"type\" or is an \"instance\", not both");
+      GraphInstancePtr inst = instanceFromJson(n["instance"], registry, [&](const std::string& f) { return byId("/instance" + f); }, depth);
+      try {
+        g.addInstance(std::move(inst), id);
+      } catch (const GraphError& e) {
+        throw GraphError(source + ": " + e.what());
+      }
+    } else {
+      if (!n.contains("type") || !n["type"].is_string())
+        throw GraphError(byId("/type") + ": \"type\" must be a string, not " + valueText("type"));
+      const std::string type = n["type"].get<std::string>();
+      const NodeTypeInfo* info = registry.find(type);
+      if (!info) throw GraphError(byId("/type") + ": unknown node type '" + type + "'");
+      const std::string versionAt = byId("/type_version");
+      const int typeVersion = n.contains("type_version") ? exactVersion(n["type_version"], 1, info->version, versionAt + ": \"type_version\"") : 1;
+      if (typeVersion > info->version)
+        throw GraphError(versionAt + ": written for " + type + " version " + n["type_version"].dump() + ", newer than this program's version " +
+                         std::to_string(info->version));
+      for (int v = typeVersion; v < info->version; ++v)
+        if (info->upgradeParams) info->upgradeParams(params, v);
+      try {
+        g.addNode(type, id);
+      } catch (const GraphError& e) {
+        throw GraphError(source + ": " + e.what());
+      }
+    }
     try {
-      g.addNode(type, id);
       for (auto it = params.begin(); it != params.end(); ++it) {
         try {
           g.setParamJson(id, it.key(), it.value());
@@ -186,7 +231,8 @@ json graphToJson(const Graph& g) {
   for (const auto& [id, n] : g.nodes()) {
     json params = json::object();
     for (const auto& [name, value] : n.params.values()) params[name] = paramToJson(value);
-    json node = {{"id", id}, {"type", n.type->name}, {"type_version", n.type->version}, {"params", params}};
+    json node = n.instance ? json{{"id", id}, {"instance", instanceToJson(*n.instance)}, {"params", params}}
+                           : json{{"id", id}, {"type", n.type->name}, {"type_version", n.type->version}, {"params", params}};
     if (!n.ui.empty()) node["ui"] = n.ui;
     if (n.bypassed) node["bypass"] = true;
     nodes.push_back(std::move(node));

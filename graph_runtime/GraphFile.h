@@ -18,7 +18,7 @@
 
 namespace skg {
 
-inline constexpr int kGraphFormatVersion = 2;
+inline constexpr int kGraphFormatVersion = 3;
 // A graph file larger than this is refused before it is read (the default
 // full-face graph is 20 KB; a 100,000-node graph about 10 MB).
 inline constexpr std::uintmax_t kMaxGraphFileBytes = 64u << 20;

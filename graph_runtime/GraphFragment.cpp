@@ -17,7 +17,7 @@ Graph extractFragment(const Graph& graph, const std::set<std::string>& ids) {
   Graph fragment(graph.registry());
   for (const std::string& id : ids) {
     const GraphNode& n = graph.node(id);
-    fragment.addNode(n.type->name, id);
+    fragment.addNodeLike(n, id);
     copyParams(fragment, id, n);
     fragment.setUi(id, n.ui);
     fragment.setBypassed(id, n.bypassed);
@@ -65,7 +65,7 @@ std::map<std::string, std::string> addFragment(Graph& graph, const Graph& fragme
   std::vector<std::string> added;
   try {
     for (const auto& [id, n] : fragment.nodes()) {
-      graph.addNode(n.type->name, ids.at(id));
+      graph.addNodeLike(n, ids.at(id));
       added.push_back(ids.at(id));
       copyParams(graph, ids.at(id), n);
       nlohmann::json ui = n.ui;

@@ -63,6 +63,10 @@ struct NodeTypeInfo {
   // Expensive: its time grows with the output size (synthesis, splines,
   // renders). A farm cook gives it a job of its own (app/dispatch/FarmPlan.h).
   bool farmJob = false;
+  // Each output is the input of the same index and no kernel runs: the
+  // boundary a flattened graph instance leaves in its place (GraphInstance.h).
+  // Such a node is always evaluated as bypassed.
+  bool forwardsInputs = false;
   ParamUpgrader upgradeParams;  // may be empty when version == 1
   // Inputs older versions of the type had and this one has not: links into
   // them in a graph file are dropped on load (the type's doc says why), so

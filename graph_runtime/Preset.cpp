@@ -103,7 +103,7 @@ void setExposed(Graph& graph, const PresetInfo& info, const std::string& name, c
 std::map<std::string, std::string> insertPreset(Graph& graph, const Graph& preset, const PresetInfo& info, const std::string& prefix) {
   auto id = [&](const std::string& n) { return prefix + "_" + n; };
   for (const auto& [nid, n] : preset.nodes()) {
-    graph.addNode(n.type->name, id(nid));
+    graph.addNodeLike(n, id(nid));
     for (const auto& [pname, value] : n.params.values()) graph.setParam(id(nid), pname, value);
     graph.setUi(id(nid), n.ui);
   }

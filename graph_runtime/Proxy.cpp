@@ -1,5 +1,7 @@
 #include "Proxy.h"
 
+#include "GraphInstance.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -19,9 +21,11 @@ ParamValue scaleResolution(const ParamSpec& spec, const ParamValue& value, doubl
 
 Graph proxyGraph(const Graph& graph, double scale) {
   if (!(scale > 0.0 && scale <= 1.0)) throw std::invalid_argument("a proxy scale must be in (0, 1]");
-  Graph proxy = graph;
-  if (scale == 1.0) return proxy;
-  for (const auto& [id, node] : graph.nodes())
+  if (scale == 1.0) return graph;
+  // Instances are expanded first, so the sizes inside them scale too.
+  Graph proxy = flattenInstances(graph);
+  const Graph full = proxy;
+  for (const auto& [id, node] : full.nodes())
     for (const ParamSpec& spec : node.type->params)
       if (spec.resolution) proxy.setParam(id, spec.name, scaleResolution(spec, *node.params.find(spec.name), scale));
   return proxy;

@@ -36,7 +36,7 @@ void renameNode(Graph& graph, const std::string& from, const std::string& to) {
   if (graph.hasNode(to)) throw GraphError("a node '" + to + "' already exists");
 
   // Everything that names it, taken before the node goes (removing it removes its links).
-  const std::string type = old.type->name;
+  const GraphNode like = old;
   const ParamSet params = old.params;
   const nlohmann::json ui = old.ui;
   const bool bypassed = old.bypassed;
@@ -46,7 +46,7 @@ void renameNode(Graph& graph, const std::string& from, const std::string& to) {
       if (l.fromNode == from) links.push_back(l);
 
   graph.removeNode(from);
-  graph.addNode(type, to);
+  graph.addNodeLike(like, to);
   for (const auto& [name, value] : params.values()) graph.setParam(to, name, value);
   graph.setUi(to, ui);
   graph.setBypassed(to, bypassed);

@@ -91,6 +91,7 @@
 #include "Evaluator.h"
 #include "Graph.h"
 #include "GraphFile.h"
+#include "GraphInstance.h"
 #include "Hash.h"
 #include "InstallLayout.h"
 #include "JsonText.h"

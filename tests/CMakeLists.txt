@@ -34,7 +34,8 @@ skingraph_test(test_graph_runtime
     graph_runtime/test_cost_limits.cpp
     graph_runtime/test_file_references.cpp
     graph_runtime/test_rename_node.cpp
-    graph_runtime/test_bypass.cpp)
+    graph_runtime/test_bypass.cpp
+    graph_runtime/test_graph_instance.cpp)
 
 skingraph_test(test_nodes
   SOURCES

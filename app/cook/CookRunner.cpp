@@ -35,6 +35,12 @@ bool writeReport(const CookCommandLine& cl, nlohmann::json report, std::ostream&
 
 namespace {
 
+// A node's type for messages; inner nodes of graph instances ("nose/grow") included.
+std::string typeNameOf(const Graph& graph, const std::string& id) {
+  const GraphNode* n = findNodeDeep(graph, id);
+  return n ? n->type->name : std::string("?");
+}
+
 // The report of a cook that never started: what was wrong with the graph or
 // the command line.
 nlohmann::json invalidCookReport(const std::string& message, const CookProvenance& provenance) {
@@ -199,7 +205,7 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
     progress.clearLive();  // the line goes above the live ones
     const int width = static_cast<int>(std::to_string(total).size());
     out << "[" << std::setw(width) << done << "/" << total << "] " << std::left << std::setw(18) << id << std::right << " "
-        << std::left << std::setw(18) << graph.node(id).type->name << std::right << " " << reportStatusOf(s);
+        << std::left << std::setw(18) << typeNameOf(graph, id) << std::right << " " << reportStatusOf(s);
     if (s.source == ResultSource::Computed) out << " " << std::fixed << std::setprecision(3) << s.seconds << " s";
     if (!s.message.empty()) out << ": " << s.message;
     out << std::endl;
@@ -227,7 +233,7 @@ int runCook(const CookCommandLine& cl, const NodeRegistry& registry, std::ostrea
   if (signal) err << "skingraph-cook: interrupted by signal " << signal << ": the cook was cancelled\n";
 
   for (const auto& [id, s] : result.nodes)
-    if (s.state == NodeState::Error) err << "skingraph-cook: node '" << id << "' (" << graph.node(id).type->name << ") failed: " << s.message << "\n";
+    if (s.state == NodeState::Error) err << "skingraph-cook: node '" << id << "' (" << typeNameOf(graph, id) << ") failed: " << s.message << "\n";
   if (json) {
     std::lock_guard lock(printMutex);
     out << nlohmann::json{{"event", "finished"}, {"exit_code", code}, {"seconds", result.seconds}, {"computed", result.computed},
