@@ -32,6 +32,7 @@ add_library(skingraph_editor_lib STATIC
   editor/actions/LayoutActions.cpp
   editor/actions/RenameNodeAction.cpp
   editor/actions/BypassAction.cpp
+  editor/actions/InstanceActions.cpp
   editor/actions/ExposeParamAction.cpp
   editor/actions/OutputActions.cpp
   editor/actions/OutputCook.cpp

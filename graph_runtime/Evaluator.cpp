@@ -47,6 +47,7 @@ struct PlanNode {
   int consumersLeft = 0;  // computed consumers not finished yet
   CachedResultPtr result;
   NodeStatus status;
+  std::string cause;  // an upstream failure's first failing node and message
 };
 
 // Hashes every node upstream of the targets, depth first, so each node's
@@ -306,6 +307,9 @@ private:
       if (s.status.state != NodeState::Clean || !s.result) {
         upstream = "input '" + in.link->toPort + "' has no value: node '" + s.node->id + "' " +
                    (s.status.message == "cancelled" ? "was cancelled" : "failed");
+        p.cause = s.cause.empty() ? s.node->id + ": " + s.status.message : s.cause;
+        // Inner nodes of an instance are not on the user's canvas: say what failed inside.
+        if (s.node->id.find('/') != std::string::npos && s.status.message != "cancelled") upstream += " (" + p.cause + ")";
         break;
       }
     }

@@ -149,6 +149,8 @@ std::vector<std::string> replaceInstance(Graph& graph, const std::string& id, Gr
   graph.addInstance(std::move(instance), id);
   graph.setUi(id, old.ui);
   for (const auto& [name, value] : old.params.values()) {
+    // A value still at the old contents' default follows the new contents.
+    if (const ParamSpec* was = old.type->findParam(name); was && was->defaultValue == value) continue;
     if (!graph.node(id).type->findParam(name)) {
       lost.push_back("parameter '" + name + "' is no longer exposed");
       continue;

@@ -76,8 +76,10 @@ GraphInstancePtr rebasedInstance(const GraphInstance& instance, const std::files
                                  const std::filesystem::path& toDir);
 
 // Replaces node `id`'s instance (an update to a newer preset): keeps the id,
-// position, bypass, the parameter values whose name and type still fit and
-// the links whose ports still exist. Returns one line per value or link that
+// position, bypass, the parameter values the user set (those that differ
+// from the old contents' defaults) whose name and type still fit, and the
+// links whose ports still exist; values left at their default take the new
+// contents' default. Returns one line per value or link that
 // could not be kept. One undo step in the editor (a whole-graph edit).
 std::vector<std::string> replaceInstance(Graph& graph, const std::string& id, GraphInstancePtr instance);
 

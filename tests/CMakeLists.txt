@@ -109,6 +109,7 @@ add_executable(test_editor
   app/editor/test_editor_map_preview.cpp
   app/editor/test_editor_bypass.cpp
   app/editor/test_editor_graph_params.cpp
+  app/editor/test_editor_instances.cpp
   app/editor/test_editor_drag_trail.cpp
   app/editor/test_viewer_readout.cpp
   app/editor/test_viewer_compare.cpp

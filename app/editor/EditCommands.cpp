@@ -3,6 +3,7 @@
 #include "graph_runtime/ExposeParam.h"
 
 #include "EditorModel.h"
+#include "graph_runtime/GraphInstance.h"
 #include "graph_runtime/GraphFragment.h"
 #include "graph_runtime/RenameNode.h"
 
@@ -147,6 +148,28 @@ void SetBypassCommand::apply(bool on) {
 }
 void SetBypassCommand::redo() { apply(on_); }
 void SetBypassCommand::undo() { apply(!on_); }
+
+SetInstanceCommand::SetInstanceCommand(EditorModel& model, std::string id, std::shared_ptr<const GraphInstance> after,
+                                       const QString& label)
+    : model_(model), id_(std::move(id)), after_(std::move(after)) {
+  const GraphNode& n = model_.graph().node(id_);
+  before_ = n.instance;
+  params_ = n.params;
+  links_ = n.inputs;
+  for (const Link& l : model_.graph().links())
+    if (l.fromNode == id_) links_.push_back(l);
+  setText(label);
+}
+
+void SetInstanceCommand::redo() { replaceInstance(model_.mutableGraph(), id_, after_); }
+
+void SetInstanceCommand::undo() {
+  Graph& g = model_.mutableGraph();
+  replaceInstance(g, id_, before_);
+  for (const auto& [name, value] : params_.values()) g.setParam(id_, name, value);
+  for (const Link& l : links_)
+    if (g.checkConnect(l.fromNode, l.fromPort, l.toNode, l.toPort, l.key).empty()) g.connect(l.fromNode, l.fromPort, l.toNode, l.toPort, l.key);
+}
 
 SetMetadataCommand::SetMetadataCommand(EditorModel& model, nlohmann::json before, nlohmann::json after,
                                        const QString& label)

@@ -129,6 +129,23 @@ private:
   bool on_;
 };
 
+// A graph instance's contents replaced (an update to a newer preset, a Save
+// As rebase): the values and links that still fit are kept; undo brings back
+// the old contents with every value and link it had.
+class SetInstanceCommand : public QUndoCommand {
+public:
+  SetInstanceCommand(EditorModel& model, std::string id, std::shared_ptr<const GraphInstance> after, const QString& label);
+  void redo() override;
+  void undo() override;
+
+private:
+  EditorModel& model_;
+  std::string id_;
+  std::shared_ptr<const GraphInstance> before_, after_;
+  ParamSet params_;
+  std::vector<Link> links_;  // into and out of the node, before
+};
+
 class SetMetadataCommand : public QUndoCommand {
 public:
   SetMetadataCommand(EditorModel& model, nlohmann::json before, nlohmann::json after, const QString& label);

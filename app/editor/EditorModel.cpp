@@ -8,6 +8,7 @@
 #include "graph_runtime/RenameNode.h"
 #include "graph_runtime/Errors.h"
 #include "graph_runtime/GraphFragment.h"
+#include "graph_runtime/GraphInstance.h"
 
 namespace skg {
 
@@ -158,6 +159,19 @@ std::string EditorModel::setBypassed(const std::set<std::string>& ids, bool on) 
   }
   if (change.empty()) return {};
   undo_.push(new SetBypassCommand(*this, change, on));
+  return {};
+}
+
+std::string EditorModel::setInstance(const std::string& id, std::shared_ptr<const GraphInstance> instance, const QString& label,
+                                     std::vector<std::string>* lost) {
+  try {
+    Graph probe = graph_;  // a dry run on a silent copy
+    std::vector<std::string> dropped = replaceInstance(probe, id, instance);
+    if (lost) *lost = std::move(dropped);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  undo_.push(new SetInstanceCommand(*this, id, std::move(instance), label));
   return {};
 }
 

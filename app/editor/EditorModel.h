@@ -70,6 +70,10 @@ public:
   // Adds a fragment (paste, duplicate, Insert Preset) with fresh ids, moved so
   // its top-left node lands at `at`. Returns the new ids, or throws GraphError.
   std::vector<std::string> addFragment(const Graph& fragment, QPointF at, const QString& label);
+  // Replaces a graph instance's contents (GraphInstance.h) as one undo step;
+  // `lost` receives what could not be kept. Returns why not, or empty.
+  std::string setInstance(const std::string& id, std::shared_ptr<const GraphInstance> instance, const QString& label,
+                          std::vector<std::string>* lost = nullptr);
   // Editor state kept in the graph's metadata (frames and comments).
   void setMetadata(const nlohmann::json& metadata, const QString& label);
 

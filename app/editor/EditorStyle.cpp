@@ -8,7 +8,7 @@ QColor categoryColor(const std::string& category) {
   static const std::map<std::string, QColor> colors{
       {"Input", QColor(70, 110, 160)},  {"Output", QColor(150, 70, 70)},    {"Capture", QColor(60, 130, 110)},
       {"Synthesis", QColor(140, 100, 40)}, {"Mesh", QColor(100, 80, 150)}, {"Render", QColor(160, 60, 120)},
-      {"Assembly", QColor(90, 130, 50)},
+      {"Assembly", QColor(90, 130, 50)},   {"Instance", QColor(40, 115, 135)},
   };
   auto it = colors.find(category);
   return it == colors.end() ? QColor(90, 90, 90) : it->second;

@@ -44,6 +44,7 @@ GraphScene::GraphScene(EditorModel& model, CookScheduler& scheduler, QObject* pa
   connect(&model_, &EditorModel::pathChanged, this, &GraphScene::refreshFileProblems);
   connect(&scheduler_, &CookScheduler::statusChanged, this, [this](const std::string& id) {
     if (NodeItem* n = nodeItem(id)) n->setStatus(scheduler_.status(id));
+    else if (id.find('/') != std::string::npos) showInnerStatus(id);
   });
   connect(&scheduler_, &CookScheduler::resultReady, this, &GraphScene::updateThumbnail);
   connect(this, &QGraphicsScene::selectionChanged, this, &GraphScene::nodeSelectionChanged);
@@ -51,12 +52,28 @@ GraphScene::GraphScene(EditorModel& model, CookScheduler& scheduler, QObject* pa
   refreshFileProblems();
 }
 
+void GraphScene::showInnerStatus(const std::string& innerId) {
+  const std::string outer = innerId.substr(0, innerId.find('/'));
+  NodeItem* item = nodeItem(outer);
+  if (!item) return;
+  NodeStatus inner = scheduler_.status(innerId);
+  const std::string where = innerId.substr(outer.size() + 1);
+  if (inner.state == NodeState::Computing) {
+    inner.message = "computing " + where + " inside";
+    item->setStatus(inner);
+  } else if (inner.state == NodeState::Error && inner.message.rfind("input '", 0) != 0) {
+    inner.message = "inside, node '" + where + "' failed: " + inner.message;  // the cause, not the chain after it
+    item->setStatus(inner);
+  }
+}
+
 void GraphScene::refreshFileProblems() {
   std::map<std::string, std::pair<QString, QString>> problems;  // node -> whole text, short label
   for (const FileReference& ref : missingInputFiles(model_.graph())) {
-    auto& [text, label] = problems[ref.node];
+    const std::size_t slash = ref.node.find('/');  // inside an instance: shown on the instance
+    auto& [text, label] = problems[ref.node.substr(0, slash)];
     if (!text.isEmpty()) text += '\n';
-    text += QString::fromStdString(describeMissing(ref));
+    text += QString::fromStdString((slash == std::string::npos ? "" : "inside, " + ref.node.substr(slash + 1) + ": ") + describeMissing(ref));
     const QString one = QString::fromStdString(ref.param + " missing: " + ref.resolved.filename().string());
     label = label.isEmpty() ? one : label + ", " + QString::fromStdString(ref.param);
   }
@@ -116,6 +133,7 @@ void GraphScene::addNodeItem(const std::string& id) {
   item->setStatus(scheduler_.status(id));
   addItem(item);
   nodes_[id] = item;
+  connect(item, &NodeItem::openRequested, this, &GraphScene::nodeOpenRequested);
   connect(item, &NodeItem::moved, this, [this, item] {
     for (LinkItem* l : links_)
       if (l->from()->nodeItem() == item || l->to()->nodeItem() == item) l->updatePath();

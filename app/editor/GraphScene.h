@@ -58,6 +58,7 @@ public:
 Q_SIGNALS:
   void message(const QString& text);  // why an edit was refused, for the status bar
   void nodeSelectionChanged();
+  void nodeOpenRequested(const std::string& id);  // a graph instance double-clicked
 
 protected:
   void mouseMoveEvent(QGraphicsSceneMouseEvent* e) override;
@@ -69,6 +70,8 @@ private:
   // Marks every node whose input files are missing (FileReferences.h); on
   // open, on every parameter edit and when the graph's folder changes.
   void refreshFileProblems();
+  // An inner node of an instance ("nose1/grow") computing or failing shows on the instance.
+  void showInnerStatus(const std::string& innerId);
   void addNodeItem(const std::string& id);
   void removeNodeItem(const std::string& id);
   void addLinkItem(const Link& link);

@@ -35,6 +35,8 @@
 #include "GraphParamsPanel.h"
 #include "PreviewPane.h"
 #include "actions/BypassAction.h"
+#include "actions/InstanceActions.h"
+#include "graph_runtime/GraphInstance.h"
 #include "graph_runtime/Bypass.h"
 #include "PreviewWidget.h"
 #include "ValueDisplay.h"
@@ -87,6 +89,13 @@ MainWindow::MainWindow(const NodeRegistry& registry, EditorOptions options, QWid
         bypass->setEnabled(false);
         bypass->setToolTip(QString::fromStdString(why));
       }
+      if (node->isInstance()) {
+        menu.addAction("Open Inside (double-click)", this, [this, id = node->id()] { openInstance(id); });
+        const auto update = instances_->updateFor(node->id());
+        QAction* u = menu.addAction(update ? QString("Update from Preset (revision %1)").arg(update->revision) : QString("Up to Date with Its Preset"),
+                                    this, [this, id = node->id()] { showMessage(instances_->update(id), 20000); });
+        u->setEnabled(update.has_value());
+      }
       if (node->nodeType().name == "LafortuneView")
         menu.addAction("Show in the 3D preview", this, [this, id = node->id()] { preview_->setViewNode(id); });
       menu.addSeparator();
@@ -111,6 +120,12 @@ MainWindow::MainWindow(const NodeRegistry& registry, EditorOptions options, QWid
   connect(model_.get(), &EditorModel::nodeAdded, this, &MainWindow::updateThumbnailWants);
   connect(model_.get(), &EditorModel::nodeRemoved, this, &MainWindow::updateThumbnailWants);
   connect(model_.get(), &EditorModel::graphReset, this, &MainWindow::updateThumbnailWants);
+  instances_ = std::make_unique<InstanceUpdates>(*model_, options_.presetDir);
+  // After the scene has rebuilt its items for the edit (queued).
+  for (auto signal : {&EditorModel::graphReset, &EditorModel::pathChanged})
+    connect(model_.get(), signal, this, &MainWindow::refreshInstances, Qt::QueuedConnection);
+  connect(model_.get(), &EditorModel::nodeAdded, this, &MainWindow::refreshInstances, Qt::QueuedConnection);
+  connect(scene_, &GraphScene::nodeOpenRequested, this, [this](const std::string& id) { openInstance(id); });
   autosaveTimer_.setInterval(30000);
   connect(&autosaveTimer_, &QTimer::timeout, this, &MainWindow::autosaveNow);
   autosaveTimer_.start();
@@ -189,6 +204,7 @@ void MainWindow::buildMenus() {
   outputs_->addToFileMenu(file);
   file->addSeparator();
   presetMenu_ = file->addMenu("Insert &Preset");
+  presetNodesMenu_ = file->addMenu("Insert Preset as &Nodes");
   rebuildPresetMenu();
   file->addSeparator();
   file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
@@ -361,7 +377,10 @@ int MainWindow::rebaseInputsFor(const fs::path& path) {
   const std::vector<PathChange> changes = rebaseInputPaths(copy, to);
   if (changes.empty()) return 0;
   model_->undoStack().beginMacro("Save As: input paths for the new folder");
-  for (const PathChange& c : changes) model_->setParam(c.node, c.param, ParamValue(c.after));
+  for (const PathChange& c : changes) {
+    if (c.instance) model_->setInstance(c.node, c.instance, "Save As: paths inside instance " + QString::fromStdString(c.node));
+    else model_->setParam(c.node, c.param, ParamValue(c.after));
+  }
   model_->undoStack().endMacro();
   return int(changes.size());
 }
@@ -447,9 +466,50 @@ void MainWindow::rebuildRecentMenu() {
 
 void MainWindow::rebuildPresetMenu() {
   presetMenu_->clear();
-  for (const PresetEntry& e : findPresets(presetSearchPath(options_.presetDir)))
+  presetNodesMenu_->clear();
+  for (const PresetEntry& e : findPresets(presetSearchPath(options_.presetDir))) {
     presetMenu_->addAction(QString::fromStdString(e.name), this, [this, path = e.path] { insertPreset(path); })
-        ->setToolTip(QString::fromStdString(e.path.string()));
+        ->setToolTip(QString::fromStdString(e.path.string()) + " as one node, its exposed parameters in the inspector");
+    presetNodesMenu_->addAction(QString::fromStdString(e.name), this, [this, path = e.path] { insertPresetNodes(path); })
+        ->setToolTip(QString::fromStdString(e.path.string()) + ": its nodes, framed");
+  }
+}
+
+void MainWindow::refreshInstances() {
+  instances_->refresh();
+  std::size_t stale = 0;
+  for (const auto& [id, n] : model_->graph().nodes())
+    if (NodeItem* item = scene_->nodeItem(id); item && n.instance) {
+      item->setUpdateAvailable(instances_->updateFor(id).has_value());
+      stale += item->updateAvailable();
+    }
+  if (stale) showMessage(QString("%1 instance(s) have a changed preset: right-click one, Update from Preset").arg(stale));
+}
+
+void MainWindow::changeEvent(QEvent* e) {
+  QMainWindow::changeEvent(e);
+  if (e->type() == QEvent::ActivationChange && isActiveWindow()) refreshInstances();
+}
+
+MainWindow* MainWindow::openInstance(const std::string& id) {
+  if (!model_->graph().hasNode(id) || !model_->graph().node(id).instance) return nullptr;
+  const GraphInstancePtr inst = model_->graph().node(id).instance;
+  EditorOptions options = options_;
+  options.offerRecovery = false;
+  auto* w = new MainWindow(registry_, options);
+  w->setAttribute(Qt::WA_DeleteOnClose);
+  bool opened = false;
+  if (const auto file = instances_->presetFile(*inst)) opened = w->openFile(*file);
+  if (!opened) {  // no preset of that name here: what the instance holds, as a new graph
+    Graph copy = inst->contents;
+    copy.baseDir = model_->graph().baseDir;
+    w->model_->reset(copy, {});
+    w->view_->frameAll();
+    w->showMessage(QString("The contents of instance %1 (preset '%2' is not on the preset path): save them to make a preset")
+                       .arg(QString::fromStdString(id), QString::fromStdString(inst->preset)));
+  }
+  w->show();
+  return w;
 }
 
 // --- Edit -----------------------------------------------------------------------
@@ -505,6 +565,15 @@ void MainWindow::deleteSelection() {
 }
 
 void MainWindow::insertPreset(const fs::path& path) {
+  std::string id;
+  if (const std::string why = placeInstance(*model_, path, view_->mapToScene(view_->rect().center()), &id); !why.empty())
+    return showMessage(QString::fromStdString(why));
+  scene_->selectNodes({id});
+  showMessage(QString("Inserted preset %1 as instance %2: its exposed parameters are in the inspector, double-click to open it")
+                  .arg(QString::fromStdString(path.stem().string()), QString::fromStdString(id)));
+}
+
+void MainWindow::insertPresetNodes(const fs::path& path) {
   try {
     const Graph preset = loadGraph(path, registry_);
     const PresetInfo info = presetInfo(preset, path.string());

@@ -30,6 +30,7 @@ class NodePalette;
 class NodeRegistry;
 class OutputActions;
 class GraphParamsPanel;
+class InstanceUpdates;
 class PreviewWidget;
 
 struct EditorOptions {
@@ -72,7 +73,17 @@ public:
   void paste();
   void duplicateSelection();
   void deleteSelection();
+  // Places the preset as one node, a graph instance (actions/InstanceActions.h).
   void insertPreset(const std::filesystem::path& preset);
+  // Pastes the preset's nodes, framed, to edit them in place.
+  void insertPresetNodes(const std::filesystem::path& preset);
+  // Opens what is inside an instance in a window of its own (null when `id` is
+  // no instance): the preset's file when it is on the search path, else a copy.
+  MainWindow* openInstance(const std::string& id);
+  InstanceUpdates& instances() { return *instances_; }
+  // Checks every instance against its preset and marks the stale ones (on
+  // open, on every node added and whenever the window is activated).
+  void refreshInstances();
 
   EditorModel& model() { return *model_; }
   CookScheduler& scheduler() { return *scheduler_; }
@@ -88,6 +99,7 @@ public:
 
 protected:
   void closeEvent(QCloseEvent* e) override;
+  void changeEvent(QEvent* e) override;  // back in this window: presets may have changed
 
 private:
   void buildMenus();
@@ -114,8 +126,10 @@ private:
   ImageViewer* viewer_ = nullptr;
   PreviewWidget* preview_ = nullptr;
   GraphParamsPanel* graphParams_ = nullptr;
+  std::unique_ptr<InstanceUpdates> instances_;
   QMenu* recentMenu_ = nullptr;
   QMenu* presetMenu_ = nullptr;
+  QMenu* presetNodesMenu_ = nullptr;
   QTimer autosaveTimer_;
   std::function<std::filesystem::path()> savePathChooser_;
   std::function<QString(const QString&)> renameChooser_;

@@ -1,5 +1,7 @@
 #include "NodeItem.h"
 
+#include "graph_runtime/GraphInstance.h"
+
 #include "graph_runtime/Bypass.h"
 
 #include <QGraphicsScene>
@@ -70,6 +72,7 @@ void NodeItem::setBypassed(bool on) {
 }
 
 NodeItem::NodeItem(const GraphNode& node) : id_(node.id), type_(node.type), bypassed_(node.bypassed) {
+  if (node.instance) instanceLabel_ = QString("⧉ %1 · r%2").arg(QString::fromStdString(node.instance->preset)).arg(node.instance->revision);
   setFlags(ItemIsMovable | ItemIsSelectable | ItemSendsGeometryChanges);
   setDetailed(true);
   const auto& t = *node.type;
@@ -170,6 +173,10 @@ void NodeItem::paint(QPainter* p, const QStyleOptionGraphicsItem* o, QWidget*) {
     }
     p->setPen(QColor(235, 200, 90));
     p->drawText(QRectF(6, height_ - 14, width_ - 12, 12), Qt::AlignCenter, "bypassed · " + QString::fromStdString(type_->name));
+  } else if (fileProblem_.isEmpty() && isInstance()) {
+    p->setPen(updateAvailable_ ? QColor(245, 160, 50) : QColor(120, 200, 215));
+    p->drawText(QRectF(6, height_ - 14, width_ - 12, 12), Qt::AlignCenter,
+                p->fontMetrics().elidedText(instanceLabel_ + (updateAvailable_ ? " · update ↻" : ""), Qt::ElideMiddle, int(width_ - 12)));
   } else if (fileProblem_.isEmpty()) {
     p->drawText(QRectF(6, height_ - 14, width_ - 12, 12), Qt::AlignCenter, QString::fromStdString(type_->name));
   } else {  // a missing input file, where the type name is (the type stays in the tooltip)
@@ -210,6 +217,18 @@ void NodeItem::setFileProblem(const QString& text, const QString& label) {
   update();
 }
 
+void NodeItem::setUpdateAvailable(bool on) {
+  if (updateAvailable_ == on) return;
+  updateAvailable_ = on;
+  updateToolTip();
+  update();
+}
+
+void NodeItem::mouseDoubleClickEvent(QGraphicsSceneMouseEvent* e) {
+  if (isInstance()) Q_EMIT openRequested(id_);
+  QGraphicsObject::mouseDoubleClickEvent(e);
+}
+
 void NodeItem::setThumbnail(const QImage& image, bool proxy) {
   thumbnail_ = image;
   thumbnailProxy_ = proxy;
@@ -223,6 +242,9 @@ void NodeItem::updateToolTip() {
   if (status_.state == NodeState::Computing) tip += QString(" %1 %").arg(int(status_.progress * 100));
   if (status_.state == NodeState::Clean && status_.seconds > 0) tip += QString(" (%1 s)").arg(status_.seconds, 0, 'f', 2);
   if (!status_.message.empty()) tip += "<br><span style='color:#e44'>" + QString::fromStdString(status_.message).toHtmlEscaped() + "</span>";
+  if (isInstance())
+    tip += "<br>graph instance " + instanceLabel_.toHtmlEscaped() + ": double-click to open it" +
+           (updateAvailable_ ? "<br><span style='color:#f5a032'>its preset has changed: right-click, Update from preset</span>" : QString());
   if (!fileProblem_.isEmpty()) tip += "<br><span style='color:#e44'>" + fileProblem_.toHtmlEscaped().replace('\n', "<br>") + "</span>";
   setToolTip(tip);
 }

@@ -69,6 +69,11 @@ public:
   // from each passed-through input to its output (Bypass.h).
   void setBypassed(bool on);
   bool bypassed() const { return bypassed_; }
+  // A graph instance shows its preset and revision where the type name is;
+  // when that preset has changed since, "update" in orange (InstanceActions.h).
+  bool isInstance() const { return !instanceLabel_.isEmpty(); }
+  void setUpdateAvailable(bool on);
+  bool updateAvailable() const { return updateAvailable_; }
   const QString& fileProblem() const { return fileProblem_; }
   bool hasThumbnail() const { return !thumbnail_.isNull(); }
   // The output its thumbnail shows (see skg::thumbnailOutput in ValueDisplay.h), or -1.
@@ -76,8 +81,10 @@ public:
 
 Q_SIGNALS:
   void moved();
+  void openRequested(const std::string& id);  // double-click: open what is inside (an instance)
 
 protected:
+  void mouseDoubleClickEvent(QGraphicsSceneMouseEvent* e) override;
   QVariant itemChange(GraphicsItemChange change, const QVariant& value) override;
 
 private:
@@ -89,6 +96,8 @@ private:
   QString fileProblem_, fileProblemLabel_;
   QImage thumbnail_;
   bool thumbnailProxy_ = false;
+  QString instanceLabel_;
+  bool updateAvailable_ = false;
   bool bypassed_ = false;
   int thumbnailOutput_ = -1;
   double width_ = 170, height_ = 0, bodyTop_ = 0;

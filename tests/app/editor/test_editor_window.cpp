@@ -266,7 +266,7 @@ TEST(EditorWindow, InsertPresetAddsItsNodesAsOneFramedUndoStep) {
   auto w = openWindow(smallGraph());
   const std::size_t nodes = w->model().graph().nodes().size();
   const int steps = w->model().undoStack().count();
-  w->insertPreset(presets() / "regions" / "nose.json");
+  w->insertPresetNodes(presets() / "regions" / "nose.json");
   const Graph preset = loadGraph(presets() / "regions" / "nose.json", editorRegistry());
   ASSERT_EQ(w->model().graph().nodes().size(), nodes + preset.nodes().size()) << w->lastMessage().toStdString();
   for (const auto& [id, n] : preset.nodes()) EXPECT_TRUE(w->model().graph().hasNode("nose_" + id)) << id;
