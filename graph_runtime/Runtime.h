@@ -31,6 +31,15 @@
 // inputs are cooked; its hash covers its type and those inputs, not its
 // parameters. A bypassed sink writes nothing.
 //
+// Graph instances. A node may be a preset placed as one node (GraphInstance.h):
+// its ports and parameters come from the contents' named inputs, outputs and
+// exposed parameters, and it computes nothing itself. A cook first flattens
+// every instance into the contents' nodes under ids "instance/inner", with the
+// exposed values applied, so each inner node is identified, cached and
+// recomputed by its contents exactly as a top-level node is: an instance is
+// hashed by what it holds, never by its name or where it lies, and inner
+// nodes with one hash are one computation.
+//
 // Compute. NodeKernel::compute(ctx) is pure: it reads its parameters and
 // inputs through the ComputeContext, sets every output, and neither keeps
 // state between calls nor modifies its inputs (values are immutable and

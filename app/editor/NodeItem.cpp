@@ -72,7 +72,7 @@ void NodeItem::setBypassed(bool on) {
 }
 
 NodeItem::NodeItem(const GraphNode& node) : id_(node.id), type_(node.type), bypassed_(node.bypassed) {
-  if (node.instance) instanceLabel_ = QString("⧉ %1 · r%2").arg(QString::fromStdString(node.instance->preset)).arg(node.instance->revision);
+  if (node.instance) instanceLabel_ = QString("⊞ %1 · r%2").arg(QString::fromStdString(node.instance->preset)).arg(node.instance->revision);
   setFlags(ItemIsMovable | ItemIsSelectable | ItemSendsGeometryChanges);
   setDetailed(true);
   const auto& t = *node.type;

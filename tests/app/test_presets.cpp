@@ -6,7 +6,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "BuiltinNodes.h"
 #include "capture/PhotometricStereo.h"
+#include "graph_runtime/GraphFile.h"
+#include "graph_runtime/GraphInstance.h"
 #include "io/ImageFile.h"
 #include "support/GltfValidator.h"
 #include "support/TestPaths.h"
@@ -188,4 +191,53 @@ TEST(Presets, LeePerrySmithRendersWithItsColourMapAndAFaceMapGrownInItsUvLayout)
   // The centre of the frame is the face: there the grown map changes the shading measurably.
   const cv::Rect face(100, 60, 200, 200);
   EXPECT_GT(cv::norm(with(face), without(face), cv::NORM_L1) / cv::norm(without(face), cv::NORM_L1), 0.01);
+}
+
+TEST(Presets, ARegionPlacedAsAGraphInstanceCooksAsThePresetDoesWithItsParametersSetOnTheInstance) {
+  test::TempDir dir;
+  const std::string nose = (test::presets() / "regions" / "nose.json").string();
+  const nlohmann::json preset = nlohmann::json::parse(test::readText(nose));
+  const nlohmann::json host = {
+      {"format", "skingraph"},
+      {"version", 3},
+      {"nodes",
+       {{{"id", "nose1"}, {"instance", {{"preset", "nose"}, {"revision", 1}, {"graph", preset}}}, {"params", {{"width", 96}, {"height", 96}}}},
+        {{"id", "save"}, {"type", "SaveImage"}, {"params", {{"path", "host_nose.png"}}}}}},
+      {"links", {{{"from", "nose1.normals"}, {"to", "save.image"}}}}};
+  std::ofstream(dir / "host.json") << host.dump(2);
+  const auto viaInstance = cook((dir / "host.json").string() + " --set nose1.pore_scale=1.5 --output-dir " + (dir / "a").string());
+  ASSERT_EQ(viaInstance.exitCode, 0) << viaInstance.output;
+  EXPECT_NE(viaInstance.output.find("nose1/grow"), std::string::npos) << "progress names the inner nodes: " << viaInstance.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "a" / "nose_grown.png")) << "the contents' own sink is not cooked";
+  const auto direct = cook(nose + " --set width=96 --set height=96 --set pore_scale=1.5 --output-dir " + (dir / "b").string());
+  ASSERT_EQ(direct.exitCode, 0) << direct.output;
+  const cv::Mat a = readImageFile(dir / "a" / "host_nose.png", ColorSpace::Linear);
+  const cv::Mat b = readImageFile(dir / "b" / "nose_grown.png", ColorSpace::Linear);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << "the same contents and settings: the same pixels";
+  const auto outOfRange = cook((dir / "host.json").string() + " --set nose1.pore_scale=3");
+  EXPECT_EQ(outOfRange.exitCode, 2);
+  EXPECT_NE(outOfRange.output.find("above the maximum 2"), std::string::npos) << "the preset's range holds on the instance: " << outOfRange.output;
+}
+
+TEST(Presets, TheRegionInstancesExampleHoldsTheShippedPresetsAndCooks) {
+  NodeRegistry registry;
+  registerBuiltinNodes(registry);
+  const std::filesystem::path example = test::presets().parent_path() / "docs" / "graphs" / "region_instances.json";
+  const Graph host = loadGraph(example, registry);
+  int instances = 0;
+  for (const auto& [id, n] : host.nodes()) {
+    if (!n.instance) continue;
+    ++instances;
+    const Graph preset = loadGraph(test::presets() / "regions" / (n.instance->preset + ".json"), registry);
+    EXPECT_EQ(contentHashOf(n.instance->contents), contentHashOf(preset))
+        << id << " holds an older " << n.instance->preset << ".json: open the example in the editor, Update from Preset, save";
+  }
+  EXPECT_EQ(instances, 3);
+  test::TempDir out;
+  std::string small;
+  for (const char* r : {"forehead1", "nose1", "cheek1"}) small += std::string(" --set ") + r + ".width=96 --set " + r + ".height=96";
+  const auto r = cook(example.string() + small + " --output-dir " + out.path().string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(readImageFile(out / "nose_instance.png", ColorSpace::Linear).cols, 96);
 }

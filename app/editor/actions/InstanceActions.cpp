@@ -59,7 +59,9 @@ void InstanceUpdates::refresh() {
     const auto e = std::find_if(presets.begin(), presets.end(), [&](const PresetEntry& p) { return p.name == n.instance->preset; });
     if (e == presets.end()) continue;
     const Read& r = read(e->path);
-    if (!r.hash.empty() && r.hash != n.instance->sourceHash) now[id] = {e->path, r.revision};
+    // A hand-written instance without a source hash is compared by what it holds.
+    const std::string held = n.instance->sourceHash.empty() ? contentHashOf(n.instance->contents) : n.instance->sourceHash;
+    if (!r.hash.empty() && r.hash != held) now[id] = {e->path, r.revision};
   }
   const bool differs = now.size() != available_.size() ||
                        !std::equal(now.begin(), now.end(), available_.begin(), [](const auto& a, const auto& b) {
