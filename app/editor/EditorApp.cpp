@@ -28,17 +28,19 @@ void prepareEditorProcess() {
 }
 
 std::string editorUsage() {
-  return "usage: skingraph [GRAPH.json] [--select NODE] [--lighting PRESET|FILE] [--background B]\n"
+  return "usage: skingraph [GRAPH.json] [--select NODE] [--compare NODE[.PORT]] [--lighting PRESET|FILE] [--background B]\n"
          "                 [--screenshot FILE.png [--timeout SECONDS]] [--version]\n"
          "  Opens the node editor on GRAPH.json (default: presets/full_face.json).\n"
          "  --screenshot FILE.png  cook until the preview is complete, save the whole window, exit:\n"
          "                         0 all cooked, 1 a node failed (named on stderr; the picture shows it),\n"
          "                         the --lighting file could not be used, or the graph cannot be\n"
-         "                         opened, 2 a bad --select, 3 timed out (the\n"
+         "                         opened, 2 a bad --select or --compare, 3 timed out (the\n"
          "                         picture shows the unfinished graph)\n"
          "  --timeout SECONDS      give up waiting after this long (exit 3; default 600)\n"
          "  --select NODE          select a node at start (the inspector and the 2D viewer show it,\n"
          "                         and the 3D preview shows its map on the head)\n"
+         "  --compare NODE[.PORT]  the 2D viewer wipes between the selected node (A) and this output (B;\n"
+         "                         default: its first)\n"
          "  --lighting PRESET|FILE the 3D preview's lighting: graph (the LafortuneView's lights), studio,\n"
          "                         overcast, flash, or an equirectangular .exr/.hdr environment file\n"
          "  --background B         the 3D preview's background: dark, grey or environment\n"
@@ -57,6 +59,7 @@ EditorCommandLine parseEditorCommandLine(const std::vector<std::string>& args) {
     else if (a == "--version") cl.version = true;
     else if (a == "--screenshot") cl.screenshot = value("a file name");
     else if (a == "--select") cl.select = value("a node id");
+    else if (a == "--compare") cl.compare = value("a node id, or NODE.PORT");
     else if (a == "--lighting") {
       cl.lighting = value("a lighting preset or an environment file");
       const bool preset = cl.lighting == "graph" || cl.lighting == "studio" || cl.lighting == "overcast" || cl.lighting == "flash";

@@ -22,6 +22,7 @@ struct EditorCommandLine {
   std::string select;                // --select NODE: selected at start (inspector and 2D viewer show it)
   std::string lighting;                // --lighting: a LightingPreset name or an environment file
   std::string background;              // --background: dark, grey or environment
+  std::string compare;                 // --compare NODE[.PORT]: B of the 2D viewer's A/B wipe
   bool help = false;
   bool version = false;
 };

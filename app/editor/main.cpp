@@ -10,6 +10,7 @@
 #include "EditorModel.h"
 #include "GraphScene.h"
 #include "GraphView.h"
+#include "ImageViewer.h"
 #include "MainWindow.h"
 #include "PreviewWidget.h"
 #include "ProcessResources.h"
@@ -39,6 +40,22 @@ int runEditor(QApplication& app, const skg::EditorCommandLine& cl) {
       if (!cl.screenshot.empty()) return 2;
     }
     window.scene().selectNodes({cl.select});
+  }
+  if (!cl.compare.empty()) {
+    const std::size_t dot = cl.compare.find('.');
+    const std::string node = cl.compare.substr(0, dot), port = dot == std::string::npos ? "" : cl.compare.substr(dot + 1);
+    int index = -1;
+    if (window.model().graph().hasNode(node)) {
+      const auto& outs = window.model().graph().node(node).type->outputs;
+      for (std::size_t o = 0; o < outs.size(); ++o)
+        if (port.empty() ? o == 0 : outs[o].name == port) index = int(o);
+    }
+    if (index < 0) {
+      std::cerr << "skingraph: --compare: no output '" << cl.compare << "' in " << graph << "\n";
+      if (!cl.screenshot.empty()) return 2;
+    } else {
+      window.viewer().setCompare(node, index);
+    }
   }
   if (!cl.lighting.empty()) {
     const auto& names = skg::lightingPresetNames();

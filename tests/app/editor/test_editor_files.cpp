@@ -362,4 +362,9 @@ TEST(EditorFiles, ScreenshotOfAFailingGraphNamesTheNodeAndATimeoutStillWritesThe
                               " --screenshot " + (dir / "sky.png").string() + " --timeout 120 2>&1");
   EXPECT_EQ(sky.exitCode, 1) << sky.output;
   EXPECT_NE(sky.output.find("--lighting: environment " + (dir / "sky.exr").string()), std::string::npos) << sky.output;
+  // A --compare output that is not there: exit 2 naming it, as a bad --select.
+  const auto cmp = runCommand(std::string(SKINGRAPH_EDITOR_EXE) + " " + smallGraph().string() + " --compare nowhere.normals --screenshot " +
+                              (dir / "cmp.png").string() + " --timeout 120 2>&1");
+  EXPECT_EQ(cmp.exitCode, 2) << cmp.output;
+  EXPECT_NE(cmp.output.find("--compare: no output 'nowhere.normals'"), std::string::npos) << cmp.output;
 }
