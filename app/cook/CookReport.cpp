@@ -1,5 +1,7 @@
 #include "CookReport.h"
 
+#include "graph_runtime/GraphInstance.h"
+
 #include <ctime>
 #include <fstream>
 #include <iterator>
@@ -69,8 +71,14 @@ nlohmann::json makeCookReport(const Graph& graph, const std::filesystem::path& g
   using nlohmann::json;
   json nodes = json::object();
   json files = json::array();
-  for (const auto& [id, n] : graph.nodes()) {
-    json entry = {{"type", n.type->name}};
+  // The graph's nodes, then the inner nodes of graph instances the cook visited ("nose1/grow").
+  std::vector<std::pair<std::string, const GraphNode*>> listed;
+  for (const auto& [id, n] : graph.nodes()) listed.emplace_back(id, &n);
+  for (const auto& [id, s] : result.nodes)
+    if (id.find('/') != std::string::npos)
+      if (const GraphNode* inner = findNodeDeep(graph, id)) listed.emplace_back(id, inner);
+  for (const auto& [id, n] : listed) {
+    json entry = {{"type", n->type->name}};
     auto it = result.nodes.find(id);
     if (it == result.nodes.end()) {
       entry["status"] = "skipped";

@@ -205,8 +205,13 @@ TEST(Presets, ARegionPlacedAsAGraphInstanceCooksAsThePresetDoesWithItsParameters
         {{"id", "save"}, {"type", "SaveImage"}, {"params", {{"path", "host_nose.png"}}}}}},
       {"links", {{{"from", "nose1.normals"}, {"to", "save.image"}}}}};
   std::ofstream(dir / "host.json") << host.dump(2);
-  const auto viaInstance = cook((dir / "host.json").string() + " --set nose1.pore_scale=1.5 --output-dir " + (dir / "a").string());
+  const auto viaInstance = cook((dir / "host.json").string() + " --set nose1.pore_scale=1.5 --output-dir " + (dir / "a").string() +
+                                " --report " + (dir / "report.json").string());
   ASSERT_EQ(viaInstance.exitCode, 0) << viaInstance.output;
+  const nlohmann::json report = nlohmann::json::parse(test::readText(dir / "report.json"));
+  EXPECT_EQ(report["nodes"]["nose1"]["type"], "nose");
+  EXPECT_EQ(report["nodes"]["nose1/grow"]["type"], "Synthesize") << "the report lists the inner nodes with their own figures";
+  EXPECT_EQ(report["nodes"]["nose1/grow"]["status"], "computed");
   EXPECT_NE(viaInstance.output.find("nose1/grow"), std::string::npos) << "progress names the inner nodes: " << viaInstance.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "a" / "nose_grown.png")) << "the contents' own sink is not cooked";
   const auto direct = cook(nose + " --set width=96 --set height=96 --set pore_scale=1.5 --output-dir " + (dir / "b").string());
