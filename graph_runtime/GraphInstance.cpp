@@ -69,6 +69,8 @@ GraphInstancePtr makeGraphInstance(Graph contents, std::string preset, int revis
     const OutputPortSpec& inner = *g.node(out.node).type->findOutput(out.port);
     t.outputs.push_back({out.name, inner.type, "from " + out.node + "." + out.port + (inner.doc.empty() ? "" : ": " + inner.doc)});
   }
+  // An instance holding an expensive node is one itself: a farm cook gives it a job of its own.
+  t.farmJob = std::any_of(g.nodes().begin(), g.nodes().end(), [](const auto& kv) { return kv.second.type->farmJob && !kv.second.type->sink; });
   std::set<std::string> params;
   for (const ExposedParam& e : inst->info.exposed) {
     checkPortName(e.name, "exposed parameter", source);

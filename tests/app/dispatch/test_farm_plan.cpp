@@ -3,6 +3,7 @@
 // shared prep nodes, one spline, two renders, twenty sinks.
 #include <algorithm>
 #include <map>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -92,4 +93,14 @@ TEST(FarmPlan, WedgeAxesMakeACrossProductAndBadOnesAreRefused) {
   for (const char* bad : {"seed", "=1,2", "a.seed=", "a.=1", "a.seed=1,,2"}) EXPECT_THROW(parseWedge(bad), std::invalid_argument) << bad;
   std::vector<WedgeAxis> huge(5, parseWedge("a.seed=1,2,3,4,5,6,7,8,9,10"));
   EXPECT_THROW(wedgeVariants(huge), std::invalid_argument) << "100,000 variants";
+}
+
+TEST(FarmPlan, AGraphInstanceHoldingAnExpensiveNodeIsAJobOfItsOwn) {
+  NodeRegistry registry;
+  registerBuiltinNodes(registry);
+  const Graph g = loadGraph(SKINGRAPH_PRESETS "/../docs/graphs/region_instances.json", registry);
+  const FarmPlan plan = planFarmCook(g, g.sinks());
+  std::set<std::string> names;
+  for (const FarmJob& j : plan.jobs) names.insert(j.name);
+  EXPECT_EQ(names, (std::set<std::string>{"forehead1", "nose1", "cheek1", "sinks"})) << "each instance grows a region (Synthesize inside)";
 }
