@@ -1,6 +1,6 @@
 // libFuzzer: bytes as a graph file, through what loadGraph does after reading
 // (depth check, parse, chained upgrade, typed checks, links, cycle check) and
-// what presets and saving do with the result. The only acceptable failure is
+// what presets, flattening graph instances and saving do with the result. The only acceptable failure is
 // a GraphError: any other exception, a crash or a sanitizer report is a bug.
 #include <cstddef>
 #include <cstdint>
@@ -20,6 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     skg::Graph g = skg::graphFromJson(doc, registry, "fuzz.json");
     (void)skg::presetInfo(g, "fuzz.json");
     (void)g.upstream(g.sinks());
+    (void)skg::flattenInstances(g).nodes().size();
     (void)skg::graphToJson(g).dump();
   } catch (const skg::GraphError&) {
   }
