@@ -20,6 +20,9 @@ InputPortSpec instanceInput(const Graph& contents, const PresetInput& in) {
   const InputPortSpec& inner = *contents.node(in.node).type->findInput(in.port);
   InputPortSpec port = inner;
   port.name = in.name;
+  // Contents that feed the port themselves (a default source) need nothing from the host.
+  const auto& links = contents.node(in.node).inputs;
+  if (std::any_of(links.begin(), links.end(), [&](const Link& l) { return l.toPort == in.port; })) port.required = false;
   port.doc = "to " + in.node + "." + in.port + (inner.doc.empty() ? "" : ": " + inner.doc);
   return port;
 }

@@ -10,7 +10,7 @@
 #   4. the editor's scheduler tests: the real editor under xvfb-run cooking
 #      previews (proxy then full), edits cancelling cooks, Cook Outputs, the
 #      map preview (the default head and environments built on the background
-#      pool), bypass and graph parameters.
+#      pool), bypass, graph parameters and a graph instance's cooks.
 # Fails on any report. Debian's TBB and Qt are not instrumented: the orders
 # they give are stated to TSan where SkinGraph relies on them
 # (graph_runtime/ThreadHandoff.h, nodes/common/Parallel.h,
@@ -54,6 +54,6 @@ echo "tsan: the canary's race is reported"
   --gtest_filter='CookCli.*:Presets.Capture*:Presets.FullFaceCooksAsAProxy*'
 if [ "$editor" = 1 ]; then
   "${sanitizer_run[@]}" bash tests/app/editor/run-under-xvfb.sh build-tsan/tests/test_editor --gtest_brief=1 \
-    --gtest_filter='EditorWindow.OpensTheDefaultGraph*:EditorWindow.PreviewsCook*:EditorWindow.ABrdfEdit*:EditorWindow.UnlinkingTheNormalMap*:EditorWindow.AFailingNode*:EditorOutputs.*:EditorMapPreview.*:EditorBypass.*:EditorGraphParams.*'
+    --gtest_filter='EditorWindow.OpensTheDefaultGraph*:EditorWindow.PreviewsCook*:EditorWindow.ABrdfEdit*:EditorWindow.UnlinkingTheNormalMap*:EditorWindow.AFailingNode*:EditorOutputs.*:EditorMapPreview.*:EditorBypass.*:EditorGraphParams.*:EditorInstances.APresetIsOneNode*'
 fi
 echo "tsan: the runtime's, the cook's and the editor scheduler's tests ran with no ThreadSanitizer report"

@@ -75,6 +75,8 @@ TEST_F(GraphInstanceTest, CooksAsItsContentsWouldWithTheHostFeedingItsInputAndIt
   Graph host(registry);
   host.addInstance(gainInstance(registry), "g");
   host.setParamText("g", "strength", "3");
+  EXPECT_FALSE(host.node("g").type->inputs[0].required) << "the contents feed it themselves";
+  EXPECT_TRUE(host.validate().empty());
   Evaluator ev(cache);
   EXPECT_FLOAT_EQ(pixel(ev, host, "g", "result"), 2.0f * 3 * 3) << "unlinked, the input keeps the contents' own source";
   host.addNode("Constant", "five");
