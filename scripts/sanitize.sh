@@ -9,7 +9,8 @@
 #                                except the long soaks (the bad-input corpus's
 #                                hundreds of processes, 50-round races, the
 #                                synthesis quality sweeps, the farm cooks of the
-#                                default graph and the install tests)
+#                                default graph, the install tests and three
+#                                20-70 s size tests)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -34,6 +35,10 @@ editor='^(EditorFiles|EditorWindow|EditorOutputs)\.'
 exclude="$editor|_NOT_BUILT\$"
 if [ $quick = 1 ]; then
   exclude="$exclude|^BadInputCorpus\.|ParallelCooksOfOnePath|FiveCooksSharing|PatchSynthesis\.Faithful|EveryRegionPreset|AHundredThousandNode|TwoCooksOfTheDefaultGraph|AKillDuringASave|LocalDispatch\.|SlurmCluster\.|Install\."
+  # 20-70 s each under ASan, all of it the same loops as shorter tests run
+  # (a 200,000-node file, the exhaustive Wei-Levoy search) or Blender's own
+  # time: the full run keeps them.
+  exclude="$exclude|GraphsOverTheNodeOrLinkLimit|ExhaustiveAndTsvqAgreeOnASmallCase|^BlenderImport\."
 fi
 cd build-sanitize
 status=0
