@@ -4,6 +4,7 @@
 add_library(skingraph_preview STATIC
   ClusterCulling.cpp
   EnvironmentLighting.cpp
+  SkinScattering.cpp
   EnvironmentPass.cpp
   EnvironmentPresets.cpp
   GLFunctions.cpp
