@@ -71,6 +71,19 @@ void BM_Frame1280x720(benchmark::State& state) {
 }
 BENCHMARK(BM_Frame1280x720)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The same frame with pre-integrated scattering (SkinScattering.h), with and
+// without the softened diffuse normal (a second normal-map fetch).
+void BM_Frame1280x720Scattering(benchmark::State& state) {
+  PreviewSettings s = frame(1280, 720);
+  s.scattering = true;
+  s.softenDiffuse = state.range(0) != 0;
+  scene().renderer->renderFrame(s);
+  for (auto _ : state) scene().renderer->renderFrame(s);
+  state.counters["fps"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetLabel(s.softenDiffuse ? "softened diffuse" : "one normal fetch");
+}
+BENCHMARK(BM_Frame1280x720Scattering)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void BM_Frame640x480(benchmark::State& state) {
   const PreviewSettings s = frame(640, 480);
   scene().renderer->renderFrame(s);

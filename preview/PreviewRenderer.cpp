@@ -1,5 +1,7 @@
 #include "PreviewRenderer.h"
 
+#include "SkinScattering.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -38,6 +40,7 @@ cv::Mat flipForUpload(const cv::Mat& m) {
 struct PreviewRenderer::Program {
   GLuint id = 0;
   GLint viewProj, model, cameraObj, lightObj, lightE, cxy, cz, n, normalMap, albedo, diffuseScale, exposure, toneMap, lobeTable, lobeTableScale, normalRepeat, albedoRepeat;
+  GLint scattering, scatteringCoord, curvatureScale, softenLevels;
 };
 
 PreviewRenderer::PreviewRenderer(const gl::ProcLoader& getProc) {
@@ -71,6 +74,7 @@ PreviewRenderer::~PreviewRenderer() {
   if (spareNormalTex_) gl_.DeleteTextures(1, &spareNormalTex_);
   gl_.DeleteTextures(1, &albedoTex_);
   if (lobeTex_) gl_.DeleteTextures(1, &lobeTex_);
+  if (scatteringTex_) gl_.DeleteTextures(1, &scatteringTex_);
   if (fboMsaa_) gl_.DeleteFramebuffers(1, &fboMsaa_);
   if (fboResolve_) gl_.DeleteFramebuffers(1, &fboResolve_);
   const GLuint rbs[3] = {rbColorMsaa_, rbDepth_, rbColor_};
@@ -204,7 +208,8 @@ void PreviewRenderer::updateLobeTable(const LafortuneBrdf& brdf) {
 
 PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
   const int lights = std::clamp(static_cast<int>(s.lights.size()), 1, 4);
-  const int index = 64 * (environmentOn(s) ? 1 : 0) + 32 * (mikkTSpace_ ? 1 : 0) + 8 * (lights - 1) + (s.specular == SpecularMode::Pixel ? 4 : 0) +
+  const bool soften = s.scattering && s.softenDiffuse && s.fineStructure;
+  const int index = 256 * (soften ? 1 : 0) + 128 * (s.scattering ? 1 : 0) + 64 * (environmentOn(s) ? 1 : 0) + 32 * (mikkTSpace_ ? 1 : 0) + 8 * (lights - 1) + (s.specular == SpecularMode::Pixel ? 4 : 0) +
                     (s.fineStructure ? 2 : 0) + (s.output == PreviewOutput::Display ? 1 : 0);
   if (programs_[index]) return *programs_[index];
   std::string defines = "#version 330 core\n#define LIGHT_COUNT " + std::to_string(lights) + "\n";
@@ -213,6 +218,8 @@ PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
   if (s.output == PreviewOutput::Display) defines += "#define DISPLAY_OUTPUT\n";
   if (mikkTSpace_) defines += "#define BASIS_MIKKTSPACE\n";
   if (environmentOn(s)) defines += "#define ENVIRONMENT\n";
+  if (s.scattering) defines += "#define SCATTERING\n";
+  if (soften) defines += "#define SOFTEN_DIFFUSE\n";
   auto p = std::make_unique<Program>();
   p->id = gl::buildProgram(gl_, defines + shaders::kLafortune + shaders::kVertex,
                            defines + shaders::kLobeTable + shaders::kToneMap + shaders::kEnvironment + shaders::kFragment);
@@ -234,6 +241,10 @@ PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
   p->lobeTableScale = loc("uLobeTableScale");
   p->normalRepeat = loc("uNormalRepeat");
   p->albedoRepeat = loc("uAlbedoRepeat");
+  p->scattering = loc("uScattering");
+  p->scatteringCoord = loc("uScatteringCoord");
+  p->curvatureScale = loc("uCurvatureScale");
+  p->softenLevels = loc("uSoftenLevels");
   programs_[index] = std::move(p);
   return *programs_[index];
 }
@@ -312,6 +323,23 @@ void PreviewRenderer::draw(const PreviewSettings& s) {
     gl_.BindTexture(GL_TEXTURE_2D, lobeTex_);
     gl_.Uniform1i(p.lobeTable, 2);
     gl_.Uniform1f(p.lobeTableScale, lobeTableScale(kLobeTableSize));
+    gl_.ActiveTexture(GL_TEXTURE0);
+  }
+  if (s.scattering) {
+    if (!scatteringTex_) {
+      static const ScatteringTable table = tabulateScattering(kScatteringTableWidth, kScatteringTableHeight);
+      gl::uploadFloatTable(gl_, scatteringTex_, GL_TEXTURE5, table.width, table.height, table.rgba.data());
+    }
+    gl_.ActiveTexture(GL_TEXTURE5);
+    gl_.BindTexture(GL_TEXTURE_2D, scatteringTex_);
+    gl_.Uniform1i(p.scattering, 5);
+    // Texel centres: N·L in [-1, 1] to [0.5, w - 0.5] / w.
+    const float w = kScatteringTableWidth;
+    gl_.Uniform2f(p.scatteringCoord, 0.5f * (w - 1.0f) / w, 0.5f);
+    const float h = kScatteringTableHeight;
+    // Curvature per mesh unit to the table's y texel centres.
+    gl_.Uniform2f(p.curvatureScale, (h - 1.0f) / h / (s.meshUnitMm * kMaxScatteringCurvature), 0.5f / h);
+    gl_.Uniform1f(p.softenLevels, s.softenLevels);
     gl_.ActiveTexture(GL_TEXTURE0);
   }
   if (environmentOn(s)) environment_.bindForShading(p.id, s.brdf, s.environment);

@@ -77,6 +77,17 @@ struct PreviewSettings {
   glm::vec2 normalMapRepeat{1.0f}, albedoRepeat{1.0f};
   // Image-based lighting, added to the lights (used once setEnvironment has been called).
   EnvironmentSettings environment;
+  // Pre-integrated subsurface scattering (SkinScattering.h): the lights'
+  // diffuse read from a table over N·L and the mesh's curvature, found per
+  // pixel from how fast the interpolated normal turns; off, the paper's
+  // Lambertian diffuse exactly. meshUnitMm: millimetres per mesh unit (the
+  // heads are in metres). softenDiffuse: the diffuse also takes the normal
+  // map `softenLevels` mip levels coarser (light diffused under the surface
+  // does not see the finest pores), the specular keeps full detail.
+  bool scattering = false;
+  float meshUnitMm = 1000.0f;
+  bool softenDiffuse = true;
+  float softenLevels = 2.0f;
 };
 
 class PreviewRenderer {
@@ -133,7 +144,8 @@ private:
 
   gl::Functions gl_;
   EnvironmentPass environment_{gl_};
-  std::array<std::unique_ptr<Program>, 128> programs_;  // environment x basis x lights x specular x fine x output
+  std::array<std::unique_ptr<Program>, 512> programs_;  // soften x scattering x environment x basis x lights x specular x fine x output
+  unsigned scatteringTex_ = 0;  // SkinScattering.h's table, uploaded at the first frame that scatters
   bool mikkTSpace_ = false;  // the mesh's frames are MikkTSpace (BASIS_MIKKTSPACE), not texture-space
   unsigned vao_ = 0, buffers_[3] = {0, 0, 0};
   unsigned normalTex_ = 0, albedoTex_ = 0;
@@ -149,6 +161,7 @@ private:
   PreviewOutput targetOutput_ = PreviewOutput::Linear;
   int uploads_ = 0;
   static constexpr int kLobeTableSize = 256;
+  static constexpr int kScatteringTableWidth = 256, kScatteringTableHeight = 32;
   unsigned lobeTex_ = 0;
   LafortuneBrdf lobeTableBrdf_;
   int lobeTableBuilds_ = 0;

@@ -211,6 +211,14 @@ uniform vec3 uLightE[LIGHT_COUNT];
 uniform float uDiffuseScale;
 uniform float uExposure;
 out vec4 fragColor;
+#ifdef SCATTERING
+// Pre-integrated skin scattering (SkinScattering.h): the lights' diffuse
+// over N.L (x) and the mesh's curvature (y, per millimetre).
+uniform sampler2D uScattering;
+uniform vec2 uScatteringCoord;  // N.L to the table's x: scale, offset
+uniform vec2 uCurvatureScale;   // curvature per mesh unit to the table's y: scale, offset
+uniform float uSoftenLevels;    // SOFTEN_DIFFUSE: the diffuse's normal map this many mip levels coarser
+#endif
 // The albedo texture holds sRGB-encoded RGBA8 (PreviewRenderer::setAlbedo):
 // decoded with a degree-4 fit of the power segment (within 0.3 % of the
 // exact decode on every 8-bit value; exact at 0 and 1) and the linear toe.
@@ -233,9 +241,30 @@ void main() {
   vec3 V = normalize(uCameraObj - vPosition);
   vec3 albedo = albedoLinear(texture(uAlbedo, vUv * uAlbedoRepeat).rgb);
   vec3 c = vec3(0.0);
+#ifdef SCATTERING
+  // The mesh's curvature where this pixel lies: how far the interpolated
+  // normal turns per unit of surface between neighbouring pixels (Penner).
+  vec3 Ng = normalize(vN);
+  float curvature = length(fwidth(Ng)) / max(length(fwidth(vPosition)), 1e-20);
+  float scatterY = curvature * uCurvatureScale.x + uCurvatureScale.y;
+#ifdef SOFTEN_DIFFUSE
+  vec3 td = texture(uNormalMap, vUv * uNormalRepeat, uSoftenLevels).xyz * 2.0 - 1.0;
+  vec3 Nd = normalize(td.x * vT + td.y * B + td.z * vN);
+#else
+  vec3 Nd = N;
+#endif
+#endif
   for (int i = 0; i < LIGHT_COUNT; ++i) {
     vec3 L = normalize(uLightObj[i].xyz - vPosition * uLightObj[i].w);
     float ndl = dot(N, L);
+#ifdef SCATTERING
+    // Scattered light reaches past the terminator: the diffuse is read down to N.L = -1.
+    c += albedo * (uDiffuseScale / 3.14159265) * uLightE[i] *
+         texture(uScattering, vec2(dot(Nd, L) * uScatteringCoord.x + uScatteringCoord.y, scatterY)).rgb;
+#ifdef SPECULAR_PIXEL
+    if (ndl > 0.0) c += lafortuneTabulated(L, V, N) * uLightE[i] * ndl;
+#endif
+#else
     // Unlit texels skip the lobes (llvmpipe skips a branch no pixel of a block takes).
     if (ndl > 0.0) {
       c += albedo * (uDiffuseScale / 3.14159265) * uLightE[i] * ndl;
@@ -243,6 +272,7 @@ void main() {
       c += lafortuneTabulated(L, V, N) * uLightE[i] * ndl;
 #endif
     }
+#endif
   }
 #ifdef SPECULAR_VERTEX
   c += vSpecular;

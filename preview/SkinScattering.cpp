@@ -43,9 +43,18 @@ glm::vec3 skinDiffusionProfile(float d) {
   return r / sums;
 }
 
-glm::vec3 scatteredDiffuse(float nDotL, float curvature) {
-  const float theta = std::acos(std::clamp(nDotL, -1.0f, 1.0f));
-  if (curvature <= 1e-4f) return glm::vec3(std::max(nDotL, 0.0f));
+namespace {
+
+// The ring around a point of a sphere of radius 1/curvature, sampled: the
+// angles x and the profile's weight at each chord. The same for every N.L of
+// one curvature, so a table row computes it once.
+struct Ring {
+  std::vector<float> angle;
+  std::vector<glm::vec3> weight;
+  glm::dvec3 total{0.0};
+};
+
+Ring ringFor(float curvature) {
   const float radius = 1.0f / curvature;
   // Beyond a chord of 16 mm (six standard deviations of the widest Gaussian)
   // the profile is below 1e-9 of its peak: the ring is integrated up to there.
@@ -54,22 +63,39 @@ glm::vec3 scatteredDiffuse(float nDotL, float curvature) {
   // of at most 0.01 mm of arc, and never fewer than 512.
   const int steps = std::max(512, int(std::ceil(2.0f * reach * radius / 0.01f)));
   const float dx = 2.0f * reach / float(steps);
-  glm::dvec3 lit(0.0), total(0.0);
+  Ring ring;
+  ring.angle.resize(steps);
+  ring.weight.resize(steps);
   for (int i = 0; i < steps; ++i) {
-    const float x = -reach + (float(i) + 0.5f) * dx;
-    const glm::dvec3 w = glm::dvec3(skinDiffusionProfile(2.0f * radius * std::sin(0.5f * std::abs(x))));
-    lit += w * double(std::max(std::cos(theta + x), 0.0f));
-    total += w;
+    ring.angle[i] = -reach + (float(i) + 0.5f) * dx;
+    ring.weight[i] = skinDiffusionProfile(2.0f * radius * std::sin(0.5f * std::abs(ring.angle[i])));
+    ring.total += glm::dvec3(ring.weight[i]);
   }
-  return glm::vec3(lit / total);
+  return ring;
+}
+
+glm::vec3 integrate(const Ring& ring, float nDotL) {
+  const float theta = std::acos(std::clamp(nDotL, -1.0f, 1.0f));
+  glm::dvec3 lit(0.0);
+  for (std::size_t i = 0; i < ring.angle.size(); ++i) lit += glm::dvec3(ring.weight[i]) * double(std::max(std::cos(theta + ring.angle[i]), 0.0f));
+  return glm::vec3(lit / ring.total);
+}
+
+}  // namespace
+
+glm::vec3 scatteredDiffuse(float nDotL, float curvature) {
+  if (curvature <= 1e-4f) return glm::vec3(std::max(nDotL, 0.0f));
+  return integrate(ringFor(curvature), nDotL);
 }
 
 ScatteringTable tabulateScattering(int width, int height) {
   ScatteringTable t{width, height, std::vector<float>(std::size_t(4) * width * height, 1.0f)};
   tbb::parallel_for(0, height, [&](int y) {
     const float curvature = kMaxScatteringCurvature * float(y) / float(height - 1);
+    const Ring ring = curvature <= 1e-4f ? Ring{} : ringFor(curvature);
     for (int x = 0; x < width; ++x) {
-      const glm::vec3 d = scatteredDiffuse(-1.0f + 2.0f * float(x) / float(width - 1), curvature);
+      const float nDotL = -1.0f + 2.0f * float(x) / float(width - 1);
+      const glm::vec3 d = curvature <= 1e-4f ? glm::vec3(std::max(nDotL, 0.0f)) : integrate(ring, nDotL);
       float* p = &t.rgba[4 * (std::size_t(y) * width + x)];
       p[0] = d.r, p[1] = d.g, p[2] = d.b;
     }

@@ -66,6 +66,7 @@ skingraph_test(test_preview
     preview/test_lobe_table.cpp
     preview/test_environment_lighting.cpp
     preview/test_skin_scattering.cpp
+    preview/test_scattering_preview.cpp
     preview/test_environment_preview.cpp
     preview/test_cluster_culling.cpp
     preview/test_mikktspace_preview.cpp

@@ -13,6 +13,9 @@ PreviewSettings previewSettingsFromParams(const ParamSet& p) {
   s.specular = p.getString("specular") == "vertex" ? SpecularMode::Vertex : SpecularMode::Pixel;
   s.fineStructure = p.getBool("fine_structure");
   s.diffuseScale = static_cast<float>(p.getFloat("diffuse_scale"));
+  s.scattering = p.getBool("scattering");
+  s.softenDiffuse = p.getBool("soften_diffuse");
+  s.meshUnitMm = static_cast<float>(p.getFloat("mesh_unit_mm"));
   for (int i = 0; i < 3; ++i) {
     const std::string k = "lobe" + std::to_string(i);
     s.brdf.lobes[i] = {glm::vec3(p.getVec3(k + "_cxy")), glm::vec3(p.getVec3(k + "_cz")), glm::vec3(p.getVec3(k + "_n"))};
@@ -58,6 +61,16 @@ NodeTypeInfo makeLafortuneViewNode() {
                         "lobes on the per-pixel normal (pixel) or on vertex normals, as the paper's 2001 hardware had to"),
       ParamSpec::boolean("fine_structure", true, "use the normal map (off: flat normals, the paper's Figure 7 comparison)"),
       ParamSpec::real("diffuse_scale", 1.0, 0.0, 10.0, "multiplies the albedo's diffuse term"),
+      ParamSpec::boolean("scattering", false,
+                         "pre-integrated subsurface scattering (Penner 2011, d'Eon and Luebke's skin profile): softer, redder "
+                         "shadow edges where the head curves (off: the paper's Lambertian diffuse, exactly)")
+          .labelled("Subsurface scattering"),
+      ParamSpec::boolean("soften_diffuse", true, "with scattering: the diffuse sees the normal map two mip levels coarser "
+                                                 "(the pores stay sharp in the specular)")
+          .shownWhen("scattering", {"true"}),
+      ParamSpec::real("mesh_unit_mm", 1000.0, 0.001, 1e6, "with scattering: millimetres per mesh unit (the heads are in metres)")
+          .labelled("Mesh unit (mm)")
+          .shownWhen("scattering", {"true"}),
   };
   for (int i = 0; i < 3; ++i) {
     const std::string k = "lobe" + std::to_string(i);
@@ -85,7 +98,9 @@ NodeTypeInfo makeLafortuneViewNode() {
   for (ParamSpec& spec : t.params) {
     const std::string& n = spec.name;
     spec.group = n == "width" || n == "height" || n == "samples"                ? "Image"
-                 : n == "specular" || n == "fine_structure" || n == "diffuse_scale" ? "Shading"
+                 : n == "specular" || n == "fine_structure" || n == "diffuse_scale" || n == "scattering" || n == "soften_diffuse" ||
+                           n == "mesh_unit_mm"
+                     ? "Shading"
                  : n.rfind("lobe", 0) == 0                                          ? "BRDF lobes (measured skin)"
                  : n.rfind("light1", 0) == 0                                        ? "Light 1"
                  : n.rfind("light2", 0) == 0                                        ? "Light 2"
