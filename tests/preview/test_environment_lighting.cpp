@@ -3,6 +3,8 @@
 // environments, against analytic answers and independent integrals.
 #include <gtest/gtest.h>
 
+#include "TestQuad.h"
+
 #include <cmath>
 #include <random>
 
@@ -22,12 +24,6 @@ cv::Mat skyOnly() {
   cv::Mat m(128, 256, CV_32FC3, cv::Scalar::all(0));
   m.rowRange(0, 64).setTo(cv::Scalar::all(1));
   return m;
-}
-
-LafortuneBrdf noLobes() {
-  LafortuneBrdf b = LafortuneBrdf::measuredSkin();
-  for (auto& l : b.lobes) l.cxy = l.cz = glm::vec3(0), l.n = glm::vec3(1);
-  return b;
 }
 
 }  // namespace
@@ -60,7 +56,7 @@ TEST(EnvironmentLighting, AConstantEnvironmentGivesPiIrradianceAndConstantLevels
       EXPECT_NEAR(hi, 0.7, 1e-4) << "level " << l;
     }
   // Diffuse alone: albedo / pi x E = albedo x L.
-  const glm::vec3 c = environmentRadiance(env, tabulateLobeAlbedo(noLobes()), noLobes(), glm::vec3(0.5f, 0.4f, 0.3f), 1.0f,
+  const glm::vec3 c = environmentRadiance(env, tabulateLobeAlbedo(test::noLobes()), test::noLobes(), glm::vec3(0.5f, 0.4f, 0.3f), 1.0f,
                                           glm::vec3(0, 0, 1), glm::vec3(0, 0, 1));
   EXPECT_NEAR(c.x, 0.35f, 0.002f);
   EXPECT_NEAR(c.z, 0.21f, 0.002f);

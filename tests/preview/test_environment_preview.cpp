@@ -31,12 +31,6 @@ PreviewSettings environmentOnly() {
   return s;
 }
 
-LafortuneBrdf noLobes() {
-  LafortuneBrdf b = LafortuneBrdf::measuredSkin();
-  for (auto& l : b.lobes) l.cxy = l.cz = glm::vec3(0), l.n = glm::vec3(1);
-  return b;
-}
-
 glm::vec3 centre(const cv::Mat& img) {
   const cv::Vec3f v = img.at<cv::Vec3f>(img.rows / 2, img.cols / 2);
   return {v[0], v[1], v[2]};
@@ -53,7 +47,7 @@ TEST(EnvironmentPreview, AWhiteEnvironmentLightsALambertianQuadToItsAlbedo) {
   r.setMesh(q, bakeStandardFrames(q));
   r.setEnvironment(prefilterEnvironment(constant(1.0f), 32));
   PreviewSettings s = environmentOnly();
-  s.brdf = noLobes();
+  s.brdf = test::noLobes();
   // E = pi everywhere; radiance = albedo / pi x E = 1 (white albedo).
   EXPECT_NEAR(centre(r.render(s)).y, 1.0f, 0.01f);
   // A sky above the horizon only: E(+z) = pi / 2.

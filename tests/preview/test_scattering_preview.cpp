@@ -39,12 +39,6 @@ MeshData sphere(float radius, int segments = 96, int rings = 48) {
   return m;
 }
 
-LafortuneBrdf noLobes() {
-  LafortuneBrdf b = LafortuneBrdf::measuredSkin();
-  for (auto& l : b.lobes) l.cxy = l.cz = glm::vec3(0), l.n = glm::vec3(1);
-  return b;
-}
-
 // Seen from +z, lit from +x: the terminator runs down the middle of the picture.
 PreviewSettings sideLit(float distance) {
   PreviewSettings s;
@@ -53,7 +47,7 @@ PreviewSettings sideLit(float distance) {
   s.toneMap = false;
   s.exposure = 1.0f;
   s.background = glm::vec3(0);
-  s.brdf = noLobes();
+  s.brdf = test::noLobes();
   s.fineStructure = false;
   s.camera = {0.0f, 0.0f, distance, 20.0f};
   s.lights = {PreviewLight{{1, 0, 0}, true, glm::vec3(1), 3.14159265f}};
@@ -116,7 +110,7 @@ TEST(ScatteringPreview, FlatSkinIsLambertianAndSofteningTakesThePoresOutOfTheDif
   s.samples = 1;
   s.toneMap = false;
   s.exposure = 1.0f;
-  s.brdf = noLobes();
+  s.brdf = test::noLobes();
   s.camera = {0.0f, 0.0f, 1.0f, 40.0f};
   s.lights = {PreviewLight{{0.3f, 0.2f, 1.0f}, true, glm::vec3(1), 3.14159265f}};
   const cv::Mat lambert = r.render(s);
@@ -149,7 +143,7 @@ TEST(ScatteringPreview, TheDefaultHeadFromLafortuneViewsParametersReddensWhereLa
   PreviewSettings on = previewSettingsFromParams(p);
   ASSERT_TRUE(on.scattering);
   EXPECT_EQ(on.meshUnitMm, 1000.0f);
-  s.brdf = on.brdf = noLobes();  // the diffuse alone
+  s.brdf = on.brdf = test::noLobes();  // the diffuse alone
   PreviewRenderer r(test::glContext()->procLoader());
   const MeshData head = makeDefaultHead();
   r.setMesh(head, bakePaperFrames(head));
