@@ -483,7 +483,9 @@ void MainWindow::refreshInstances() {
       item->setUpdateAvailable(instances_->updateFor(id).has_value());
       stale += item->updateAvailable();
     }
-  if (stale) showMessage(QString("%1 instance(s) have a changed preset: right-click one, Update from Preset").arg(stale));
+  // Said when one more becomes stale, not at every refresh (each node added refreshes).
+  if (stale > staleInstances_) showMessage(QString("%1 instance(s) have a changed preset: right-click one, Update from Preset").arg(stale));
+  staleInstances_ = stale;
 }
 
 void MainWindow::changeEvent(QEvent* e) {

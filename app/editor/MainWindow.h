@@ -127,6 +127,7 @@ private:
   PreviewWidget* preview_ = nullptr;
   GraphParamsPanel* graphParams_ = nullptr;
   std::unique_ptr<InstanceUpdates> instances_;
+  std::size_t staleInstances_ = 0;  // instances whose preset had changed at the last refresh
   QMenu* recentMenu_ = nullptr;
   QMenu* presetMenu_ = nullptr;
   QMenu* presetNodesMenu_ = nullptr;

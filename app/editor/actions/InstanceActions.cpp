@@ -56,7 +56,8 @@ void InstanceUpdates::refresh() {
   const std::vector<PresetEntry> presets = findPresets(presetSearchPath(presetDir_));
   for (const auto& [id, n] : model_.graph().nodes()) {
     if (!n.instance) continue;
-    const auto e = std::find_if(presets.begin(), presets.end(), [&](const PresetEntry& p) { return p.name == n.instance->preset; });
+    const std::string& name = n.instance->preset;
+    const auto e = std::find_if(presets.begin(), presets.end(), [&](const PresetEntry& p) { return p.name == name; });
     if (e == presets.end()) continue;
     const Read& r = read(e->path);
     // A hand-written instance without a source hash is compared by what it holds.
