@@ -10,6 +10,7 @@ add_library(skingraph_preview STATIC
   GLFunctions.cpp
   Lafortune.cpp
   LobeTable.cpp
+  NormalVariance.cpp
   PreviewRenderer.cpp
 )
 target_include_directories(skingraph_preview PUBLIC ${CMAKE_SOURCE_DIR})

@@ -25,6 +25,18 @@ void uploadFloatTable(const Functions& gl, unsigned& texture, GLenum unit, int w
   gl.ActiveTexture(GL_TEXTURE0);
 }
 
+void uploadFloatTable3D(const Functions& gl, unsigned& texture, GLenum unit, int width, int height, int depth, const float* rgba) {
+  if (!texture) gl.GenTextures(1, &texture);
+  gl.ActiveTexture(unit);
+  gl.BindTexture(GL_TEXTURE_3D, texture);
+  gl.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  gl.TexImage3D(GL_TEXTURE_3D, 0, GL_RGBA32F, width, height, depth, 0, GL_RGBA, GL_FLOAT, rgba);
+  gl.TexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  gl.TexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  for (const GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R}) gl.TexParameteri(GL_TEXTURE_3D, wrap, GL_CLAMP_TO_EDGE);
+  gl.ActiveTexture(GL_TEXTURE0);
+}
+
 unsigned buildProgram(const Functions& gl, const std::string& vertexSource, const std::string& fragmentSource) {
   auto compile = [&](GLenum type, const std::string& src) {
     const GLuint sh = gl.CreateShader(type);

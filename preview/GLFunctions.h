@@ -26,14 +26,14 @@ struct Functions {
   X(PFNGLGETPROGRAMIVPROC, GetProgramiv) X(PFNGLGETPROGRAMINFOLOGPROC, GetProgramInfoLog)                            \
   X(PFNGLDELETEPROGRAMPROC, DeleteProgram) X(PFNGLUSEPROGRAMPROC, UseProgram)                                        \
   X(PFNGLBINDATTRIBLOCATIONPROC, BindAttribLocation) X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)             \
-  X(PFNGLUNIFORM1IPROC, Uniform1i) X(PFNGLUNIFORM1FPROC, Uniform1f) X(PFNGLUNIFORM2FPROC, Uniform2f) X(PFNGLUNIFORM3FVPROC, Uniform3fv)               \
+  X(PFNGLUNIFORM1IPROC, Uniform1i) X(PFNGLUNIFORM1FPROC, Uniform1f) X(PFNGLUNIFORM2FPROC, Uniform2f) X(PFNGLUNIFORM1FVPROC, Uniform1fv) X(PFNGLUNIFORM3FVPROC, Uniform3fv)               \
   X(PFNGLUNIFORM4FVPROC, Uniform4fv) X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                                  \
   X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays) X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                          \
   X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays) X(PFNGLGENBUFFERSPROC, GenBuffers) X(PFNGLBINDBUFFERPROC, BindBuffer) \
   X(PFNGLBUFFERDATAPROC, BufferData) X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                                        \
   X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer) X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)  \
   X(PFNGLDRAWELEMENTSPROC, DrawElements) X(PFNGLDRAWARRAYSPROC, DrawArrays) X(PFNGLUNIFORMMATRIX3FVPROC, UniformMatrix3fv) X(PFNGLDEPTHMASKPROC, DepthMask) X(PFNGLMULTIDRAWELEMENTSPROC, MultiDrawElements) X(PFNGLGENTEXTURESPROC, GenTextures) X(PFNGLBINDTEXTUREPROC, BindTexture)   \
-  X(PFNGLDELETETEXTURESPROC, DeleteTextures) X(PFNGLTEXIMAGE2DPROC, TexImage2D) X(PFNGLTEXPARAMETERIPROC, TexParameteri) \
+  X(PFNGLDELETETEXTURESPROC, DeleteTextures) X(PFNGLTEXIMAGE2DPROC, TexImage2D) X(PFNGLTEXIMAGE3DPROC, TexImage3D) X(PFNGLTEXPARAMETERIPROC, TexParameteri) \
   X(PFNGLTEXPARAMETERFPROC, TexParameterf) X(PFNGLGENERATEMIPMAPPROC, GenerateMipmap) X(PFNGLACTIVETEXTUREPROC, ActiveTexture) \
   X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers) X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                         \
   X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers) X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, FramebufferRenderbuffer)    \
@@ -52,6 +52,8 @@ struct Functions {
 // texture unit `unit`: bilinear, no mipmaps, clamped at the edges (lookup
 // tables whose domain ends at the edge texels' centres). Unit 0 is active after.
 void uploadFloatTable(const Functions& gl, unsigned& texture, GLenum unit, int width, int height, const float* rgba);
+// The same for a width x height x depth table (GL_TEXTURE_3D, trilinear).
+void uploadFloatTable3D(const Functions& gl, unsigned& texture, GLenum unit, int width, int height, int depth, const float* rgba);
 
 // Compiles and links a program from vertex and fragment sources; throws
 // std::runtime_error with the driver's log when either fails.

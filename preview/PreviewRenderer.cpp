@@ -12,6 +12,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "LobeTable.h"
+#include "NormalVariance.h"
 #include "nodes/common/Parallel.h"
 #include "PreviewShaders.h"
 
@@ -40,7 +41,7 @@ cv::Mat flipForUpload(const cv::Mat& m) {
 struct PreviewRenderer::Program {
   GLuint id = 0;
   GLint viewProj, model, cameraObj, lightObj, lightE, cxy, cz, n, normalMap, albedo, diffuseScale, exposure, toneMap, lobeTable, lobeTableScale, normalRepeat, albedoRepeat;
-  GLint scattering, scatteringCoord, curvatureScale, softenLevels;
+  GLint scattering, scatteringCoord, curvatureScale, softenLevels, lobeLayerCoord, lobeSpread, diffuseSpread, diffuseSpreadCoord;
 };
 
 PreviewRenderer::PreviewRenderer(const gl::ProcLoader& getProc) {
@@ -56,11 +57,12 @@ PreviewRenderer::PreviewRenderer(const gl::ProcLoader& getProc) {
   gl_.GenBuffers(2, buffers_);
   // A flat (0, 0, 1) normal map and a white albedo until real ones are set,
   // in half floats so that the flat normal is exact (8 bits would tilt it).
-  const float flat[3] = {0.5f, 0.5f, 1.0f}, white[3] = {1.0f, 1.0f, 1.0f};
+  // The flat normal's alpha, its spread (NormalVariance.h), is 0.
+  const float flat[4] = {0.5f, 0.5f, 1.0f, 0.0f}, white[4] = {1.0f, 1.0f, 1.0f, 1.0f};
   for (auto [tex, px] : {std::pair{&normalTex_, flat}, std::pair{&albedoTex_, white}}) {
     gl_.GenTextures(1, tex);
     gl_.BindTexture(GL_TEXTURE_2D, *tex);
-    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB16F, 1, 1, 0, GL_RGB, GL_FLOAT, px);
+    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA16F, 1, 1, 0, GL_RGBA, GL_FLOAT, px);
     gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   }
 }
@@ -74,6 +76,8 @@ PreviewRenderer::~PreviewRenderer() {
   if (spareNormalTex_) gl_.DeleteTextures(1, &spareNormalTex_);
   gl_.DeleteTextures(1, &albedoTex_);
   if (lobeTex_) gl_.DeleteTextures(1, &lobeTex_);
+  if (layeredLobeTex_) gl_.DeleteTextures(1, &layeredLobeTex_);
+  if (diffuseSpreadTex_) gl_.DeleteTextures(1, &diffuseSpreadTex_);
   if (scatteringTex_) gl_.DeleteTextures(1, &scatteringTex_);
   if (fboMsaa_) gl_.DeleteFramebuffers(1, &fboMsaa_);
   if (fboResolve_) gl_.DeleteFramebuffers(1, &fboResolve_);
@@ -127,7 +131,7 @@ void PreviewRenderer::setNormalMap(const cv::Mat& normals) {
     cv::Vec4b* out = rgba.ptr<cv::Vec4b>(rows - 1 - y);
     for (int x = 0; x < cols; ++x)
       out[x] = cv::Vec4b(cv::saturate_cast<uchar>(n[x][0] * 127.5f + 127.5f), cv::saturate_cast<uchar>(n[x][1] * 127.5f + 127.5f),
-                         cv::saturate_cast<uchar>(n[x][2] * 127.5f + 127.5f), 255);
+                         cv::saturate_cast<uchar>(n[x][2] * 127.5f + 127.5f), 0);  // alpha: no spread (NormalVariance.h)
   }
   // Two texture objects, the current map's and the one before it: the
   // editor alternates between a quarter-resolution proxy and the full map,
@@ -142,7 +146,7 @@ void PreviewRenderer::setNormalMap(const cv::Mat& normals) {
     if (!normalTex_) gl_.GenTextures(1, &normalTex_);
   }
   normalSize_ = rgba.size();
-  uploadMipmapped(normalTex_, GL_RGBA8, rgba);
+  uploadNormalMipmaps(normalTex_, rgba, normalMipLevels(normals));
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   if (anisotropy_ && anisotropyLevel_ > 1) gl_.TexParameterf(GL_TEXTURE_2D, kMaxAnisotropy, float(anisotropyLevel_));
@@ -186,13 +190,16 @@ void PreviewRenderer::setAlbedo(const cv::Mat& albedo) {
   ++uploads_;
 }
 
-// An 8-bit RGBA image (row 0 at the top) into `texture`, with mipmaps and
-// trilinear filtering; the texture stays bound for further parameters.
-void PreviewRenderer::uploadMipmapped(unsigned texture, unsigned internalFormat, const cv::Mat& up) {
+// The normal map's level 0 (RGBA8, rows bottom-up) and the levels below it
+// with their normals' spread in alpha (NormalVariance.h) into `texture`,
+// trilinear; the texture stays bound for further parameters.
+void PreviewRenderer::uploadNormalMipmaps(unsigned texture, const cv::Mat& level0, const std::vector<cv::Mat>& levels) {
   gl_.BindTexture(GL_TEXTURE_2D, texture);
   gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  gl_.TexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internalFormat), up.cols, up.rows, 0, GL_RGBA, GL_UNSIGNED_BYTE, up.data);
-  gl_.GenerateMipmap(GL_TEXTURE_2D);
+  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, level0.cols, level0.rows, 0, GL_RGBA, GL_UNSIGNED_BYTE, level0.data);
+  for (std::size_t i = 0; i < levels.size(); ++i)
+    gl_.TexImage2D(GL_TEXTURE_2D, GLint(i + 1), GL_RGBA8, levels[i].cols, levels[i].rows, 0, GL_RGBA, GL_UNSIGNED_BYTE, levels[i].data);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, GLint(levels.size()));
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
 }
@@ -200,8 +207,10 @@ void PreviewRenderer::uploadMipmapped(unsigned texture, unsigned internalFormat,
 // The pixel shader's lobes (LobeTable.h), rebuilt when the BRDF changes.
 void PreviewRenderer::updateLobeTable(const LafortuneBrdf& brdf) {
   if (lobeTableBuilds_ > 0 && brdf == lobeTableBrdf_) return;
-  const LobeTable t = tabulateLobes(brdf, kLobeTableSize);
+  const LobeTable t = tabulateLobes(brdf, kLobeTableSize, kLobeTableLayers);
+  // Layer 0 alone for the unwidened lobes (one bilinear fetch), all of them for specular anti-aliasing.
   gl::uploadFloatTable(gl_, lobeTex_, GL_TEXTURE2, t.size, t.size, t.log2Rgba.data());
+  gl::uploadFloatTable3D(gl_, layeredLobeTex_, GL_TEXTURE2, t.size, t.size, t.layers, t.log2Rgba.data());
   lobeTableBrdf_ = brdf;
   ++lobeTableBuilds_;
 }
@@ -209,7 +218,8 @@ void PreviewRenderer::updateLobeTable(const LafortuneBrdf& brdf) {
 PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
   const int lights = std::clamp(static_cast<int>(s.lights.size()), 1, 4);
   const bool soften = s.scattering && s.softenDiffuse && s.fineStructure;
-  const int index = 256 * (soften ? 1 : 0) + 128 * (s.scattering ? 1 : 0) + 64 * (environmentOn(s) ? 1 : 0) + 32 * (mikkTSpace_ ? 1 : 0) + 8 * (lights - 1) + (s.specular == SpecularMode::Pixel ? 4 : 0) +
+  const bool toksvig = toksvigOn(s);
+  const int index = 512 * (toksvig ? 1 : 0) + 256 * (soften ? 1 : 0) + 128 * (s.scattering ? 1 : 0) + 64 * (environmentOn(s) ? 1 : 0) + 32 * (mikkTSpace_ ? 1 : 0) + 8 * (lights - 1) + (s.specular == SpecularMode::Pixel ? 4 : 0) +
                     (s.fineStructure ? 2 : 0) + (s.output == PreviewOutput::Display ? 1 : 0);
   if (programs_[index]) return *programs_[index];
   std::string defines = "#version 330 core\n#define LIGHT_COUNT " + std::to_string(lights) + "\n";
@@ -220,6 +230,9 @@ PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
   if (environmentOn(s)) defines += "#define ENVIRONMENT\n";
   if (s.scattering) defines += "#define SCATTERING\n";
   if (soften) defines += "#define SOFTEN_DIFFUSE\n";
+  if (toksvig)
+    defines += "#define TOKSVIG\n#define NORMAL_VARIANCE_KNEE " + std::to_string(kNormalVarianceKnee) + "\n#define NORMAL_VARIANCE_LOG2_RANGE " +
+               std::to_string(std::log2(1.0 + double(kMaxNormalVariance) / double(kNormalVarianceKnee))) + "\n";
   auto p = std::make_unique<Program>();
   p->id = gl::buildProgram(gl_, defines + shaders::kLafortune + shaders::kVertex,
                            defines + shaders::kLobeTable + shaders::kToneMap + shaders::kEnvironment + shaders::kFragment);
@@ -245,6 +258,10 @@ PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
   p->scatteringCoord = loc("uScatteringCoord");
   p->curvatureScale = loc("uCurvatureScale");
   p->softenLevels = loc("uSoftenLevels");
+  p->lobeLayerCoord = loc("uLobeLayerCoord");
+  p->lobeSpread = loc("uLobeSpread");
+  p->diffuseSpread = loc("uDiffuseSpread");
+  p->diffuseSpreadCoord = loc("uScatteringCoordDiffuse");
   programs_[index] = std::move(p);
   return *programs_[index];
 }
@@ -320,7 +337,11 @@ void PreviewRenderer::draw(const PreviewSettings& s) {
   if (s.specular == SpecularMode::Pixel) {
     updateLobeTable(s.brdf);
     gl_.ActiveTexture(GL_TEXTURE2);
-    gl_.BindTexture(GL_TEXTURE_2D, lobeTex_);
+    if (toksvigOn(s)) {
+      gl_.BindTexture(GL_TEXTURE_3D, layeredLobeTex_);
+    } else {
+      gl_.BindTexture(GL_TEXTURE_2D, lobeTex_);
+    }
     gl_.Uniform1i(p.lobeTable, 2);
     gl_.Uniform1f(p.lobeTableScale, lobeTableScale(kLobeTableSize));
     gl_.ActiveTexture(GL_TEXTURE0);
@@ -343,6 +364,28 @@ void PreviewRenderer::draw(const PreviewSettings& s) {
     gl_.ActiveTexture(GL_TEXTURE0);
   }
   if (environmentOn(s)) environment_.bindForShading(p.id, s.brdf, s.environment);
+  if (toksvigOn(s)) {
+    // The map's alpha (the encoded variance) to the layers' texel centres, for the lobes and the diffuse.
+    const float layers = float(kLobeTableLayers);
+    gl_.Uniform2f(p.lobeLayerCoord, (layers - 1.0f) / layers, 0.5f / layers);
+    if (!diffuseSpreadTex_) {
+      static const DiffuseSpreadTable table = tabulateDiffuseSpread(kDiffuseSpreadSize, kLobeTableLayers);
+      gl::uploadFloatTable(gl_, diffuseSpreadTex_, GL_TEXTURE6, table.size, table.layers, table.rgba.data());
+    }
+    gl_.ActiveTexture(GL_TEXTURE6);
+    gl_.BindTexture(GL_TEXTURE_2D, diffuseSpreadTex_);
+    gl_.Uniform1i(p.diffuseSpread, 6);
+    const float w = float(kDiffuseSpreadSize);
+    gl_.Uniform2f(p.diffuseSpreadCoord, 0.5f * (w - 1.0f) / w, 0.5f);
+    gl_.ActiveTexture(GL_TEXTURE0);
+    // The environment's lobes widen too: each by its green channel's spread x exponent (LobeTable.h).
+    std::array<float, 3> spread{};
+    for (int i = 0; i < 3; ++i) {
+      const LafortuneLobe& l = s.brdf.lobes[std::size_t(i)];
+      spread[std::size_t(i)] = lobeSpread(l.cxy.y, l.cz.y) * (l.n.x + l.n.y + l.n.z) / 3.0f;
+    }
+    gl_.Uniform1fv(p.lobeSpread, 3, spread.data());
+  }
   gl_.BindVertexArray(vao_);
   // The model matrix is the identity: the camera is already in object space.
   const std::vector<glm::ivec2> runs =

@@ -88,6 +88,13 @@ struct PreviewSettings {
   float meshUnitMm = 1000.0f;
   bool softenDiffuse = true;
   float softenLevels = 2.0f;
+  // Specular anti-aliasing (Toksvig 2005; NormalVariance.h, LobeTable.h):
+  // where the normal map is minified, each pixel-shaded lobe widens by the
+  // spread of the normals its footprint averages, so that distant skin keeps
+  // the broader, dimmer highlight its fine structure gives up close instead
+  // of turning sharp and shiny; the diffuse takes the normals' mean length
+  // and spread too. With fine structure; the lobes' part with Pixel specular.
+  bool specularAntialiasing = true;
 };
 
 class PreviewRenderer {
@@ -121,7 +128,7 @@ public:
   void draw(const PreviewSettings& settings);
 
   int uploads() const { return uploads_; }  // mesh, normal-map and albedo uploads so far
-  // How often the pixel lobes' table (LobeTable.h, 1 MiB) was built: once,
+  // How often the pixel lobes' table (LobeTable.h: 1 MiB, and 16 MiB with its variance layers) was built: once,
   // then on each BRDF edit; light, camera and other edits reuse it.
   int lobeTableBuilds() const { return lobeTableBuilds_; }
   // Anisotropic filtering of the normal map (1 = trilinear only, the default:
@@ -137,14 +144,15 @@ private:
   struct Program;
   Program& program(const PreviewSettings& s);
   void ensureTarget(const PreviewSettings& s);
-  // RGBA8 rows already bottom-up (flipForUpload), then every mip level by the driver.
-  void uploadMipmapped(unsigned texture, unsigned internalFormat, const cv::Mat& flippedRgba8);
+  // RGBA8 rows already bottom-up, level 0 then normalMipLevels' levels.
+  void uploadNormalMipmaps(unsigned texture, const cv::Mat& level0, const std::vector<cv::Mat>& levels);
+  static bool toksvigOn(const PreviewSettings& s) { return s.specularAntialiasing && s.fineStructure; }
   void updateLobeTable(const LafortuneBrdf& brdf);
   bool environmentOn(const PreviewSettings& s) const { return s.environment.enabled && environment_.ready(); }
 
   gl::Functions gl_;
   EnvironmentPass environment_{gl_};
-  std::array<std::unique_ptr<Program>, 512> programs_;  // soften x scattering x environment x basis x lights x specular x fine x output
+  std::array<std::unique_ptr<Program>, 1024> programs_;  // toksvig x soften x scattering x environment x basis x lights x specular x fine x output
   unsigned scatteringTex_ = 0;  // SkinScattering.h's table, uploaded at the first frame that scatters
   bool mikkTSpace_ = false;  // the mesh's frames are MikkTSpace (BASIS_MIKKTSPACE), not texture-space
   unsigned vao_ = 0, buffers_[3] = {0, 0, 0};
@@ -162,7 +170,9 @@ private:
   int uploads_ = 0;
   static constexpr int kLobeTableSize = 256;
   static constexpr int kScatteringTableWidth = 256, kScatteringTableHeight = 32;
-  unsigned lobeTex_ = 0;
+  unsigned lobeTex_ = 0, layeredLobeTex_ = 0;  // the lobes' table: layer 0 (2D) and every layer (3D)
+  unsigned diffuseSpreadTex_ = 0;              // LobeTable.h's DiffuseSpreadTable, at the first frame that needs it
+  static constexpr int kDiffuseSpreadSize = 256;
   LafortuneBrdf lobeTableBrdf_;
   int lobeTableBuilds_ = 0;
   bool anisotropy_ = false;

@@ -1,6 +1,8 @@
 #pragma once
 // GLSL 3.30 core sources of the preview, specialised by #defines:
-// SPECULAR_VERTEX or SPECULAR_PIXEL, FINE_STRUCTURE, DISPLAY_OUTPUT, ENVIRONMENT
+// SPECULAR_VERTEX or SPECULAR_PIXEL, FINE_STRUCTURE, DISPLAY_OUTPUT, TOKSVIG
+// (specular anti-aliasing: the pixel lobes and the environment's widened by
+// the normal map's spread, PreviewSettings::specularAntialiasing), ENVIRONMENT
 // (image-based lighting added to the lights, kEnvironment),
 // BASIS_MIKKTSPACE (a tangent-space map shaded as Blender, Unreal and glTF
 // clients do: the map's normal is taken through the interpolated,
@@ -70,6 +72,9 @@ uniform vec3 uLobeShape[3];  // the lobe's green C_xy, green C_z, and its cube l
 uniform mat3 uEnvRotation;
 uniform float uEnvIntensity;
 uniform vec2 uLobeAlbedoCoord;  // n.v to the table's coordinate: scale, offset
+#ifdef TOKSVIG
+uniform float uLobeSpread[3];  // per lobe: LobeTable.h's spread x the mean exponent
+#endif
 vec3 environmentDiffuse(vec3 N) {
   vec3 n = uEnvRotation * N;
   vec3 e = uIrradianceSH[0] * 0.282095 + uIrradianceSH[1] * (0.488603 * n.y) + uIrradianceSH[2] * (0.488603 * n.z) +
@@ -88,7 +93,13 @@ vec3 environmentSpecular(vec3 N, vec3 V) {
     // The peak, lifted to just above the horizon when it lies below (cube lookups need no normalising).
     vec3 d = w - wn * N + max(wn, 0.05 * length(w) + 1e-6) * N;
     vec3 a = texture(uLobeAlbedo, vec2(vz * uLobeAlbedoCoord.x + uLobeAlbedoCoord.y, (float(i) + 0.5) / 3.0)).rgb;
-    s += a * textureLod(uEnvironment, uEnvRotation * d, uLobeShape[i].z).rgb;
+#if defined(TOKSVIG) && defined(SPECULAR_PIXEL)
+    // Widened as the lights' lobes are: the exponent n / (1 + spread n s2) is a cube level 0.5 log2(1 + spread n s2) coarser.
+    float level = uLobeShape[i].z + 0.5 * log2(1.0 + uLobeSpread[i] * gNormalVariance);
+#else
+    float level = uLobeShape[i].z;
+#endif
+    s += a * textureLod(uEnvironment, uEnvRotation * d, level).rgb;
   }
   return s;
 }
@@ -124,14 +135,30 @@ void main() {
 }
 )";
 
-// The per-pixel lobes, from the table LobeTable.h describes.
+// The per-pixel lobes, from the table LobeTable.h describes; with TOKSVIG,
+// from its layers at the normal map's spread (gNormalSpread: the map's
+// alpha, the encoded variance NormalVariance.h describes, set by main).
 inline constexpr const char* kLobeTable = R"(
-uniform sampler2D uLobeTable;
 uniform float uLobeTableScale;
+#ifdef TOKSVIG
+uniform sampler3D uLobeTable;
+uniform vec2 uLobeLayerCoord;  // the encoded variance to the layers' coordinate: scale, offset
+uniform sampler2D uDiffuseSpread;       // LobeTable.h's DiffuseSpreadTable
+uniform vec2 uScatteringCoordDiffuse;  // N.L to its columns: scale, offset
+float gNormalSpread = 0.0;    // the encoded variance
+float gNormalVariance = 0.0;  // s2 itself (NormalVariance.h's decoding)
+vec3 lafortuneTabulated(vec3 u, vec3 v, vec3 n) {
+  float cosine = dot(u, v), mirror = 2.0 * dot(u, n) * dot(v, n) - cosine;
+  vec3 at = vec3(vec2(cosine, mirror) * uLobeTableScale + 0.5, gNormalSpread * uLobeLayerCoord.x + uLobeLayerCoord.y);
+  return exp2(texture(uLobeTable, at).rgb);
+}
+#else
+uniform sampler2D uLobeTable;
 vec3 lafortuneTabulated(vec3 u, vec3 v, vec3 n) {
   float cosine = dot(u, v), mirror = 2.0 * dot(u, n) * dot(v, n) - cosine;
   return exp2(texture(uLobeTable, vec2(cosine, mirror) * uLobeTableScale + 0.5).rgb);
 }
+#endif
 )";
 
 inline constexpr const char* kVertex = R"(
@@ -228,7 +255,17 @@ vec3 albedoLinear(vec3 e) {
 }
 void main() {
 #ifdef FINE_STRUCTURE
-  vec3 t = texture(uNormalMap, vUv * uNormalRepeat).xyz * 2.0 - 1.0;
+  vec4 texel = texture(uNormalMap, vUv * uNormalRepeat);
+  vec3 t = texel.xyz * 2.0 - 1.0;
+  // Where the map is minified, the diffuse sees the mean of the normals the
+  // texel covers: shorter than one (|N| = 1 / (1 + s2)) for the environment
+  // and the scattered light, the spread table for the lights.
+  float diffuseLength = 1.0;
+#ifdef TOKSVIG
+  gNormalSpread = texel.a;
+  gNormalVariance = NORMAL_VARIANCE_KNEE * (exp2(gNormalSpread * NORMAL_VARIANCE_LOG2_RANGE) - 1.0);
+  diffuseLength = 1.0 / (1.0 + gNormalVariance);
+#endif
 #ifdef BASIS_MIKKTSPACE
   vec3 B = vSign * cross(vN, vT);
 #else
@@ -237,6 +274,7 @@ void main() {
   vec3 N = normalize(t.x * vT + t.y * B + t.z * vN);
 #else
   vec3 N = normalize(vN);
+  float diffuseLength = 1.0;
 #endif
   vec3 V = normalize(uCameraObj - vPosition);
   vec3 albedo = albedoLinear(texture(uAlbedo, vUv * uAlbedoRepeat).rgb);
@@ -259,8 +297,15 @@ void main() {
     float ndl = dot(N, L);
 #ifdef SCATTERING
     // Scattered light reaches past the terminator: the diffuse is read down to N.L = -1.
-    c += albedo * (uDiffuseScale / 3.14159265) * uLightE[i] *
+    c += albedo * (uDiffuseScale / 3.14159265 * diffuseLength) * uLightE[i] *
          texture(uScattering, vec2(dot(Nd, L) * uScatteringCoord.x + uScatteringCoord.y, scatterY)).rgb;
+#ifdef SPECULAR_PIXEL
+    if (ndl > 0.0) c += lafortuneTabulated(L, V, N) * uLightE[i] * ndl;
+#endif
+#elif defined(TOKSVIG)
+    // The clamped cosine over the texel's spread of normals reaches past the mean's terminator.
+    c += albedo * (uDiffuseScale / 3.14159265) * uLightE[i] *
+         texture(uDiffuseSpread, vec2(ndl * uScatteringCoordDiffuse.x + uScatteringCoordDiffuse.y, gNormalSpread * uLobeLayerCoord.x + uLobeLayerCoord.y)).r;
 #ifdef SPECULAR_PIXEL
     if (ndl > 0.0) c += lafortuneTabulated(L, V, N) * uLightE[i] * ndl;
 #endif
@@ -283,7 +328,7 @@ void main() {
 #else
   vec3 specularNormal = N;
 #endif
-  c += uEnvIntensity * (albedo * (uDiffuseScale / 3.14159265) * environmentDiffuse(N) + environmentSpecular(specularNormal, V));
+  c += uEnvIntensity * (albedo * (uDiffuseScale / 3.14159265 * diffuseLength) * environmentDiffuse(N) + environmentSpecular(specularNormal, V));
 #endif
   c *= uExposure;
   fragColor = outputColour(c);

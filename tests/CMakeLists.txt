@@ -70,6 +70,7 @@ skingraph_test(test_preview
     preview/test_environment_preview.cpp
     preview/test_cluster_culling.cpp
     preview/test_mikktspace_preview.cpp
+    preview/test_specular_antialiasing.cpp
   LIBS skingraph_nodes skingraph_preview_headless OpenEXR::IlmThread)
 
 skingraph_test(test_app

@@ -16,6 +16,7 @@ PreviewSettings previewSettingsFromParams(const ParamSet& p) {
   s.scattering = p.getBool("scattering");
   s.softenDiffuse = p.getBool("soften_diffuse");
   s.meshUnitMm = static_cast<float>(p.getFloat("mesh_unit_mm"));
+  s.specularAntialiasing = p.getBool("specular_antialiasing");
   for (int i = 0; i < 3; ++i) {
     const std::string k = "lobe" + std::to_string(i);
     s.brdf.lobes[i] = {glm::vec3(p.getVec3(k + "_cxy")), glm::vec3(p.getVec3(k + "_cz")), glm::vec3(p.getVec3(k + "_n"))};
@@ -44,6 +45,7 @@ NodeTypeInfo makeLafortuneViewNode() {
   t.name = "LafortuneView";
   t.category = "Render";
   t.farmJob = true;
+  t.version = 2;  // 2: specular anti-aliasing (the normal map's spread widens the lobes where it is minified)
   t.doc = "Renders the mesh with texture-space bump mapping and the 3-lobe Lafortune skin BRDF (OpenGL, headless).";
   t.inputs = {
       {"mesh", {ValueType::Mesh}, true, false, "the head"},
@@ -71,6 +73,12 @@ NodeTypeInfo makeLafortuneViewNode() {
       ParamSpec::real("mesh_unit_mm", 1000.0, 0.001, 1e6, "with scattering: millimetres per mesh unit (the heads are in metres)")
           .labelled("Mesh unit (mm)")
           .shownWhen("scattering", {"true"}),
+      ParamSpec::boolean("specular_antialiasing", true,
+                         "Toksvig specular anti-aliasing: where the normal map is minified, the lobes widen by the spread of "
+                         "the normals a pixel averages, so distant skin keeps the highlight its fine structure gives up close "
+                         "(off: plain mip-mapped normals, sharper and shinier with distance)")
+          .labelled("Specular anti-aliasing")
+          .shownWhen("fine_structure", {"true"}),
   };
   for (int i = 0; i < 3; ++i) {
     const std::string k = "lobe" + std::to_string(i);
@@ -99,7 +107,7 @@ NodeTypeInfo makeLafortuneViewNode() {
     const std::string& n = spec.name;
     spec.group = n == "width" || n == "height" || n == "samples"                ? "Image"
                  : n == "specular" || n == "fine_structure" || n == "diffuse_scale" || n == "scattering" || n == "soften_diffuse" ||
-                           n == "mesh_unit_mm"
+                           n == "mesh_unit_mm" || n == "specular_antialiasing"
                      ? "Shading"
                  : n.rfind("lobe", 0) == 0                                          ? "BRDF lobes (measured skin)"
                  : n.rfind("light1", 0) == 0                                        ? "Light 1"
