@@ -71,6 +71,17 @@ void BM_Frame1280x720(benchmark::State& state) {
 }
 BENCHMARK(BM_Frame1280x720)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The same frame with specular anti-aliasing (the default, above) off: plain
+// mip-mapped normals, the 2D lobe table, Lambert's clamped cosine.
+void BM_Frame1280x720WithoutSpecularAntialiasing(benchmark::State& state) {
+  PreviewSettings s = frame(1280, 720);
+  s.specularAntialiasing = false;
+  scene().renderer->renderFrame(s);
+  for (auto _ : state) scene().renderer->renderFrame(s);
+  state.counters["fps"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Frame1280x720WithoutSpecularAntialiasing)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // The same frame with pre-integrated scattering (SkinScattering.h), with and
 // without the softened diffuse normal (a second normal-map fetch).
 void BM_Frame1280x720Scattering(benchmark::State& state) {
@@ -191,6 +202,13 @@ void BM_TabulateLobes256(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(tabulateLobes(skin, 256));
 }
 BENCHMARK(BM_TabulateLobes256)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// With the specular anti-aliasing's variance layers (each a convolution about the mirror direction).
+void BM_TabulateLobes256Layered(benchmark::State& state) {
+  const LafortuneBrdf skin = LafortuneBrdf::measuredSkin();
+  for (auto _ : state) benchmark::DoNotOptimize(tabulateLobes(skin, 256, kLobeTableLayers));
+}
+BENCHMARK(BM_TabulateLobes256Layered)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

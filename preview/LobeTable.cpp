@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
 
 #include <opencv2/core.hpp>
 
@@ -51,7 +54,11 @@ double besselI0Scaled(double x) {
 // The angles at which the lobes are sampled for the convolution: uniform in
 // angle (the table's rows are uniform in cosine, 7 degrees apart next to the
 // mirror direction, where skin's sharp lobe is 7 degrees wide).
-constexpr int kConvolutionAngles = 384;
+constexpr int kConvolutionAngles = 256;
+// The widened layers vary slowly along u.v (their log2 is nearly linear in
+// it, within 2e-4 between these columns for skin's sharp lobe): they are
+// convolved at this many columns and interpolated to the table's.
+constexpr int kLayerColumns = 64;
 
 // The weights over the sampled angles t' of a von Mises-Fisher kernel of
 // concentration kappa about a direction at angle t, for functions of the
@@ -71,27 +78,65 @@ void vonMisesFisherWeights(double t, double kappa, std::vector<double>& weights)
   for (double& w : weights) w = w < 1e-7 * largest ? 0.0 : w / total;
 }
 
-// One layer: for each row's mirror cosine cos t, the kernel over the sampled
-// angles t', applied to every column and channel at once.
-void convolveLayer(const std::vector<float>& samples, int size, float variance, float* out) {
-  const double kappa = 1.0 / (4.0 * double(variance));
+// The kernels of every widened layer's rows (they depend on the table's
+// shape only, not on the BRDF): built once per shape, then shared.
+struct LayerKernels {
+  std::vector<float> weights;  // (layers - 1) x size x kConvolutionAngles
+  std::vector<std::pair<int, int>> spans;  // per layer and row: the angles with a non-zero weight
+};
+
+const LayerKernels& layerKernels(int size, int layers) {
+  static std::mutex mutex;
+  static std::map<std::pair<int, int>, std::unique_ptr<LayerKernels>> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  std::unique_ptr<LayerKernels>& k = cache[{size, layers}];
+  if (k) return *k;
+  k = std::make_unique<LayerKernels>();
+  k->weights.assign(std::size_t(layers - 1) * size * kConvolutionAngles, 0.0f);
+  k->spans.assign(std::size_t(layers - 1) * size, {0, 0});
   const double step = 2.0 / double(size - 1);
-  const int width = 3 * size;
-  skg::parallelFor(cv::Range(0, size), [&](const cv::Range& rows) {
-    std::vector<double> weights;
-    std::vector<float> acc(static_cast<std::size_t>(width));
-    for (int r = rows.start; r < rows.end; ++r) {
-      vonMisesFisherWeights(std::acos(std::clamp(-1.0 + step * double(r), -1.0, 1.0)), kappa, weights);
-      std::fill(acc.begin(), acc.end(), 0.0f);
+  skg::parallelFor(cv::Range(0, (layers - 1) * size), [&](const cv::Range& rows) {
+    std::vector<double> w;
+    for (int lr = rows.start; lr < rows.end; ++lr) {
+      const int layer = 1 + lr / size, r = lr % size;
+      vonMisesFisherWeights(std::acos(std::clamp(-1.0 + step * double(r), -1.0, 1.0)), 1.0 / (4.0 * double(lobeTableLayerVariance(layer, layers))), w);
+      int first = kConvolutionAngles, last = 0;
       for (int j = 0; j < kConvolutionAngles; ++j) {
-        if (weights[std::size_t(j)] == 0.0) continue;  // far outside the kernel
-        const float w = float(weights[std::size_t(j)]);
-        const float* h = &samples[std::size_t(j) * std::size_t(width)];
-        for (int k = 0; k < width; ++k) acc[std::size_t(k)] += w * h[k];
+        k->weights[std::size_t(lr) * kConvolutionAngles + j] = float(w[std::size_t(j)]);
+        if (w[std::size_t(j)] != 0.0) first = std::min(first, j), last = j + 1;
       }
-      float* row = out + std::size_t(r) * size * 4;
-      for (int c = 0; c < size; ++c)
-        for (int ch = 0; ch < 3; ++ch) row[4 * c + ch] = storedLog2(acc[std::size_t(3 * c + ch)]);
+      k->spans[std::size_t(lr)] = {first, std::max(first, last)};
+    }
+  });
+  return *k;
+}
+
+// Every widened layer: for each row's mirror cosine, its kernel applied to
+// the lobes sampled at the kernel's angles (all columns and channels of a
+// row at once), then the columns interpolated in log2 to the table's.
+void convolveLayers(const std::vector<float>& samples, const LayerKernels& kernels, LobeTable& t) {
+  const int size = t.size, width = 3 * kLayerColumns;
+  skg::parallelFor(cv::Range(0, (t.layers - 1) * size), [&](const cv::Range& rows) {
+    std::vector<float> acc(static_cast<std::size_t>(width)), logs(static_cast<std::size_t>(width));
+    for (int lr = rows.start; lr < rows.end; ++lr) {
+      const float* w = &kernels.weights[std::size_t(lr) * kConvolutionAngles];
+      const auto [first, last] = kernels.spans[std::size_t(lr)];
+      std::fill(acc.begin(), acc.end(), 0.0f);
+      for (int j = first; j < last; ++j) {
+        const float* h = &samples[std::size_t(j) * std::size_t(width)];
+        for (int k = 0; k < width; ++k) acc[std::size_t(k)] += w[j] * h[k];
+      }
+      for (int k = 0; k < width; ++k) logs[std::size_t(k)] = storedLog2(acc[std::size_t(k)]);
+      float* row = &t.log2Rgba[(std::size_t(size) + std::size_t(lr)) * size * 4];
+      for (int c = 0; c < size; ++c) {
+        const float x = float(c) * float(kLayerColumns - 1) / float(size - 1);
+        const int x0 = std::min(int(x), kLayerColumns - 2);
+        const float f = x - float(x0);
+        for (int ch = 0; ch < 3; ++ch) {
+          const float a = logs[std::size_t(3 * x0 + ch)], b = logs[std::size_t(3 * (x0 + 1) + ch)];
+          row[4 * c + ch] = a + f * (b - a);
+        }
+      }
     }
   });
 }
@@ -113,18 +158,15 @@ LobeTable tabulateLobes(const LafortuneBrdf& brdf, int size, int layers) {
     }
   });
   if (t.layers == 1) return t;
-  // The lobes at the convolution's angles, every column and channel of a row together.
-  std::vector<float> samples(std::size_t(kConvolutionAngles) * 3 * size);
-  skg::parallelFor(cv::Range(0, kConvolutionAngles), [&](const cv::Range& rows) {
-    for (int j = rows.start; j < rows.end; ++j) {
-      const float mirror = std::cos((float(j) + 0.5f) * 3.14159265f / kConvolutionAngles);
-      for (int c = 0; c < size; ++c)
-        for (int ch = 0; ch < 3; ++ch)
-          samples[(std::size_t(j) * size + c) * 3 + ch] = lobeSum(brdf, ch, -1.0f + step * float(c), mirror);
-    }
-  });
-  for (int layer = 1; layer < t.layers; ++layer)
-    convolveLayer(samples, size, lobeTableLayerVariance(layer, t.layers), &t.log2Rgba[std::size_t(layer) * size * size * 4]);
+  // The lobes at the convolution's angles and the layers' columns, a row's columns and channels together.
+  std::vector<float> samples(std::size_t(kConvolutionAngles) * 3 * kLayerColumns);
+  const float columnStep = 2.0f / float(kLayerColumns - 1);
+  for (int j = 0; j < kConvolutionAngles; ++j) {
+    const float mirror = std::cos((float(j) + 0.5f) * 3.14159265f / kConvolutionAngles);
+    for (int c = 0; c < kLayerColumns; ++c)
+      for (int ch = 0; ch < 3; ++ch) samples[(std::size_t(j) * kLayerColumns + c) * 3 + ch] = lobeSum(brdf, ch, -1.0f + columnStep * float(c), mirror);
+  }
+  convolveLayers(samples, layerKernels(size, t.layers), t);
   return t;
 }
 
