@@ -1,6 +1,7 @@
 #include "NormalVariance.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace skg {
@@ -27,7 +28,19 @@ cv::Mat halve(const cv::Mat& means) {
   for (int y = 0; y < h; ++y) {
     const int y0 = std::min(2 * y, means.rows - 1), y1 = (y + 1 == h) ? means.rows : std::min(2 * y + 2, means.rows);
     cv::Vec3f* o = out.ptr<cv::Vec3f>(y);
-    for (int x = 0; x < w; ++x) {
+    const bool twoRows = y1 - y0 == 2;
+    // The common case, a 2x2 block, without the general loop's bounds.
+    const int inner = twoRows ? (means.cols % 2 == 0 ? w : w - 1) : 0;
+    if (twoRows) {
+      const float* a = means.ptr<float>(y0);
+      const float* b = means.ptr<float>(y0 + 1);
+      for (int x = 0; x < inner; ++x) {
+        const int i = 6 * x;
+        o[x] = cv::Vec3f(0.25f * (a[i] + a[i + 3] + b[i] + b[i + 3]), 0.25f * (a[i + 1] + a[i + 4] + b[i + 1] + b[i + 4]),
+                         0.25f * (a[i + 2] + a[i + 5] + b[i + 2] + b[i + 5]));
+      }
+    }
+    for (int x = inner; x < w; ++x) {
       const int x0 = std::min(2 * x, means.cols - 1), x1 = (x + 1 == w) ? means.cols : std::min(2 * x + 2, means.cols);
       cv::Vec3f sum(0, 0, 0);
       for (int yy = y0; yy < y1; ++yy) {
@@ -40,18 +53,36 @@ cv::Mat halve(const cv::Mat& means) {
   return out;
 }
 
+// The alpha code of a mean of unit normals, looked up by sqrt(1 - |mean|):
+// fine where the variance is small, without a logarithm per texel.
+class VarianceCodes {
+public:
+  VarianceCodes() {
+    for (int i = 0; i < kSize; ++i) {
+      const float q = float(i) / float(kSize - 1), length = 1.0f - q * q;
+      codes_[std::size_t(i)] = cv::saturate_cast<uchar>(encodeNormalVariance(toksvigVariance(length)) * 255.0f);
+    }
+  }
+  uchar operator()(float length) const {
+    const float q = std::sqrt(std::clamp(1.0f - length, 0.0f, 1.0f));
+    return codes_[std::size_t(q * float(kSize - 1) + 0.5f)];
+  }
+
+private:
+  static constexpr int kSize = 4096;
+  std::array<uchar, kSize> codes_{};
+};
+
 cv::Mat encode(const cv::Mat& means) {
+  static const VarianceCodes codes;
   const int rows = means.rows, cols = means.cols;
   cv::Mat rgba(rows, cols, CV_8UC4);
   for (int y = 0; y < rows; ++y) {
     const cv::Vec3f* m = means.ptr<cv::Vec3f>(y);
     cv::Vec4b* out = rgba.ptr<cv::Vec4b>(rows - 1 - y);
-    for (int x = 0; x < cols; ++x) {
-      const float length = std::sqrt(m[x].dot(m[x]));
+    for (int x = 0; x < cols; ++x)
       out[x] = cv::Vec4b(cv::saturate_cast<uchar>(m[x][0] * 127.5f + 127.5f), cv::saturate_cast<uchar>(m[x][1] * 127.5f + 127.5f),
-                         cv::saturate_cast<uchar>(m[x][2] * 127.5f + 127.5f),
-                         cv::saturate_cast<uchar>(encodeNormalVariance(toksvigVariance(length)) * 255.0f));
-    }
+                         cv::saturate_cast<uchar>(m[x][2] * 127.5f + 127.5f), codes(std::sqrt(m[x].dot(m[x]))));
   }
   return rgba;
 }
