@@ -71,16 +71,16 @@ void BM_Frame1280x720(benchmark::State& state) {
 }
 BENCHMARK(BM_Frame1280x720)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The same frame with specular anti-aliasing (the default, above) off: plain
+// The frames above with specular anti-aliasing (the default) off: plain
 // mip-mapped normals, the 2D lobe table, Lambert's clamped cosine.
-void BM_Frame1280x720WithoutSpecularAntialiasing(benchmark::State& state) {
-  PreviewSettings s = frame(1280, 720);
+void BM_FrameWithoutSpecularAntialiasing(benchmark::State& state) {
+  PreviewSettings s = frame(int(state.range(0)), int(state.range(1)));
   s.specularAntialiasing = false;
   scene().renderer->renderFrame(s);
   for (auto _ : state) scene().renderer->renderFrame(s);
   state.counters["fps"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Frame1280x720WithoutSpecularAntialiasing)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FrameWithoutSpecularAntialiasing)->Args({1280, 720})->Args({640, 480})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The same frame with pre-integrated scattering (SkinScattering.h), with and
 // without the softened diffuse normal (a second normal-map fetch).

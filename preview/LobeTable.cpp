@@ -54,11 +54,11 @@ double besselI0Scaled(double x) {
 // The angles at which the lobes are sampled for the convolution: uniform in
 // angle (the table's rows are uniform in cosine, 7 degrees apart next to the
 // mirror direction, where skin's sharp lobe is 7 degrees wide).
-constexpr int kConvolutionAngles = 256;
+constexpr int kConvolutionAngles = 128;
 // The widened layers vary slowly along u.v (their log2 is nearly linear in
-// it, within 2e-4 between these columns for skin's sharp lobe): they are
+// it, within 1e-3 between these columns for skin's sharp lobe): they are
 // convolved at this many columns and interpolated to the table's.
-constexpr int kLayerColumns = 64;
+constexpr int kLayerColumns = 32;
 
 // The weights over the sampled angles t' of a von Mises-Fisher kernel of
 // concentration kappa about a direction at angle t, for functions of the
