@@ -28,6 +28,7 @@ target_sources(skingraph_nodes PRIVATE
   capture/LightRig.cpp
   capture/PhotoSetLoader.cpp
   capture/PhotometricStereo.cpp
+  capture/NormalInpainting.cpp
   capture/RobustPixel.cpp
 )
 target_sources(skingraph_nodes PRIVATE

@@ -1,5 +1,7 @@
 #include "PhotometricStereo.h"
 
+#include "NormalInpainting.h"
+
 #include "RobustPixel.h"
 #include "nodes/common/Parallel.h"
 
@@ -269,13 +271,32 @@ glm::vec3 lightAt(const PhotoLight& light, float px, float py, cv::Size size, fl
   return d / std::sqrt(d2);
 }
 
+namespace {
+
+// What both solvers end with: colour albedo where solved, the confidence,
+// and the unsolved pixels of the mask filled from their neighbours.
+void finishResult(const PhotoSetValue& p, PhotometricResult& r) {
+  const cv::Mat region = maskOrAll(p);
+  cv::Mat solved;
+  cv::compare(r.albedo, 0.0, solved, cv::CMP_GT);
+  solved &= r.mask;
+  r.mask = solved;
+  if (p.channels() == 3) fitColourAlbedo(p, r, nullptr);
+  r.confidence = fitConfidence(r.residual, r.albedo, solved);
+  r.filled = inpaintNormals(r.normals, solved, region);
+  fillFromNeighbours(r.albedo, solved, region);
+  r.mask = region;
+}
+
+}  // namespace
+
 PhotometricResult solveLeastSquares(const PhotoSetValue& p) {
   const std::vector<cv::Mat> gray = grayPhotos(p);
   PhotometricResult r = anyPointLight(p) ? perPixelSolve(p, gray, [](const PixelSamples& s, double g[3], double* rms) {
     return fitPixel(s, g, rms);
   })
                                          : leastSquaresDirectional(p, gray);
-  if (p.channels() == 3) fitColourAlbedo(p, r, nullptr);
+  finishResult(p, r);
   return r;
 }
 
@@ -337,7 +358,7 @@ PhotometricResult solveRobust(const PhotoSetValue& p, const RobustOptions& o) {
   const int n = static_cast<int>(gray.size());
   if (n <= SubsetInverses::kMaxLights && !anyPointLight(p)) {
     PhotometricResult r = robustDirectional(p, gray, o);
-    if (p.channels() == 3) fitColourAlbedo(p, r, nullptr);
+    finishResult(p, r);
     return r;
   }
   struct Robust {
@@ -411,7 +432,7 @@ PhotometricResult solveRobust(const PhotoSetValue& p, const RobustOptions& o) {
     }
   } robust{o, n, o.highlightHalfAngleDeg > 0 ? std::cos(o.highlightHalfAngleDeg * CV_PI / 180.0) : 2.0};
   PhotometricResult r = perPixelSolve(p, gray, [&](PixelSamples& s, double g[3], double* rms) { return robust.solve(s, g, rms); });
-  if (p.channels() == 3) fitColourAlbedo(p, r, nullptr);
+  finishResult(p, r);
   return r;
 }
 

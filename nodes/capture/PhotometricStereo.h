@@ -17,11 +17,17 @@
 
 namespace skg {
 
+// Pixels of the photo set's mask that could not be solved (fewer than three
+// usable samples, or no light at all) are filled from their neighbours
+// (NormalInpainting.h: normals and albedo), never set flat, and have
+// confidence 0.
 struct PhotometricResult {
-  cv::Mat normals;   // CV_32FC3 unit; (0, 0, 1) outside the mask or where invalid
-  cv::Mat albedo;    // CV_32FC1 or CV_32FC3 (one per photo channel); 0 outside the mask
-  cv::Mat residual;  // CV_32FC1: RMS of the fit over the samples used
-  cv::Mat mask;      // CV_8UC1: 255 where the normal was determined
+  cv::Mat normals;     // CV_32FC3 unit; (0, 0, 1) outside the mask
+  cv::Mat albedo;      // CV_32FC1 or CV_32FC3 (one per photo channel); 0 outside the mask
+  cv::Mat residual;    // CV_32FC1: RMS of the fit over the samples used (0 where filled)
+  cv::Mat mask;        // CV_8UC1: the photo set's mask (255 everywhere without one)
+  cv::Mat confidence;  // CV_32FC1: fitConfidence (NormalInpainting.h) where solved, 0 where filled or outside
+  int filled = 0;      // how many pixels were filled from their neighbours
 };
 
 // Least squares over every light. When all lights are directional the 3xN

@@ -11,12 +11,18 @@ NodeTypeInfo makePhotometricStereoNode() {
   NodeTypeInfo t;
   t.name = "PhotometricStereo";
   t.category = "Capture";
+  t.version = 2;  // 2: unsolved pixels filled from their neighbours, the confidence output
   t.doc = "Per-pixel normals and albedo from photographs under known lights (least squares or robust).";
   t.inputs = {{"photos", {ValueType::PhotoSet}, true, false, "the photographs and their lights"}};
   t.outputs = {
-      {"normals", ValueType::NormalMap, "unit normals; the mask marks pixels where they were determined"},
+      {"normals", ValueType::NormalMap,
+       "unit normals over the photo set's mask; pixels that could not be solved (fewer than 3 usable samples) are "
+       "filled from their neighbours and have confidence 0"},
       {"albedo", ValueType::Image, "albedo, RGB when the photographs are RGB"},
       {"residual", ValueType::Image, "RMS error of the Lambertian fit per pixel"},
+      {"confidence", ValueType::Image,
+       "per pixel: 1 / (1 + (residual / (0.05 albedo))^2) where solved (0.5 at a 5 % residual), 0 where filled "
+       "from the neighbours or outside the mask"},
   };
   t.params = {
       ParamSpec::choice("method", "least_squares", {"least_squares", "robust"},
@@ -30,6 +36,7 @@ NodeTypeInfo makePhotometricStereoNode() {
     ctx.setOutput("normals", std::make_shared<NormalMapValue>(r.normals, r.mask));
     ctx.setOutput("albedo", std::make_shared<ImageValue>(r.albedo));
     ctx.setOutput("residual", std::make_shared<ImageValue>(r.residual));
+    ctx.setOutput("confidence", std::make_shared<ImageValue>(r.confidence));
   });
   return t;
 }

@@ -8,6 +8,7 @@
 #include "capture/Flatten.h"
 #include "capture/LightRig.h"
 #include "capture/PhotoSetLoader.h"
+#include "capture/NormalInpainting.h"
 #include "capture/PhotometricStereo.h"
 #include "capture/VirtualMold.h"
 #include "io/ImageFile.h"
@@ -169,21 +170,73 @@ TEST(PhotometricStereo, RobustBeatsLeastSquaresOnShadowsAndHighlights) {
   EXPECT_LT(rb, 0.75 * ls) << "least squares " << ls << ", robust " << rb;
 }
 
-TEST(PhotometricStereo, PixelsWithTooFewValidSamplesAreFlaggedNotGuessed) {
-  // Every light saturates the left half: no information there.
+TEST(PhotometricStereo, PixelsWithTooFewValidSamplesAreFilledFromTheirNeighboursAndFlagged) {
+  // A plane tilted 20 degrees about y; every light saturates a 3x3 block in
+  // its middle and a strip along the left edge: no information there.
+  const glm::vec3 tilt(std::sin(glm::radians(20.0f)), 0.0f, std::cos(glm::radians(20.0f)));
   std::vector<cv::Mat> images;
   std::vector<PhotoLight> lights;
   TurntableRig rig;
   for (const auto& d : turntableDirections(rig)) {
-    cv::Mat img(8, 8, CV_32FC1, cv::Scalar(0.5f * d.z));
-    img(cv::Rect(0, 0, 4, 8)).setTo(1.0f);
+    cv::Mat img(16, 16, CV_32FC1, cv::Scalar(0.6f * std::max(0.0f, glm::dot(tilt, d))));
+    img(cv::Rect(7, 7, 3, 3)).setTo(1.0f);
+    img(cv::Rect(0, 0, 2, 16)).setTo(1.0f);
     images.push_back(img);
     lights.push_back(PhotoLight{d, glm::vec3(1), false, {}, ""});
   }
-  const PhotometricResult r = solveRobust(PhotoSetValue(images, lights));
-  EXPECT_EQ(r.mask.at<unsigned char>(3, 1), 0);
-  EXPECT_EQ(r.mask.at<unsigned char>(3, 6), 255);
-  EXPECT_EQ(r.normals.at<cv::Vec3f>(3, 1), cv::Vec3f(0, 0, 1));
+  for (const bool robust : {true, false}) {
+    const PhotometricResult r = robust ? solveRobust(PhotoSetValue(images, lights)) : solveLeastSquares(PhotoSetValue(images, lights));
+    if (!robust) {
+      // Least squares uses the saturated samples: nothing is unsolved, the block is merely wrong.
+      EXPECT_EQ(r.filled, 0);
+      continue;
+    }
+    EXPECT_EQ(r.filled, 9 + 32) << "the block and the strip";
+    EXPECT_EQ(r.mask.at<unsigned char>(8, 8), 255) << "filled pixels belong to the normal map";
+    for (const cv::Point p : {cv::Point(8, 8), cv::Point(0, 5), cv::Point(1, 12)}) {
+      const cv::Vec3f n = r.normals.at<cv::Vec3f>(p);
+      const float angle = glm::degrees(std::acos(std::clamp(glm::dot(glm::vec3(n[0], n[1], n[2]), tilt), -1.0f, 1.0f)));
+      EXPECT_LT(angle, 0.5f) << "filled from the tilted surround, not set flat (" << p << ")";
+      EXPECT_EQ(r.confidence.at<float>(p), 0.0f) << "and flagged";
+      EXPECT_NEAR(r.albedo.at<float>(p), 0.6f, 0.01f) << "the albedo is filled too";
+    }
+    EXPECT_GT(r.confidence.at<float>(3, 12), 0.99f) << "a clean solved pixel";
+    EXPECT_NEAR(r.normals.at<cv::Vec3f>(3, 12)[0], tilt.x, 1e-3f);
+  }
+  // The confidence falls with the fit's residual relative to the albedo: 0.5 at 5 %.
+  const cv::Mat residual(1, 3, CV_32FC1, cv::Scalar(0.0f)), albedo(1, 3, CV_32FC1, cv::Scalar(0.4f));
+  cv::Mat res = residual.clone();
+  res.at<float>(0, 1) = 0.02f;  // 5 % of 0.4
+  cv::Mat solved(1, 3, CV_8UC1, cv::Scalar(255));
+  solved.at<unsigned char>(0, 2) = 0;
+  const cv::Mat c = fitConfidence(res, albedo, solved);
+  EXPECT_FLOAT_EQ(c.at<float>(0, 0), 1.0f);
+  EXPECT_NEAR(c.at<float>(0, 1), 0.5f, 1e-5f);
+  EXPECT_EQ(c.at<float>(0, 2), 0.0f);
+}
+
+TEST(NormalInpainting, AHarmonicFillContinuesALinearFieldAndLeavesTheOutsideAlone) {
+  // A ramp with a large hole: the fill is the ramp again (harmonic functions reproduce linear ones).
+  cv::Mat image(40, 40, CV_32FC1);
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 40; ++x) image.at<float>(y, x) = 0.1f * float(x) + 0.05f * float(y);
+  const cv::Mat truth = image.clone();
+  cv::Mat known(40, 40, CV_8UC1, cv::Scalar(255)), region(40, 40, CV_8UC1, cv::Scalar(255));
+  known(cv::Rect(10, 12, 14, 9)).setTo(0);
+  image(cv::Rect(10, 12, 14, 9)).setTo(-5.0f);
+  region(cv::Rect(35, 0, 5, 40)).setTo(0);  // outside: neither known nor filled
+  known(cv::Rect(35, 0, 5, 40)).setTo(0);
+  image(cv::Rect(35, 0, 5, 40)).setTo(7.0f);
+  EXPECT_EQ(fillFromNeighbours(image, known, region, 400), 14 * 9);
+  double worst = 0;
+  for (int y = 12; y < 21; ++y)
+    for (int x = 10; x < 24; ++x) worst = std::max(worst, double(std::abs(image.at<float>(y, x) - truth.at<float>(y, x))));
+  EXPECT_LT(worst, 0.02) << "against a ramp of 0.1 a pixel";
+  EXPECT_EQ(image.at<float>(5, 37), 7.0f) << "outside the region: untouched";
+  // Nothing known: nothing filled.
+  cv::Mat none(4, 4, CV_32FC1, cv::Scalar(3.0f));
+  EXPECT_EQ(fillFromNeighbours(none, cv::Mat(4, 4, CV_8UC1, cv::Scalar(0)), cv::Mat(4, 4, CV_8UC1, cv::Scalar(255))), 0);
+  EXPECT_EQ(none.at<float>(1, 1), 3.0f);
 }
 
 TEST(PhotometricStereo, RgbPhotosGiveColouredAlbedo) {

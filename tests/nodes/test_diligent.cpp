@@ -58,9 +58,13 @@ TEST(Diligent, LeastSquaresReproducesTheBenchmarkAndRobustBeatsIt) {
     const double robust = meanAngularErrorDeg(solveRobust(*photos).normals, gt, photos->mask());
     const auto ring = ringOf8(*photos);
     const double ls8 = meanAngularErrorDeg(solveLeastSquares(*ring).normals, gt, photos->mask());
-    const double robust8 = meanAngularErrorDeg(solveRobust(*ring).normals, gt, photos->mask());
-    std::printf("%-11s least squares %6.2f (table %5.2f)  robust %6.2f | 8 lights: least squares %6.2f  robust %6.2f\n", c.object, ls,
-                c.leastSquares96, robust, ls8, robust8);
+    const PhotometricResult r8 = solveRobust(*ring);
+    const double robust8 = meanAngularErrorDeg(r8.normals, gt, photos->mask());
+    // Pixels the ring cannot solve are filled from their neighbours, never left flat.
+    const double filled8 = 100.0 * r8.filled / std::max(1, cv::countNonZero(photos->mask()));
+    EXPECT_EQ(cv::countNonZero((r8.confidence == 0.0f) & photos->mask()), r8.filled) << c.object << ": the filled pixels are flagged";
+    std::printf("%-11s least squares %6.2f (table %5.2f)  robust %6.2f | 8 lights: least squares %6.2f  robust %6.2f (%.2f %% filled)\n", c.object, ls,
+                c.leastSquares96, robust, ls8, robust8, filled8);
     EXPECT_NEAR(ls, c.leastSquares96, 0.05) << c.object;
     EXPECT_LT(robust, ls) << c.object;
     EXPECT_LT(robust8, ls8) << c.object;

@@ -122,9 +122,10 @@ TEST(PatchSynthesis, FaithfulOnNormalsCapturedFromRealPhotographs) {
     const auto photos = loadPhotoSet(test::sharedData() / "diligent" / object, PhotoSetOptions{});
     const PhotometricResult ps = solveRobust(*photos);
     const cv::Mat flat = flattenNormals(ps.normals, ps.mask, 9);
-    // The largest square window fully inside the mask.
+    // The largest square window of solved pixels (not filled from their neighbours).
     cv::Mat dist;
-    cv::distanceTransform(ps.mask, dist, cv::DIST_C, 3);
+    const cv::Mat solved = ps.confidence > 0.0f;
+    cv::distanceTransform(solved, dist, cv::DIST_C, 3);
     cv::Point centre;
     double radius;
     cv::minMaxLoc(dist, nullptr, &radius, nullptr, &centre);
