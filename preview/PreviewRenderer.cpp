@@ -204,6 +204,17 @@ void PreviewRenderer::uploadNormalMipmaps(unsigned texture, const cv::Mat& level
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
 }
 
+void PreviewRenderer::bindLookupTable(unsigned& texture, int unit, int sampler, const std::function<const float*(int&, int&)>& table) {
+  if (!texture) {
+    int w = 0, h = 0;
+    const float* rgba = table(w, h);
+    gl::uploadFloatTable(gl_, texture, GL_TEXTURE0 + GLenum(unit), w, h, rgba);
+  }
+  gl_.ActiveTexture(GL_TEXTURE0 + GLenum(unit));
+  gl_.BindTexture(GL_TEXTURE_2D, texture);
+  gl_.Uniform1i(sampler, unit);
+}
+
 // The pixel shader's lobes (LobeTable.h), rebuilt when the BRDF changes.
 void PreviewRenderer::updateLobeTable(const LafortuneBrdf& brdf) {
   if (lobeTableBuilds_ > 0 && brdf == lobeTableBrdf_) return;
@@ -347,13 +358,12 @@ void PreviewRenderer::draw(const PreviewSettings& s) {
     gl_.ActiveTexture(GL_TEXTURE0);
   }
   if (s.scattering) {
-    if (!scatteringTex_) {
+    bindLookupTable(scatteringTex_, 5, p.scattering, [](int& w, int& h) {
       static const ScatteringTable table = tabulateScattering(kScatteringTableWidth, kScatteringTableHeight);
-      gl::uploadFloatTable(gl_, scatteringTex_, GL_TEXTURE5, table.width, table.height, table.rgba.data());
-    }
-    gl_.ActiveTexture(GL_TEXTURE5);
-    gl_.BindTexture(GL_TEXTURE_2D, scatteringTex_);
-    gl_.Uniform1i(p.scattering, 5);
+      w = table.width;
+      h = table.height;
+      return table.rgba.data();
+    });
     // Texel centres: N·L in [-1, 1] to [0.5, w - 0.5] / w.
     const float w = kScatteringTableWidth;
     gl_.Uniform2f(p.scatteringCoord, 0.5f * (w - 1.0f) / w, 0.5f);
@@ -368,13 +378,12 @@ void PreviewRenderer::draw(const PreviewSettings& s) {
     // The map's alpha (the encoded variance) to the layers' texel centres, for the lobes and the diffuse.
     const float layers = float(kLobeTableLayers);
     gl_.Uniform2f(p.lobeLayerCoord, (layers - 1.0f) / layers, 0.5f / layers);
-    if (!diffuseSpreadTex_) {
+    bindLookupTable(diffuseSpreadTex_, 6, p.diffuseSpread, [](int& w, int& h) {
       static const DiffuseSpreadTable table = tabulateDiffuseSpread(kDiffuseSpreadSize, kLobeTableLayers);
-      gl::uploadFloatTable(gl_, diffuseSpreadTex_, GL_TEXTURE6, table.size, table.layers, table.rgba.data());
-    }
-    gl_.ActiveTexture(GL_TEXTURE6);
-    gl_.BindTexture(GL_TEXTURE_2D, diffuseSpreadTex_);
-    gl_.Uniform1i(p.diffuseSpread, 6);
+      w = table.size;
+      h = table.layers;
+      return table.rgba.data();
+    });
     const float w = float(kDiffuseSpreadSize);
     gl_.Uniform2f(p.diffuseSpreadCoord, 0.5f * (w - 1.0f) / w, 0.5f);
     gl_.ActiveTexture(GL_TEXTURE0);

@@ -26,6 +26,7 @@
 // environment's diffuse and per-lobe specular to the lights when it is on.
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -148,6 +149,10 @@ private:
   void uploadNormalMipmaps(unsigned texture, const cv::Mat& level0, const std::vector<cv::Mat>& levels);
   static bool toksvigOn(const PreviewSettings& s) { return s.specularAntialiasing && s.fineStructure; }
   void updateLobeTable(const LafortuneBrdf& brdf);
+  // Binds a float lookup table made once a process (`table` builds it and
+  // gives its size) on texture unit `unit` for `sampler`, uploading it at its
+  // first use; `unit` stays active.
+  void bindLookupTable(unsigned& texture, int unit, int sampler, const std::function<const float*(int& width, int& height)>& table);
   bool environmentOn(const PreviewSettings& s) const { return s.environment.enabled && environment_.ready(); }
 
   gl::Functions gl_;
