@@ -52,6 +52,7 @@ target_sources(skingraph_nodes PRIVATE
 target_link_libraries(skingraph_nodes PUBLIC opencv_flann)
 target_sources(skingraph_nodes PRIVATE
   mesh/DefaultHead.cpp
+  mesh/UvDistortion.cpp
   mesh/DefaultHeadNode.cpp
   mesh/LoadMeshNode.cpp
   mesh/MikkTSpace.cpp

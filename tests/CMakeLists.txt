@@ -53,6 +53,7 @@ skingraph_test(test_nodes
     nodes/test_export.cpp
     nodes/test_maps.cpp
     nodes/test_default_head.cpp
+    nodes/test_uv_distortion.cpp
     nodes/test_assembly.cpp
     nodes/test_multiresolution_spline.cpp
     nodes/test_curve_spline_incremental.cpp
