@@ -73,7 +73,10 @@ private:
   std::array<uchar, kSize> codes_{};
 };
 
-cv::Mat encode(const cv::Mat& means) {
+}  // namespace
+
+cv::Mat encodeNormalTexels(const cv::Mat& means, bool withSpread) {
+  CV_Assert(means.type() == CV_32FC3);
   static const VarianceCodes codes;
   const int rows = means.rows, cols = means.cols;
   cv::Mat rgba(rows, cols, CV_8UC4);
@@ -82,12 +85,10 @@ cv::Mat encode(const cv::Mat& means) {
     cv::Vec4b* out = rgba.ptr<cv::Vec4b>(rows - 1 - y);
     for (int x = 0; x < cols; ++x)
       out[x] = cv::Vec4b(cv::saturate_cast<uchar>(m[x][0] * 127.5f + 127.5f), cv::saturate_cast<uchar>(m[x][1] * 127.5f + 127.5f),
-                         cv::saturate_cast<uchar>(m[x][2] * 127.5f + 127.5f), codes(std::sqrt(m[x].dot(m[x]))));
+                         cv::saturate_cast<uchar>(m[x][2] * 127.5f + 127.5f), withSpread ? codes(std::sqrt(m[x].dot(m[x]))) : uchar(0));
   }
   return rgba;
 }
-
-}  // namespace
 
 std::vector<cv::Mat> normalMipLevels(const cv::Mat& normals) {
   CV_Assert(normals.type() == CV_32FC3);
@@ -95,7 +96,7 @@ std::vector<cv::Mat> normalMipLevels(const cv::Mat& normals) {
   cv::Mat means = normals;
   while (means.cols > 1 || means.rows > 1) {
     means = halve(means);
-    levels.push_back(encode(means));
+    levels.push_back(encodeNormalTexels(means, true));
   }
   return levels;
 }

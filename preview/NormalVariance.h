@@ -30,6 +30,12 @@ inline float toksvigVariance(float meanLength) { return meanLength > 0.0f ? (1.0
 float encodeNormalVariance(float variance);  // to [0, 1]
 float decodeNormalVariance(float encoded);
 
+// One level as the GPU gets it: RGBA8 with rows bottom-up (GL's order), rgb
+// (m + 1) / 2 of the means, alpha their encoded variance (withSpread) or 0
+// (level 0: the unit normals themselves do not spread). One pass that
+// encodes and flips, on the calling thread.
+cv::Mat encodeNormalTexels(const cv::Mat& means, bool withSpread);
+
 // Levels 1.. of the chain (level 0, the unit normals themselves, has alpha 0)
 // as RGBA8 with rows bottom-up (GL's order), each half the size of the one
 // before (2x2 means; an odd last row or column folded into its neighbour's

@@ -124,15 +124,7 @@ void PreviewRenderer::setNormalMap(const cv::Mat& normals) {
   // the editor's UI thread while the scheduler's cook fills TBB's workers,
   // and a parallel loop there would let the UI thread pick up a stripe of
   // that cook while it waits for its own.
-  cv::Mat rgba(normals.size(), CV_8UC4);
-  const int rows = normals.rows, cols = normals.cols;
-  for (int y = 0; y < rows; ++y) {
-    const cv::Vec3f* n = normals.ptr<cv::Vec3f>(y);
-    cv::Vec4b* out = rgba.ptr<cv::Vec4b>(rows - 1 - y);
-    for (int x = 0; x < cols; ++x)
-      out[x] = cv::Vec4b(cv::saturate_cast<uchar>(n[x][0] * 127.5f + 127.5f), cv::saturate_cast<uchar>(n[x][1] * 127.5f + 127.5f),
-                         cv::saturate_cast<uchar>(n[x][2] * 127.5f + 127.5f), 0);  // alpha: no spread (NormalVariance.h)
-  }
+  const cv::Mat rgba = encodeNormalTexels(normals, false);
   // Two texture objects, the current map's and the one before it: the
   // editor alternates between a quarter-resolution proxy and the full map,
   // and giving each size its own object lets the driver keep its storage.
@@ -215,14 +207,18 @@ void PreviewRenderer::bindLookupTable(unsigned& texture, int unit, int sampler, 
   gl_.Uniform1i(sampler, unit);
 }
 
-// The pixel shader's lobes (LobeTable.h), rebuilt when the BRDF changes.
-void PreviewRenderer::updateLobeTable(const LafortuneBrdf& brdf) {
-  if (lobeTableBuilds_ > 0 && brdf == lobeTableBrdf_) return;
-  const LobeTable t = tabulateLobes(brdf, kLobeTableSize, kLobeTableLayers);
+// The pixel shader's lobes (LobeTable.h), rebuilt when the BRDF changes;
+// the variance layers only for frames with specular anti-aliasing (they
+// cost 5 ms of a BRDF edit and a 16 MiB upload, the first layer 1.5 ms).
+void PreviewRenderer::updateLobeTable(const LafortuneBrdf& brdf, bool layered) {
+  const bool current = lobeTableBuilds_ > 0 && brdf == lobeTableBrdf_;
+  if (current && (lobeTableLayered_ || !layered)) return;
+  const LobeTable t = tabulateLobes(brdf, kLobeTableSize, layered ? kLobeTableLayers : 1);
   // Layer 0 alone for the unwidened lobes (one bilinear fetch), all of them for specular anti-aliasing.
   gl::uploadFloatTable(gl_, lobeTex_, GL_TEXTURE2, t.size, t.size, t.log2Rgba.data());
-  gl::uploadFloatTable3D(gl_, layeredLobeTex_, GL_TEXTURE2, t.size, t.size, t.layers, t.log2Rgba.data());
+  if (layered) gl::uploadFloatTable3D(gl_, layeredLobeTex_, GL_TEXTURE2, t.size, t.size, t.layers, t.log2Rgba.data());
   lobeTableBrdf_ = brdf;
+  lobeTableLayered_ = layered;
   ++lobeTableBuilds_;
 }
 
@@ -272,7 +268,7 @@ PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
   p->lobeLayerCoord = loc("uLobeLayerCoord");
   p->lobeSpread = loc("uLobeSpread");
   p->diffuseSpread = loc("uDiffuseSpread");
-  p->diffuseSpreadCoord = loc("uScatteringCoordDiffuse");
+  p->diffuseSpreadCoord = loc("uDiffuseSpreadCoord");
   programs_[index] = std::move(p);
   return *programs_[index];
 }
@@ -346,7 +342,7 @@ void PreviewRenderer::draw(const PreviewSettings& s) {
   gl_.BindTexture(GL_TEXTURE_2D, albedoTex_);
   gl_.Uniform1i(p.albedo, 1);
   if (s.specular == SpecularMode::Pixel) {
-    updateLobeTable(s.brdf);
+    updateLobeTable(s.brdf, toksvigOn(s));
     gl_.ActiveTexture(GL_TEXTURE2);
     if (toksvigOn(s)) {
       gl_.BindTexture(GL_TEXTURE_3D, layeredLobeTex_);

@@ -148,7 +148,7 @@ private:
   // RGBA8 rows already bottom-up, level 0 then normalMipLevels' levels.
   void uploadNormalMipmaps(unsigned texture, const cv::Mat& level0, const std::vector<cv::Mat>& levels);
   static bool toksvigOn(const PreviewSettings& s) { return s.specularAntialiasing && s.fineStructure; }
-  void updateLobeTable(const LafortuneBrdf& brdf);
+  void updateLobeTable(const LafortuneBrdf& brdf, bool layered);
   // Binds a float lookup table made once a process (`table` builds it and
   // gives its size) on texture unit `unit` for `sampler`, uploading it at its
   // first use; `unit` stays active.
@@ -179,6 +179,7 @@ private:
   unsigned diffuseSpreadTex_ = 0;              // LobeTable.h's DiffuseSpreadTable, at the first frame that needs it
   static constexpr int kDiffuseSpreadSize = 256;
   LafortuneBrdf lobeTableBrdf_;
+  bool lobeTableLayered_ = false;  // the 3D texture holds lobeTableBrdf_'s layers
   int lobeTableBuilds_ = 0;
   bool anisotropy_ = false;
   int anisotropyLevel_ = 1;

@@ -144,7 +144,7 @@ uniform float uLobeTableScale;
 uniform sampler3D uLobeTable;
 uniform vec2 uLobeLayerCoord;  // the encoded variance to the layers' coordinate: scale, offset
 uniform sampler2D uDiffuseSpread;       // LobeTable.h's DiffuseSpreadTable
-uniform vec2 uScatteringCoordDiffuse;  // N.L to its columns: scale, offset
+uniform vec2 uDiffuseSpreadCoord;  // N.L to its columns: scale, offset
 float gNormalSpread = 0.0;    // the encoded variance
 float gNormalVariance = 0.0;  // s2 itself (NormalVariance.h's decoding)
 vec3 lafortuneTabulated(vec3 u, vec3 v, vec3 n) {
@@ -305,7 +305,7 @@ void main() {
 #elif defined(TOKSVIG)
     // The clamped cosine over the texel's spread of normals reaches past the mean's terminator.
     c += albedo * (uDiffuseScale / 3.14159265) * uLightE[i] *
-         texture(uDiffuseSpread, vec2(ndl * uScatteringCoordDiffuse.x + uScatteringCoordDiffuse.y, gNormalSpread * uLobeLayerCoord.x + uLobeLayerCoord.y)).r;
+         texture(uDiffuseSpread, vec2(ndl * uDiffuseSpreadCoord.x + uDiffuseSpreadCoord.y, gNormalSpread * uLobeLayerCoord.x + uLobeLayerCoord.y)).r;
 #ifdef SPECULAR_PIXEL
     if (ndl > 0.0) c += lafortuneTabulated(L, V, N) * uLightE[i] * ndl;
 #endif
