@@ -5,6 +5,8 @@ target_link_libraries(bench_runtime PRIVATE skingraph_runtime benchmark::benchma
 
 add_executable(bench_capture bench_capture.cpp)
 target_link_libraries(bench_capture PRIVATE skingraph_nodes benchmark::benchmark skingraph_warnings)
+# DiLiGenT's 96 lights, when ../shared/data is there (the benchmark says so and skips otherwise).
+target_compile_definitions(bench_capture PRIVATE SKINGRAPH_SHARED_DATA="${SKINGRAPH_SHARED_DATA}")
 
 add_executable(bench_synthesis bench_synthesis.cpp)
 target_link_libraries(bench_synthesis PRIVATE skingraph_nodes benchmark::benchmark skingraph_warnings)

@@ -1,10 +1,12 @@
 // Capture kernels at production size: 8 lights x 2048^2 float32.
 //   least squares <= 25 ms, robust <= 0.5 s, Flatten (block 50) <= 40 ms, on 2 cores;
+// robust with 96 lights at DiLiGenT size (its cat, ../shared/data) <= 5 s;
 // and the default face's 512^2 molds.
 #include "BenchMain.h"
 
 #include "capture/Flatten.h"
 #include "capture/LightRig.h"
+#include "capture/PhotoSetLoader.h"
 #include "capture/PhotometricStereo.h"
 #include "capture/VirtualMold.h"
 
@@ -51,6 +53,26 @@ void BM_Robust8x2048(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(solveRobust(p));
 }
 BENCHMARK(BM_Robust8x2048)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The calibration's share of the robust solve: the same with gamma given.
+void BM_Robust8x2048FixedFalloff(benchmark::State& state) {
+  const PhotoSetValue& p = photos();
+  RobustOptions o;
+  o.falloffExponent = 1.2;
+  for (auto _ : state) benchmark::DoNotOptimize(solveRobust(p, o));
+}
+BENCHMARK(BM_Robust8x2048FixedFalloff)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Robust96Diligent(benchmark::State& state) {
+  const std::filesystem::path dir = std::filesystem::path(SKINGRAPH_SHARED_DATA) / "diligent" / "catPNG";
+  if (!std::filesystem::is_directory(dir)) {
+    state.SkipWithError(("no DiLiGenT at " + dir.string()).c_str());
+    return;
+  }
+  static const auto p = loadPhotoSet(dir, PhotoSetOptions{});
+  for (auto _ : state) benchmark::DoNotOptimize(solveRobust(*p));
+}
+BENCHMARK(BM_Robust96Diligent)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Flatten2048Block50(benchmark::State& state) {
   static const cv::Mat normals = solveLeastSquares(photos()).normals;

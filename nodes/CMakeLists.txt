@@ -30,6 +30,7 @@ target_sources(skingraph_nodes PRIVATE
   capture/PhotometricStereo.cpp
   capture/NormalInpainting.cpp
   capture/RobustPixel.cpp
+  capture/FalloffCalibration.cpp
 )
 target_sources(skingraph_nodes PRIVATE
   capture/Flatten.cpp

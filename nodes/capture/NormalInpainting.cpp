@@ -124,7 +124,9 @@ int inpaintNormals(cv::Mat& normals, const cv::Mat& known, const cv::Mat& region
   return filled;
 }
 
-cv::Mat fitConfidence(const cv::Mat& residual, const cv::Mat& albedo, const cv::Mat& solved) {
+cv::Mat fitConfidence(const cv::Mat& residual, const cv::Mat& albedo, const cv::Mat& solved, const cv::Mat& samplesUsed) {
+  if (!samplesUsed.empty() && (samplesUsed.type() != CV_8UC1 || samplesUsed.size() != residual.size()))
+    throw std::invalid_argument("fitConfidence: the sample counts must be 8-bit and the residual's size");
   cv::Mat c(residual.size(), CV_32FC1, cv::Scalar(0));
   const int channels = albedo.channels();
   skg::parallelFor(cv::Range(0, c.rows), [&](const cv::Range& rows) {
@@ -138,12 +140,57 @@ cv::Mat fitConfidence(const cv::Mat& residual, const cv::Mat& albedo, const cv::
         float mean = 0.0f;
         for (int k = 0; k < channels; ++k) mean += a[x * channels + k];
         mean /= float(channels);
-        const float r = res[x] / std::max(kConfidenceResidual * mean, 1e-12f);
+        const float scale = std::max(kConfidenceResidual * mean, 1e-12f);
+        float r = res[x] / scale;
+        if (!samplesUsed.empty()) {
+          const int k = samplesUsed.ptr<uchar>(y)[x];
+          r = k > 3 ? r * std::sqrt(float(k) / float(k - 3)) : 1.0f;
+        }
         out[x] = 1.0f / (1.0f + r * r);
       }
     }
   });
   return c;
+}
+
+int regularizeUnreliable(cv::Mat& normals, const cv::Mat& confidence, const cv::Mat& region, int iterations) {
+  if (normals.type() != CV_32FC3) throw std::invalid_argument("regularizeUnreliable: normals must be float32 xyz");
+  if (confidence.type() != CV_32FC1 || region.type() != CV_8UC1 || confidence.size() != normals.size() || region.size() != normals.size())
+    throw std::invalid_argument("regularizeUnreliable: the confidence must be float, the region 8-bit, both the normals' size");
+  // The unreliable pixels, by colour of a checkerboard: a pixel's 4 neighbours
+  // have the other colour, so each colour's pixels update independently (in parallel).
+  struct Pixel {
+    int x, y;
+    float weight;
+    cv::Vec3f fit;
+  };
+  std::vector<Pixel> colour[2];
+  for (int y = 0; y < normals.rows; ++y) {
+    const uchar* in = region.ptr<uchar>(y);
+    const float* c = confidence.ptr<float>(y);
+    const cv::Vec3f* n = normals.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < normals.cols; ++x) {
+      if (!in[x] || !(c[x] < kReliableConfidence)) continue;
+      const float w = std::max(0.0f, c[x]) / (kReliableConfidence - std::max(0.0f, c[x]));
+      colour[(x + y) & 1].push_back({x, y, w * w, n[x]});
+    }
+  }
+  const int count = static_cast<int>(colour[0].size() + colour[1].size());
+  if (!count) return 0;
+  for (int it = 0; it < iterations; ++it)
+    for (const auto& pixels : colour)
+      skg::parallelFor(cv::Range(0, static_cast<int>(pixels.size())), [&](const cv::Range& r) {
+        for (int k = r.start; k < r.end; ++k) {
+          const Pixel& p = pixels[k];
+          cv::Vec3f acc = p.weight * p.fit;
+          const cv::Point nb[4] = {{p.x - 1, p.y}, {p.x + 1, p.y}, {p.x, p.y - 1}, {p.x, p.y + 1}};
+          for (const cv::Point& q : nb)
+            if (q.x >= 0 && q.y >= 0 && q.x < normals.cols && q.y < normals.rows && region.at<uchar>(q.y, q.x)) acc += normals.at<cv::Vec3f>(q.y, q.x);
+          const float len = std::sqrt(acc.dot(acc));
+          if (len > 1e-6f) normals.at<cv::Vec3f>(p.y, p.x) = acc / len;
+        }
+      });
+  return count;
 }
 
 }  // namespace skg

@@ -1,7 +1,7 @@
 #include "PhotometricStereo.h"
 
+#include "FalloffCalibration.h"
 #include "NormalInpainting.h"
-
 #include "RobustPixel.h"
 #include "nodes/common/Parallel.h"
 
@@ -33,22 +33,6 @@ std::vector<cv::Mat> grayPhotos(const PhotoSetValue& p) {
 
 cv::Mat maskOrAll(const PhotoSetValue& p) {
   return p.mask().empty() ? cv::Mat(p.size(), CV_8UC1, cv::Scalar(255)) : p.mask().clone();
-}
-
-// Solves the 3x3 symmetric system A g = b (A given as its 6 upper entries).
-// Returns false when A is (nearly) singular.
-bool solveSym3(const double a[6], const double b[3], double g[3]) {
-  const double a00 = a[0], a01 = a[1], a02 = a[2], a11 = a[3], a12 = a[4], a22 = a[5];
-  const double c00 = a11 * a22 - a12 * a12, c01 = a02 * a12 - a01 * a22, c02 = a01 * a12 - a02 * a11;
-  const double det = a00 * c00 + a01 * c01 + a02 * c02;
-  const double scale = a00 + a11 + a22;
-  if (!(std::abs(det) > 1e-9 * scale * scale * scale)) return false;
-  const double c11 = a00 * a22 - a02 * a02, c12 = a01 * a02 - a00 * a12, c22 = a00 * a11 - a01 * a01;
-  const double inv = 1.0 / det;
-  g[0] = (c00 * b[0] + c01 * b[1] + c02 * b[2]) * inv;
-  g[1] = (c01 * b[0] + c11 * b[1] + c12 * b[2]) * inv;
-  g[2] = (c02 * b[0] + c12 * b[1] + c22 * b[2]) * inv;
-  return true;
 }
 
 // Albedo per colour channel given the normals: rho_c = sum I_c s / sum s^2
@@ -184,34 +168,10 @@ struct PixelSamples {
   std::vector<glm::vec3> L;    // falloff folded in
   std::vector<float> I;
   std::vector<unsigned char> use;
-  // Scratch for the robust solver, kept per worker so no pixel allocates.
-  std::vector<unsigned char> valid, next;
-  std::vector<int> order;
-  std::vector<float> resid, inliers;
 };
 
 bool fitPixel(const PixelSamples& s, double g[3], double* rms) {
-  double a[6] = {0, 0, 0, 0, 0, 0}, b[3] = {0, 0, 0}, ss = 0;
-  int count = 0;
-  for (std::size_t i = 0; i < s.I.size(); ++i) {
-    if (!s.use[i]) continue;
-    const glm::vec3& l = s.L[i];
-    const double v = s.I[i];
-    a[0] += l.x * l.x;
-    a[1] += l.x * l.y;
-    a[2] += l.x * l.z;
-    a[3] += l.y * l.y;
-    a[4] += l.y * l.z;
-    a[5] += l.z * l.z;
-    b[0] += l.x * v;
-    b[1] += l.y * v;
-    b[2] += l.z * v;
-    ss += v * v;
-    ++count;
-  }
-  if (count < 3 || !solveSym3(a, b, g)) return false;
-  if (rms) *rms = std::sqrt(std::max(0.0, ss - (b[0] * g[0] + b[1] * g[1] + b[2] * g[2])) / count);
-  return true;
+  return fitNormalEquations(static_cast<int>(s.I.size()), s.L.data(), s.I.data(), s.use.data(), g, rms);
 }
 
 void gatherPixel(const PhotoSetValue& p, const std::vector<cv::Mat>& gray, int x, int y, PixelSamples& s) {
@@ -274,17 +234,19 @@ glm::vec3 lightAt(const PhotoLight& light, float px, float py, cv::Size size, fl
 namespace {
 
 // What both solvers end with: colour albedo where solved, the confidence,
-// and the unsolved pixels of the mask filled from their neighbours.
-void finishResult(const PhotoSetValue& p, PhotometricResult& r) {
+// the unsolved pixels of the mask filled from their neighbours and, when
+// asked, the unreliable ones regularised.
+void finishResult(const PhotoSetValue& p, PhotometricResult& r, bool regularize) {
   const cv::Mat region = maskOrAll(p);
   cv::Mat solved;
   cv::compare(r.albedo, 0.0, solved, cv::CMP_GT);
   solved &= r.mask;
   r.mask = solved;
   if (p.channels() == 3) fitColourAlbedo(p, r, nullptr);
-  r.confidence = fitConfidence(r.residual, r.albedo, solved);
+  r.confidence = fitConfidence(r.residual, r.albedo, solved, r.samplesUsed);
   r.filled = inpaintNormals(r.normals, solved, region);
   fillFromNeighbours(r.albedo, solved, region);
+  if (regularize) r.regularized = regularizeUnreliable(r.normals, r.confidence, region);
   r.mask = region;
 }
 
@@ -296,59 +258,115 @@ PhotometricResult solveLeastSquares(const PhotoSetValue& p) {
     return fitPixel(s, g, rms);
   })
                                          : leastSquaresDirectional(p, gray);
-  finishResult(p, r);
+  finishResult(p, r, false);
   return r;
 }
 
 namespace {
 
-// The common case, a rig of up to 12 directional lights: tabulated subset
-// inverses, no allocation per pixel.
-PhotometricResult robustDirectional(const PhotoSetValue& p, const std::vector<cv::Mat>& gray, const RobustOptions& o) {
-  std::vector<glm::vec3> L;
-  for (const PhotoLight& l : p.lights()) L.push_back(glm::normalize(l.direction));
-  const RobustPixelSolver solver(L, o);
-  const int n = solver.lightCount();
-  PhotometricResult r;
+void allocateRobust(const PhotoSetValue& p, PhotometricResult& r) {
   r.mask = maskOrAll(p);
   r.normals = cv::Mat(p.size(), CV_32FC3);
   r.albedo = cv::Mat(p.size(), CV_32FC1);
   r.residual = cv::Mat(p.size(), CV_32FC1);
+  r.samplesUsed = cv::Mat(p.size(), CV_8UC1, cv::Scalar(0));
+}
+
+// Writes one pixel's fit (or the unsolved marker: flat, albedo 0, out of the mask).
+void storePixel(PhotometricResult& r, int x, int y, bool ok, const float g[3], const PixelFit& fit) {
+  float* nrm = r.normals.ptr<float>(y) + 3 * x;
+  const float len2 = ok ? g[0] * g[0] + g[1] * g[1] + g[2] * g[2] : 0.0f;
+  if (len2 > 1e-24f) {
+    const float inv = 1.0f / std::sqrt(len2);
+    for (int c = 0; c < 3; ++c) nrm[c] = g[c] * inv;
+    r.albedo.ptr<float>(y)[x] = len2 * inv;
+    r.residual.ptr<float>(y)[x] = fit.rms;
+    r.samplesUsed.ptr<unsigned char>(y)[x] = static_cast<unsigned char>(std::min(fit.used, 255));
+  } else {
+    nrm[0] = nrm[1] = 0.0f;
+    nrm[2] = 1.0f;
+    r.albedo.ptr<float>(y)[x] = 0.0f;
+    r.residual.ptr<float>(y)[x] = 0.0f;
+    r.mask.ptr<unsigned char>(y)[x] = 0;
+  }
+}
+
+// The common case, a rig of up to 12 directional lights: tabulated subset
+// inverses, no allocation per pixel.
+void robustDirectional(const PhotoSetValue& p, const std::vector<cv::Mat>& gray, const RobustOptions& o, float gamma, PhotometricResult& r) {
+  std::vector<glm::vec3> L;
+  for (const PhotoLight& l : p.lights()) L.push_back(glm::normalize(l.direction));
+  const RobustPixelSolver solver(L, o, gamma);
+  const int n = solver.lightCount();
+  constexpr int W = RobustPixelSolver::kLanes;
   skg::parallelFor(cv::Range(0, p.size().height), [&](const cv::Range& rows) {
-    float I[SubsetInverses::kMaxLights];
+    float I[SubsetInverses::kMaxLights * W] = {}, g[3 * W];
+    PixelFit fit[W];
+    bool ok[W];
+    int xs[W];
     std::vector<const float*> src(n);
     for (int y = rows.start; y < rows.end; ++y) {
       for (int i = 0; i < n; ++i) src[i] = gray[i].ptr<float>(y);
-      unsigned char* mk = r.mask.ptr<unsigned char>(y);
-      float* nrm = r.normals.ptr<float>(y);
-      float* alb = r.albedo.ptr<float>(y);
-      float* res = r.residual.ptr<float>(y);
+      const unsigned char* mk = r.mask.ptr<unsigned char>(y);
+      // The row's masked pixels, W at a time; the rest are written unsolved.
+      int lanes = 0;
+      const auto flush = [&] {
+        solver.solveLanes(I, lanes, g, fit, ok);
+        for (int k = 0; k < lanes; ++k) storePixel(r, xs[k], y, ok[k], g + 3 * k, fit[k]);
+        lanes = 0;
+      };
       for (int x = 0; x < p.size().width; ++x) {
-        float g[3], rms = 0;
+        if (!mk[x]) {
+          storePixel(r, x, y, false, g, fit[0]);
+          continue;
+        }
+        for (int i = 0; i < n; ++i) I[i * W + lanes] = src[i][x];
+        xs[lanes++] = x;
+        if (lanes == W) flush();
+      }
+      if (lanes) flush();
+    }
+  });
+}
+
+// Any other rig: per-pixel light vectors (point lights), any count.
+void robustGeneral(const PhotoSetValue& p, const std::vector<cv::Mat>& gray, const RobustOptions& o, float gamma, PhotometricResult& r) {
+  const GeneralPixelSolver solver(o, gamma);
+  skg::parallelFor(cv::Range(0, p.size().height), [&](const cv::Range& rows) {
+    PixelSamples s;
+    GeneralPixelSolver::Scratch scratch;
+    for (int y = rows.start; y < rows.end; ++y) {
+      const unsigned char* mk = r.mask.ptr<unsigned char>(y);
+      for (int x = 0; x < p.size().width; ++x) {
+        float g[3] = {0, 0, 0};
+        PixelFit fit;
         bool ok = mk[x] != 0;
         if (ok) {
-          for (int i = 0; i < n; ++i) I[i] = src[i][x];
-          ok = solver.solve(I, g, &rms);
-          if (!ok) mk[x] = 0;
+          gatherPixel(p, gray, x, y, s);
+          ok = solver.solve(static_cast<int>(s.I.size()), s.L.data(), s.I.data(), scratch, g, &fit);
         }
-        const float len2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-        if (ok && len2 > 1e-24f) {
-          const float inv = 1.0f / std::sqrt(len2);
-          nrm[3 * x] = g[0] * inv;
-          nrm[3 * x + 1] = g[1] * inv;
-          nrm[3 * x + 2] = g[2] * inv;
-          alb[x] = len2 * inv;
-          res[x] = rms;
-        } else {
-          nrm[3 * x] = nrm[3 * x + 1] = 0.0f;
-          nrm[3 * x + 2] = 1.0f;
-          alb[x] = 0.0f;
-          res[x] = 0.0f;
-        }
+        storePixel(r, x, y, ok, g, fit);
       }
     }
   });
-  return r;
+}
+
+// The calibration's pixels: the mask on a regular stride, about `target` of them.
+CalibrationSamples calibrationSamples(const PhotoSetValue& p, const std::vector<cv::Mat>& gray, const cv::Mat& mask, int target) {
+  CalibrationSamples c;
+  c.lights = static_cast<int>(gray.size());
+  const int inside = cv::countNonZero(mask);
+  if (inside == 0) return c;
+  const int stride = std::max(1, static_cast<int>(std::sqrt(double(inside) / target)));
+  PixelSamples s;
+  for (int y = stride / 2; y < mask.rows; y += stride)
+    for (int x = stride / 2; x < mask.cols; x += stride) {
+      if (!mask.at<unsigned char>(y, x)) continue;
+      gatherPixel(p, gray, x, y, s);
+      c.L.insert(c.L.end(), s.L.begin(), s.L.end());
+      c.I.insert(c.I.end(), s.I.begin(), s.I.end());
+    }
+  return c;
 }
 
 }  // namespace
@@ -356,83 +374,24 @@ PhotometricResult robustDirectional(const PhotoSetValue& p, const std::vector<cv
 PhotometricResult solveRobust(const PhotoSetValue& p, const RobustOptions& o) {
   const std::vector<cv::Mat> gray = grayPhotos(p);
   const int n = static_cast<int>(gray.size());
-  if (n <= SubsetInverses::kMaxLights && !anyPointLight(p)) {
-    PhotometricResult r = robustDirectional(p, gray, o);
-    finishResult(p, r);
-    return r;
+  const bool fast = n <= SubsetInverses::kMaxLights && !anyPointLight(p);
+  PhotometricResult r;
+  allocateRobust(p, r);
+  double gamma = o.falloffExponent;
+  if (!(gamma > 0)) {
+    // A thousand or two pixels tell the material's exponent (fewer leave the
+    // criterion noisy on a near-Lambertian object); with many lights each costs more.
+    CalibrationSamples samples = calibrationSamples(p, gray, r.mask, fast ? 2000 : 1000);
+    if (fast)
+      for (const PhotoLight& l : p.lights()) samples.directional.push_back(glm::normalize(l.direction));
+    gamma = calibrateFalloffExponent(samples, o).exponent;
   }
-  struct Robust {
-    const RobustOptions& o;
-    int n;
-    double cosHighlight;
-    bool solve(PixelSamples& s, double g[3], double* rms) const {
-      std::vector<unsigned char>& valid = s.valid;
-      valid.resize(n);
-      int nValid = 0;
-      for (int i = 0; i < n; ++i) {
-        valid[i] = s.I[i] < o.saturation;
-        nValid += valid[i];
-      }
-      // 1. Trimmed start: drop the darkest and brightest valid samples by rank.
-      std::vector<int>& order = s.order;
-      order.clear();
-      for (int i = 0; i < n; ++i)
-        if (valid[i]) order.push_back(i);
-      std::sort(order.begin(), order.end(), [&](int a, int b) { return s.I[a] < s.I[b]; });
-      const int dark = static_cast<int>(o.initialDarkFraction * nValid);
-      const int bright = static_cast<int>(o.initialBrightFraction * nValid);
-      s.use.assign(n, 0);
-      int kept = 0;
-      for (int k = dark; k < nValid - bright; ++k) {
-        s.use[order[k]] = 1;
-        ++kept;
-      }
-      if (kept < o.minSamples) s.use = valid;
-      if (!fitPixel(s, g, rms)) return false;
-      // 2. Classify every sample against the current fit and re-solve on the inliers.
-      std::vector<float>& resid = s.resid;
-      std::vector<float>& inl = s.inliers;
-      std::vector<unsigned char>& next = s.next;
-      resid.resize(n);
-      next.resize(n);
-      for (int it = 0; it < o.iterations; ++it) {
-        const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-        if (!(len > 1e-12)) return false;
-        const glm::dvec3 nrm(g[0] / len, g[1] / len, g[2] / len);
-        inl.clear();
-        for (int i = 0; i < n; ++i) {
-          const glm::dvec3 l(s.L[i]);
-          const double ll = glm::length(l);
-          const double shade = glm::dot(nrm, l) / std::max(1e-12, ll);
-          resid[i] = static_cast<float>(s.I[i] - len * std::max(0.0, glm::dot(nrm, l)));
-          bool ok = valid[i] && shade > o.shadowCosine;
-          if (ok && cosHighlight < 1.0) {
-            const glm::dvec3 h = glm::normalize(l / ll + glm::dvec3(0, 0, 1));
-            if (glm::dot(nrm, h) > cosHighlight) ok = false;
-          }
-          next[i] = ok;
-          if (ok) inl.push_back(std::abs(resid[i]));
-        }
-        if (static_cast<int>(inl.size()) < o.minSamples) return false;
-        std::nth_element(inl.begin(), inl.begin() + inl.size() / 2, inl.end());
-        // Robust scale: MAD of the usable samples, floored at 1 % of the albedo
-        // so clean pixels keep all their samples.
-        const double sigma = std::max(1.4826 * inl[inl.size() / 2], 0.01 * len);
-        int count = 0;
-        for (int i = 0; i < n; ++i) {
-          next[i] = next[i] && std::abs(resid[i]) <= o.outlierScale * sigma;
-          count += next[i];
-        }
-        if (count < o.minSamples) return false;
-        if (next == s.use) break;
-        s.use = next;
-        if (!fitPixel(s, g, rms)) return false;
-      }
-      return true;
-    }
-  } robust{o, n, o.highlightHalfAngleDeg > 0 ? std::cos(o.highlightHalfAngleDeg * CV_PI / 180.0) : 2.0};
-  PhotometricResult r = perPixelSolve(p, gray, [&](PixelSamples& s, double g[3], double* rms) { return robust.solve(s, g, rms); });
-  finishResult(p, r);
+  r.falloffExponent = gamma;
+  if (fast)
+    robustDirectional(p, gray, o, float(gamma), r);
+  else
+    robustGeneral(p, gray, o, float(gamma), r);
+  finishResult(p, r, o.regularizeUnreliable);
   return r;
 }
 

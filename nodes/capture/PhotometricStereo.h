@@ -28,6 +28,13 @@ struct PhotometricResult {
   cv::Mat mask;        // CV_8UC1: the photo set's mask (255 everywhere without one)
   cv::Mat confidence;  // CV_32FC1: fitConfidence (NormalInpainting.h) where solved, 0 where filled or outside
   int filled = 0;      // how many pixels were filled from their neighbours
+  // The robust solver's extras: the diffuse fall-off exponent it used
+  // (RobustPixel.h; 1 = Lambert's law, always 1 for least squares), how many
+  // samples each pixel's fit used (CV_8UC1, empty for least squares: all),
+  // and how many low-confidence normals were blended with their neighbours.
+  double falloffExponent = 1.0;
+  cv::Mat samplesUsed;
+  int regularized = 0;
 };
 
 // Least squares over every light. When all lights are directional the 3xN
@@ -36,14 +43,14 @@ PhotometricResult solveLeastSquares(const PhotoSetValue& photos);
 
 struct RobustOptions {
   // Fraction of the darkest and brightest samples left out of the first fit.
-  // Defaults from a sweep on DiLiGenT (docs/capture.md): the same set is best
+  // Defaults from sweeps on DiLiGenT (docs/capture.md): the same set is best
   // for 96 lights and for the paper's ring of 8.
   double initialDarkFraction = 0.4;
   double initialBrightFraction = 0.25;
   // Samples whose predicted shading n.L is below this are attached shadows.
-  double shadowCosine = 0.05;
+  double shadowCosine = 0.15;
   // A sample is an outlier when its residual exceeds this many robust scales.
-  double outlierScale = 1.0;
+  double outlierScale = 1.5;
   // Samples whose half-vector between light and camera lies within this angle
   // of the normal sit on the specular peak; 0 disables the test.
   double highlightHalfAngleDeg = 12.0;
@@ -51,11 +58,22 @@ struct RobustOptions {
   double saturation = 0.999;
   int iterations = 3;
   int minSamples = 3;  // fewer valid samples: the pixel is flagged invalid
+  // The diffuse fall-off exponent gamma of I = rho * max(0, n.l)^gamma
+  // (RobustPixel.h): 0 calibrates it from the capture (FalloffCalibration.h,
+  // between 1 and maxFalloffExponent); 1 is Lambert's law, the solver of
+  // SkinGraph 0.x exactly.
+  double falloffExponent = 0.0;
+  double maxFalloffExponent = 1.4;
+  int refineIterations = 2;
+  // Blend each low-confidence normal with its neighbours in proportion to
+  // its confidence (regularizeUnreliable, NormalInpainting.h).
+  bool regularizeUnreliable = true;
 };
 
-// Iteratively reweighted fit: starts from a trimmed fit, then alternates
-// between classifying each sample (shadow, highlight, inlier) against the
-// current normal and re-solving on the inliers.
+// Per pixel: a trimmed start, then alternation between classifying each
+// sample (shadow, highlight, inlier) against the current normal and
+// re-solving on the inliers; then the fall-off refinement (RobustPixel.h);
+// then the unsolved pixels filled and the unreliable ones regularised.
 PhotometricResult solveRobust(const PhotoSetValue& photos, const RobustOptions& options = {});
 
 // Per-pixel light directions and fall-off for point lights (positions in

@@ -158,16 +158,99 @@ TEST(Flatten, MaskedPixelsDoNotLeakIntoTheMean) {
   EXPECT_EQ(out.at<cv::Vec3f>(15, 2), cv::Vec3f(0, 0, 1)) << "outside the mask: (0, 0, 1)";
 }
 
+// Issue #17: on synthetic molds with highlights, cast shadows and noise the
+// robust solve stays at least 40 % below least squares, with the paper's 8
+// lights and with 12. (Its Blinn-Phong lobe is broad, so the calibrated
+// fall-off exponent absorbs part of it and comes out above 1; the held-out
+// prediction still picks what explains the photographs best, and the
+// normals are better for it than under Lambert's law, which is printed.)
 TEST(PhotometricStereo, RobustBeatsLeastSquaresOnShadowsAndHighlights) {
-  MoldLighting l;
-  l.specular = 0.5;
-  l.shininess = 30;
-  l.castShadows = true;
-  const Mold m = makeMold(SkinRegion::Nose, 10.0, l, 12);
-  const double ls = meanAngularErrorDeg(solveLeastSquares(*m.photos).normals, m.normals, {});
-  const PhotometricResult robust = solveRobust(*m.photos);
-  const double rb = meanAngularErrorDeg(robust.normals, m.normals, robust.mask);
-  EXPECT_LT(rb, 0.75 * ls) << "least squares " << ls << ", robust " << rb;
+  for (const int lights : {8, 12}) {
+    MoldLighting l;
+    l.specular = 0.5;
+    l.shininess = 30;
+    l.castShadows = true;
+    l.noise = 0.005;
+    l.bits = 8;
+    const Mold m = makeMold(SkinRegion::Nose, 10.0, l, lights);
+    const double ls = meanAngularErrorDeg(solveLeastSquares(*m.photos).normals, m.normals, {});
+    const PhotometricResult robust = solveRobust(*m.photos);
+    const double rb = meanAngularErrorDeg(robust.normals, m.normals, robust.mask);
+    RobustOptions lambert;
+    lambert.falloffExponent = 1.0;
+    std::printf("VirtualMold nose, %2d lights: least squares %.2f, robust %.2f (%.0f %% below; gamma %.3f, %d regularised; Lambert %.2f)\n", lights, ls, rb,
+                100 * (1 - rb / ls), robust.falloffExponent, robust.regularized, meanAngularErrorDeg(solveRobust(*m.photos, lambert).normals, m.normals, {}));
+    EXPECT_LE(rb, 0.6 * ls) << lights << " lights: least squares " << ls << ", robust " << rb;
+  }
+}
+
+// A hemisphere whose diffuse falls off as (n.l)^gamma under the paper's ring
+// of 8 lights: the calibration recovers gamma, and fitting it recovers the
+// normals that Lambert's law gets wrong.
+TEST(PhotometricStereo, TheCalibratedFalloffExponentIsTheSurfaces) {
+  const int size = 96;
+  cv::Mat normals(size, size, CV_32FC3), mask(size, size, CV_8UC1, cv::Scalar(0));
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const float u = (x + 0.5f) / size * 2 - 1, v = 1 - (y + 0.5f) / size * 2, r2 = u * u + v * v;
+      if (r2 > 0.81f) continue;  // up to 64 degrees of tilt
+      normals.at<cv::Vec3f>(y, x) = cv::Vec3f(u, v, std::sqrt(1 - r2));
+      mask.at<unsigned char>(y, x) = 255;
+    }
+  std::vector<PhotoLight> lights;
+  for (int k = 0; k < 8; ++k) {
+    const float az = 2 * float(CV_PI) * k / 8;
+    lights.push_back(PhotoLight{glm::vec3(0.5f * std::cos(az), 0.5f * std::sin(az), 0.866f), glm::vec3(1), false, {}, ""});
+  }
+  cv::RNG rng(7);
+  for (const double gamma : {1.0, 1.25}) {
+    std::vector<cv::Mat> images;
+    for (const PhotoLight& l : lights) {
+      cv::Mat img(size, size, CV_32FC1, cv::Scalar(0));
+      for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+          if (!mask.at<unsigned char>(y, x)) continue;
+          const cv::Vec3f n = normals.at<cv::Vec3f>(y, x);
+          const double s = std::max(0.0, double(n[0] * l.direction.x + n[1] * l.direction.y + n[2] * l.direction.z));
+          img.at<float>(y, x) = float(0.7 * std::pow(s, gamma) + rng.gaussian(0.002));
+        }
+      images.push_back(img);
+    }
+    const PhotoSetValue photos(images, lights, mask);
+    const PhotometricResult r = solveRobust(photos);
+    RobustOptions lambert;
+    lambert.falloffExponent = 1.0;
+    const double fitted = meanAngularErrorDeg(r.normals, normals, mask), lambertian = meanAngularErrorDeg(solveRobust(photos, lambert).normals, normals, mask);
+    std::printf("gamma %.2f: calibrated %.3f, error %.2f deg (Lambert's law %.2f)\n", gamma, r.falloffExponent, fitted, lambertian);
+    EXPECT_NEAR(r.falloffExponent, gamma, 0.05);
+    EXPECT_LT(fitted, 0.5) << "gamma " << gamma;
+    if (gamma > 1) {
+      EXPECT_GT(lambertian, 3 * fitted) << "Lambert's law is measurably wrong on such a surface";
+    }
+    EXPECT_EQ(r.regularized, 0) << "a clean capture is not regularised";
+  }
+}
+
+// The regulariser leaves reliable pixels exactly alone, pulls an unreliable
+// one towards its neighbours in proportion to its unreliability, and follows
+// the neighbours alone where the confidence is 0.
+TEST(NormalInpainting, RegularisationMovesOnlyUnreliablePixels) {
+  const cv::Vec3f up(0, 0, 1), tilted = cv::normalize(cv::Vec3f(0.5f, 0, 1));
+  cv::Mat n(9, 9, CV_32FC3, cv::Scalar(up[0], up[1], up[2])), c(9, 9, CV_32FC1, cv::Scalar(0.99f));
+  const cv::Mat region(9, 9, CV_8UC1, cv::Scalar(255));
+  const cv::Point a(2, 2), b(6, 6), d(2, 6);
+  for (const cv::Point p : {a, b, d}) n.at<cv::Vec3f>(p) = tilted;
+  c.at<float>(a) = 0.45f;  // nearly reliable: keeps most of its own fit
+  c.at<float>(b) = 0.1f;   // barely better than nothing
+  c.at<float>(d) = 0.0f;   // no information
+  EXPECT_EQ(regularizeUnreliable(n, c, region), 3);
+  const auto tiltOf = [&](cv::Point p) { return std::acos(std::min(1.0f, n.at<cv::Vec3f>(p).dot(up))) * 180.0f / float(CV_PI); };
+  const float before = std::acos(tilted.dot(up)) * 180.0f / float(CV_PI);
+  EXPECT_GT(tiltOf(a), 0.9f * before);
+  EXPECT_LT(tiltOf(b), 0.2f * before);
+  EXPECT_LT(tiltOf(d), 1e-3f);
+  EXPECT_EQ(n.at<cv::Vec3f>(3, 2), up) << "a reliable pixel is untouched";
+  EXPECT_THROW(regularizeUnreliable(n, cv::Mat(9, 9, CV_8UC1), region), std::invalid_argument);
 }
 
 TEST(PhotometricStereo, PixelsWithTooFewValidSamplesAreFilledFromTheirNeighboursAndFlagged) {

@@ -47,24 +47,41 @@ std::shared_ptr<PhotoSetValue> ringOf8(const PhotoSetValue& all) {
 
 }  // namespace
 
+// Targets of issue #17: with 96 lights the robust mean over the four is at
+// most 6.5 degrees (the best classic method on them, Shi et al. 2014, averages
+// 7.00); with the paper's ring of 8 it is at least 20 % below least squares;
+// and it beats least squares on every object in both set-ups. The ablation
+// rows (Lambert's law, no regularisation) say what each part contributes.
 TEST(Diligent, LeastSquaresReproducesTheBenchmarkAndRobustBeatsIt) {
   SKG_REQUIRE_SHARED_DATA("diligent");
+  RobustOptions lambertian;
+  lambertian.falloffExponent = 1.0;
+  lambertian.regularizeUnreliable = false;
+  RobustOptions falloffOnly;
+  falloffOnly.regularizeUnreliable = false;
   double sumLs = 0, sumRobust = 0, sumLs8 = 0, sumRobust8 = 0;
   for (const auto& c : kCases) {
     const auto dir = test::sharedData() / "diligent" / c.object;
     const auto photos = loadPhotoSet(dir, PhotoSetOptions{});
     const cv::Mat gt = groundTruth(dir);
-    const double ls = meanAngularErrorDeg(solveLeastSquares(*photos).normals, gt, photos->mask());
-    const double robust = meanAngularErrorDeg(solveRobust(*photos).normals, gt, photos->mask());
     const auto ring = ringOf8(*photos);
-    const double ls8 = meanAngularErrorDeg(solveLeastSquares(*ring).normals, gt, photos->mask());
+    const auto error = [&](const PhotometricResult& r) { return meanAngularErrorDeg(r.normals, gt, photos->mask()); };
+    const double ls = error(solveLeastSquares(*photos));
+    const PhotometricResult r96 = solveRobust(*photos);
+    const double robust = error(r96);
+    const double ls8 = error(solveLeastSquares(*ring));
     const PhotometricResult r8 = solveRobust(*ring);
-    const double robust8 = meanAngularErrorDeg(r8.normals, gt, photos->mask());
+    const double robust8 = error(r8);
     // Pixels the ring cannot solve are filled from their neighbours, never left flat.
     const double filled8 = 100.0 * r8.filled / std::max(1, cv::countNonZero(photos->mask()));
     EXPECT_EQ(cv::countNonZero((r8.confidence == 0.0f) & photos->mask()), r8.filled) << c.object << ": the filled pixels are flagged";
-    std::printf("%-11s least squares %6.2f (table %5.2f)  robust %6.2f | 8 lights: least squares %6.2f  robust %6.2f (%.2f %% filled)\n", c.object, ls,
-                c.leastSquares96, robust, ls8, robust8, filled8);
+    const double inside = std::max(1, cv::countNonZero(photos->mask()));
+    std::printf("%-11s 96 lights: least squares %5.2f (table %5.2f)  robust %5.2f  [Lambert %5.2f, fall-off only %5.2f; gamma %.3f, %4.1f %% regularised]\n",
+                c.object, ls, c.leastSquares96, robust, error(solveRobust(*photos, lambertian)), error(solveRobust(*photos, falloffOnly)),
+                r96.falloffExponent, 100.0 * r96.regularized / inside);
+    std::printf("%-11s  8 lights: least squares %5.2f                 robust %5.2f  [Lambert %5.2f, fall-off only %5.2f; gamma %.3f, %4.1f %% regularised, %.2f %% filled]\n",
+                "", ls8, robust8, error(solveRobust(*ring, lambertian)), error(solveRobust(*ring, falloffOnly)), r8.falloffExponent,
+                100.0 * r8.regularized / inside, filled8);
     EXPECT_NEAR(ls, c.leastSquares96, 0.05) << c.object;
     EXPECT_LT(robust, ls) << c.object;
     EXPECT_LT(robust8, ls8) << c.object;
@@ -73,7 +90,8 @@ TEST(Diligent, LeastSquaresReproducesTheBenchmarkAndRobustBeatsIt) {
     sumLs8 += ls8;
     sumRobust8 += robust8;
   }
-  std::printf("mean        least squares %6.2f  robust %6.2f (%.0f %% better) | 8 lights %6.2f -> %6.2f\n", sumLs / 4, sumRobust / 4,
-              100 * (1 - sumRobust / sumLs), sumLs8 / 4, sumRobust8 / 4);
-  EXPECT_LE(sumRobust, 0.75 * sumLs) << "robust must beat least squares by at least 25 % on the mean";
+  std::printf("mean        96 lights: least squares %5.2f  robust %5.2f (%.0f %% better) | 8 lights %5.2f -> %5.2f (%.0f %% better)\n", sumLs / 4,
+              sumRobust / 4, 100 * (1 - sumRobust / sumLs), sumLs8 / 4, sumRobust8 / 4, 100 * (1 - sumRobust8 / sumLs8));
+  EXPECT_LE(sumRobust / 4, 6.5) << "96 lights: the mean over the four must beat Shi et al. 2014's 7.00 degrees";
+  EXPECT_LE(sumRobust8, 0.8 * sumLs8) << "the ring of 8: at least 20 % below least squares";
 }

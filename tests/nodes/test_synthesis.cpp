@@ -122,15 +122,20 @@ TEST(PatchSynthesis, FaithfulOnNormalsCapturedFromRealPhotographs) {
     const auto photos = loadPhotoSet(test::sharedData() / "diligent" / object, PhotoSetOptions{});
     const PhotometricResult ps = solveRobust(*photos);
     const cv::Mat flat = flattenNormals(ps.normals, ps.mask, 9);
-    // The largest square window of solved pixels (not filled from their neighbours).
-    cv::Mat dist;
+    // The most reliable square window of solved pixels: of the windows that
+    // hold no pixel filled from its neighbours, the one of highest mean
+    // confidence (so not one across an occluding edge the fit cannot explain).
+    cv::Mat dist, meanConfidence;
     const cv::Mat solved = ps.confidence > 0.0f;
     cv::distanceTransform(solved, dist, cv::DIST_C, 3);
-    cv::Point centre;
     double radius;
-    cv::minMaxLoc(dist, nullptr, &radius, nullptr, &centre);
+    cv::minMaxLoc(dist, nullptr, &radius);
     const int side = std::min(96, 2 * static_cast<int>(radius) - 2);
     ASSERT_GE(side, 48) << object;
+    cv::boxFilter(ps.confidence, meanConfidence, CV_32F, cv::Size(side, side));
+    meanConfidence.setTo(0.0f, dist < float(side / 2 + 1));
+    cv::Point centre;
+    cv::minMaxLoc(meanConfidence, nullptr, nullptr, nullptr, &centre);
     const cv::Mat ex = flat(cv::Rect(centre.x - side / 2, centre.y - side / 2, side, side)).clone();
     PatchSynthesisOptions o = fourTimes(ex);
     o.patch = 24;
