@@ -48,6 +48,7 @@ NodeTypeInfo makeSynthesizeNode() {
   t.name = "Synthesize";
   t.category = "Synthesis";
   t.farmJob = true;
+  t.version = 2;  // 2: wei_levoy's coherence term (default 5; 0 is the version-1 result)
   t.doc = "Grows a small captured normal map into a large one with the same pores, cells and furrows, without repetition.";
   t.inputs = {
       {"exemplar", {ValueType::NormalMap}, true, false, "the captured normal map (its mask, if any, is respected)"},
@@ -64,6 +65,10 @@ NodeTypeInfo makeSynthesizeNode() {
       ParamSpec::integer("seed", 1, 0, 1000000000, "random seed: the same seed gives the same output, bit for bit"),
       ParamSpec::integer("levels", 0, 0, 8, "wei_levoy: pyramid levels (0 = automatic)").shownWhen("method", {"wei_levoy"}),
       ParamSpec::integer("neighborhood", 7, 3, 15, "wei_levoy: side of the causal neighbourhood on the current level (odd)")
+          .shownWhen("method", {"wei_levoy"}),
+      ParamSpec::real("coherence", 5.0, 0.0, 100.0,
+                      "wei_levoy: how strongly pixels continue their neighbours' sources (Ashikhmin coherence; 0 = the paper's "
+                      "method, which loses most pores)")
           .shownWhen("method", {"wei_levoy"}),
       ParamSpec::integer("patch", 32, 8, 256, "patch: patch side in pixels (larger keeps bigger structures whole)")
           .asResolution()
@@ -91,6 +96,7 @@ NodeTypeInfo makeSynthesizeNode() {
       o.seed = static_cast<std::uint64_t>(p.getInt("seed"));
       o.levels = static_cast<int>(p.getInt("levels"));
       o.neighborhood = static_cast<int>(p.getInt("neighborhood"));
+      o.coherence = p.getFloat("coherence");
       o.search = p.getString("search") == "exhaustive" ? NeighborhoodSearch::Exhaustive : NeighborhoodSearch::Tsvq;
       o.tileable = p.getBool("tileable");
       o.coverage = coverage;

@@ -252,6 +252,8 @@ WeiLevoyWork estimateWeiLevoyWork(cv::Size exemplar, const WeiLevoyOptions& o) {
       const double depth = std::max(1.0, std::log2(std::max(1.0, candidates / 8.0)));
       w.distanceTerms += 12.0 * candidates * dims * depth + pixels * kTsvqLeaves * (8.0 + 2.0 * depth) * dims;
     }
+    // Coherence: each neighbour's (and the coarser level's) source, evaluated exactly.
+    if (o.coherence > 0) w.distanceTerms += pixels * double(off.current.size() + off.coarse.size() / 9) * dims;
     candidateBytes = std::max(candidateBytes, candidates * dims * 4.0 * (o.search == NeighborhoodSearch::Tsvq ? 1.5 : 1.0));
     outputBytes += pixels * 12.0;
     ex = cv::Size((ex.width + 1) / 2, (ex.height + 1) / 2);
@@ -278,7 +280,7 @@ cv::Mat synthesizeWeiLevoy(const cv::Mat& exemplar, const cv::Mat& mask, const W
   }
   const std::vector<cv::Size> sizes = outputPyramidSizes(o, levels);
   cv::RNG rng(o.seed);
-  std::vector<cv::Mat> out(levels);
+  std::vector<cv::Mat> out(levels), src(levels);
   double work = 0, done = 0;
   for (const auto& s : sizes) work += double(s.area());
   for (int l = levels - 1; l >= 0; --l) {
@@ -302,17 +304,25 @@ cv::Mat synthesizeWeiLevoy(const cv::Mat& exemplar, const cv::Mat& mask, const W
     if (o.search == NeighborhoodSearch::Tsvq) tree = std::make_unique<Tsvq>(C, o.seed + l);
     cv::Mat cov;
     if (!o.coverage.empty()) cv::resize(o.coverage, cov, sizes[l], 0, 0, cv::INTER_NEAREST);
+    // Where each output pixel was copied from (exemplar coordinates), for the
+    // coherence candidates; the noise's sources are unknown (-1).
+    src[l] = cv::Mat(sizes[l], CV_32SC2, cv::Scalar(-1, -1));
+    cv::Mat candIndex(E.size(), CV_32S, cv::Scalar(-1));
+    for (int i = 0; i < static_cast<int>(cand.size()); ++i) candIndex.at<int>(cand[i]) = i;
+    const float coherenceFactor = 1.0f + float(o.coherence) / float(1 << l);
     std::vector<float> q(dims);
+    std::vector<int> coherent;
     const cv::Mat* coarseOut = hasCoarse ? &out[l + 1] : nullptr;
     for (int y = 0; y < out[l].rows; ++y) {
       for (int x = 0; x < out[l].cols; ++x) {
         if (!cov.empty() && !cov.at<unsigned char>(y, x)) continue;
         gather(out[l], coarseOut, x, y, off, o.tileable, q.data());
         int best = 0;
+        float bestD = std::numeric_limits<float>::max();
         if (tree) {
           best = tree->nearest(q.data(), kTsvqLeaves);
+          bestD = distance2(q.data(), C.ptr<float>(best), dims);
         } else {
-          float bestD = std::numeric_limits<float>::max();
           for (int i = 0; i < C.rows; ++i) {
             const float dd = distance2(q.data(), C.ptr<float>(i), dims);
             if (dd < bestD) {
@@ -321,7 +331,45 @@ cv::Mat synthesizeWeiLevoy(const cv::Mat& exemplar, const cv::Mat& mask, const W
             }
           }
         }
+        if (o.coherence > 0) {
+          // Ashikhmin's coherence, with Hertzmann et al.'s rule: the sources of
+          // the already synthesised neighbours, shifted back, and the coarser
+          // level's source refined; the best of those wins unless the
+          // appearance match is better by more than the coherence factor.
+          coherent.clear();
+          const auto propose = [&](int sx, int sy) {
+            if (sx < 0 || sy < 0 || sx >= E.cols || sy >= E.rows) return;
+            const int idx = candIndex.at<int>(sy, sx);
+            if (idx >= 0 && std::find(coherent.begin(), coherent.end(), idx) == coherent.end()) coherent.push_back(idx);
+          };
+          for (const cv::Point& d : off.current) {
+            int nx = x + d.x, ny = y + d.y;
+            if (o.tileable) {
+              nx = wrapOrClamp(nx, out[l].cols, true);
+              ny = wrapOrClamp(ny, out[l].rows, true);
+            } else if (nx < 0 || ny < 0 || nx >= out[l].cols) {
+              continue;
+            }
+            const cv::Vec2i sp = src[l].at<cv::Vec2i>(ny, nx);
+            if (sp[0] >= 0) propose(sp[0] - d.x, sp[1] - d.y);
+          }
+          if (hasCoarse) {
+            const cv::Vec2i sp = src[l + 1].at<cv::Vec2i>(std::min(y / 2, src[l + 1].rows - 1), std::min(x / 2, src[l + 1].cols - 1));
+            if (sp[0] >= 0) propose(2 * sp[0] + (x & 1), 2 * sp[1] + (y & 1));
+          }
+          int bestCoherent = -1;
+          float coherentD = std::numeric_limits<float>::max();
+          for (int idx : coherent) {
+            const float dd = distance2(q.data(), C.ptr<float>(idx), dims);
+            if (dd < coherentD) {
+              coherentD = dd;
+              bestCoherent = idx;
+            }
+          }
+          if (bestCoherent >= 0 && coherentD <= bestD * coherenceFactor) best = bestCoherent;
+        }
         out[l].at<cv::Vec3f>(y, x) = E.at<cv::Vec3f>(cand[best].y, cand[best].x);
+        src[l].at<cv::Vec2i>(y, x) = cv::Vec2i(cand[best].x, cand[best].y);
       }
       done += out[l].cols;
       if (o.progress) o.progress(done / work);

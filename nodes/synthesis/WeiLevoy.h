@@ -28,6 +28,12 @@ struct WeiLevoyOptions {
   int neighborhood = 7;  // odd side of the current level's window
   NeighborhoodSearch search = NeighborhoodSearch::Tsvq;
   bool tileable = false;  // toroidal neighbourhoods: the output wraps
+  // Coherence (Ashikhmin 2001, with the rule of Hertzmann et al. 2001): the
+  // sources of the already synthesised neighbours (shifted back) and of the
+  // coarser level compete with the best appearance match, and win unless it
+  // is better by more than a factor 1 + coherence / 2^level (squared
+  // distances; level 0 the finest). 0 is the paper's method exactly.
+  double coherence = 5.0;
   cv::Mat coverage;       // optional CV_8UC1 width x height: only these pixels are synthesised
   std::function<void(double)> progress;  // may throw to cancel
 };

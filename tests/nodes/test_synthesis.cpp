@@ -247,6 +247,38 @@ TEST(WeiLevoy, ExhaustiveAndTsvqAgreeOnASmallCase) {
   EXPECT_LT(eExact, 0.5 * neighborhoodMatchError(ex, noise, 7));
 }
 
+// Issue #17 point 3: the paper's method keeps the pores and the polygonal
+// cells once pixels may continue their neighbours' sources (coherence): on
+// the pore-rich VirtualMold regions, 128^2 -> 256^2 with TSVQ, at least 80 %
+// of the pores and the exemplar's spectrum (psd <= 0.2, the cells' scale);
+// without coherence it keeps under half of them.
+TEST(WeiLevoy, CoherenceKeepsThePoresAndCellsOfPoreRichRegions) {
+  for (const SkinRegion region : {SkinRegion::Forehead, SkinRegion::Cheek, SkinRegion::Chin}) {
+    const cv::Mat ex = moldNormals(region, 128);
+    for (const std::uint64_t seed : {1u, 2u}) {
+      WeiLevoyOptions o;
+      o.width = o.height = 256;
+      o.seed = seed;
+      const TextureReport r = measureTexture(ex, synthesizeWeiLevoy(ex, {}, o));
+      const std::string what = skinRegionNames()[static_cast<int>(region)] + " seed " + std::to_string(seed);
+      std::printf("wei_levoy coherent %-16s pores %.2f -> %.2f (%.0f %%) hist %.3f psd %.3f coverage %.3f repetition %.3f\n", what.c_str(),
+                  r.poreDensityExemplar, r.poreDensityOutput, 100 * r.poreDensityRatio(), r.histL1, r.psd, r.coverage, r.repetition);
+      EXPECT_GE(r.poreDensityRatio(), 0.8) << what;
+      EXPECT_LE(r.psd, 0.2) << what;
+      EXPECT_LE(r.histL1, 0.1) << what;
+      EXPECT_GE(r.coverage, 0.9) << what;
+    }
+  }
+  const cv::Mat ex = moldNormals(SkinRegion::Forehead, 128);
+  WeiLevoyOptions plain;
+  plain.width = plain.height = 256;
+  plain.coherence = 0.0;
+  const TextureReport r = measureTexture(ex, synthesizeWeiLevoy(ex, {}, plain));
+  std::printf("wei_levoy plain    forehead seed 1  pores %.2f -> %.2f (%.0f %%) hist %.3f psd %.3f\n", r.poreDensityExemplar, r.poreDensityOutput,
+              100 * r.poreDensityRatio(), r.histL1, r.psd);
+  EXPECT_LT(r.poreDensityRatio(), 0.5) << "the plain method drifts to smooth ripples: coherence is what keeps the pores";
+}
+
 TEST(WeiLevoy, DeterministicAndRespectsTheMask) {
   cv::Mat ex = moldNormals(SkinRegion::Cheek, 40);
   cv::Mat mask(ex.size(), CV_8UC1, cv::Scalar(255));
@@ -337,12 +369,18 @@ TEST(WeiLevoy, TheCostEstimateScalesAsTheSearchDoes) {
   o.levels = 1;  // one level: the count is exact, pixels x candidates x dimensions
   o.neighborhood = 5;
   o.search = NeighborhoodSearch::Exhaustive;
+  o.coherence = 0.0;  // the paper's search alone; coherence adds a candidate per causal neighbour
   const WeiLevoyWork one = estimateWeiLevoyWork(cv::Size(64, 64), o);
   EXPECT_DOUBLE_EQ(one.distanceTerms, 256.0 * 256 * 64 * 64 * 3 * 12) << "12 causal samples in a 5 x 5 window";
+  o.coherence = 5.0;
+  EXPECT_DOUBLE_EQ(estimateWeiLevoyWork(cv::Size(64, 64), o).distanceTerms, 256.0 * 256 * (64 * 64 + 12) * 3 * 12)
+      << "each causal neighbour's source, evaluated exactly (one level: no coarser source)";
+  o.coherence = 0.0;
   o.width = o.height = 512;
   EXPECT_DOUBLE_EQ(estimateWeiLevoyWork(cv::Size(64, 64), o).distanceTerms, 4 * one.distanceTerms) << "linear in output pixels";
   EXPECT_DOUBLE_EQ(estimateWeiLevoyWork(cv::Size(128, 128), o).distanceTerms, 16 * one.distanceTerms) << "and in exemplar pixels";
   o.levels = 0;
+  o.coherence = 5.0;
   const WeiLevoyWork exhaustive = estimateWeiLevoyWork(cv::Size(128, 128), o);
   EXPECT_EQ(exhaustive.levels, 4) << "down to a 16-pixel exemplar level";
   o.search = NeighborhoodSearch::Tsvq;
