@@ -4,9 +4,11 @@
 //
 // Model: I_i = rho * max(0, n . L_i) per pixel (Lambertian), with the image
 // already divided by the light's intensity. Least squares solves
-// L g = I for g = rho n (the paper's method). The robust solver re-fits each
-// pixel without the samples that the Lambertian model cannot explain:
-// attached and cast shadows (too dark) and highlights (too bright).
+// L g = I for g = rho n (the paper's method). The robust solver fits
+// I_i = rho * max(0, n . L_i)^gamma with gamma calibrated per capture
+// (RobustPixel.h, FalloffCalibration.h), per pixel without the samples the
+// model cannot explain: attached and cast shadows (too dark) and highlights
+// (too bright); then regularises the normals it could not trust.
 
 #include <vector>
 
@@ -56,23 +58,23 @@ struct RobustOptions {
   double highlightHalfAngleDeg = 12.0;
   // Samples at or above this value were clipped (saturated) and carry no information.
   double saturation = 0.999;
-  int iterations = 3;
+  int iterations = 3;   // classification rounds with gamma = 1 (each stops early once settled)
   int minSamples = 3;  // fewer valid samples: the pixel is flagged invalid
   // The diffuse fall-off exponent gamma of I = rho * max(0, n.l)^gamma
   // (RobustPixel.h): 0 calibrates it from the capture (FalloffCalibration.h,
-  // between 1 and maxFalloffExponent); 1 is Lambert's law, the solver of
-  // SkinGraph 0.x exactly.
+  // between 1 and maxFalloffExponent); 1 is Lambert's law (the solver
+  // before issue #17, with these thresholds); anything else fixes gamma.
   double falloffExponent = 0.0;
   double maxFalloffExponent = 1.4;
-  int refineIterations = 2;
+  int refineIterations = 2;  // classification and fixed-point rounds with gamma != 1
   // Blend each low-confidence normal with its neighbours in proportion to
   // its confidence (regularizeUnreliable, NormalInpainting.h).
   bool regularizeUnreliable = true;
 };
 
 // Per pixel: a trimmed start, then alternation between classifying each
-// sample (shadow, highlight, inlier) against the current normal and
-// re-solving on the inliers; then the fall-off refinement (RobustPixel.h);
+// sample (shadow, highlight, inlier) against the current fit and re-solving
+// on the inliers, under the gamma model (RobustPixel.h);
 // then the unsolved pixels filled and the unreliable ones regularised.
 PhotometricResult solveRobust(const PhotoSetValue& photos, const RobustOptions& options = {});
 
