@@ -204,6 +204,49 @@ private:
   std::vector<float> centroids_;
 };
 
+// Ashikhmin's coherent candidates for output pixel (x, y): the source of each
+// already synthesised pixel of the causal window, shifted back by its offset
+// (a continuation of that neighbour's patch), and the coarser level's source
+// refined to this level; the best of them by neighbourhood distance.
+struct CoherentMatch {
+  int index = -1;  // row of C, or -1 when no neighbour has a source yet
+  float distance = std::numeric_limits<float>::max();
+};
+
+CoherentMatch bestCoherent(const float* q, const cv::Mat& C, const cv::Mat& candIndex, const cv::Mat& src, const cv::Mat* coarseSrc, int x, int y,
+                           const Offsets& off, bool wrap, std::vector<int>& seen) {
+  seen.clear();
+  const auto propose = [&](int sx, int sy) {
+    if (sx < 0 || sy < 0 || sx >= candIndex.cols || sy >= candIndex.rows) return;
+    const int idx = candIndex.at<int>(sy, sx);
+    if (idx >= 0 && std::find(seen.begin(), seen.end(), idx) == seen.end()) seen.push_back(idx);
+  };
+  for (const cv::Point& d : off.current) {
+    int nx = x + d.x, ny = y + d.y;
+    if (wrap) {
+      nx = wrapOrClamp(nx, src.cols, true);
+      ny = wrapOrClamp(ny, src.rows, true);
+    } else if (nx < 0 || ny < 0 || nx >= src.cols) {
+      continue;
+    }
+    const cv::Vec2i sp = src.at<cv::Vec2i>(ny, nx);
+    if (sp[0] >= 0) propose(sp[0] - d.x, sp[1] - d.y);
+  }
+  if (coarseSrc) {
+    const cv::Vec2i sp = coarseSrc->at<cv::Vec2i>(std::min(y / 2, coarseSrc->rows - 1), std::min(x / 2, coarseSrc->cols - 1));
+    if (sp[0] >= 0) propose(2 * sp[0] + (x & 1), 2 * sp[1] + (y & 1));
+  }
+  CoherentMatch m;
+  for (int idx : seen) {
+    const float dd = distance2(q, C.ptr<float>(idx), C.cols);
+    if (dd < m.distance) {
+      m.distance = dd;
+      m.index = idx;
+    }
+  }
+  return m;
+}
+
 // Leaves searched per query: one is the paper's TSVQ; a few more recover
 // most of the exhaustive search's quality at a fraction of its cost.
 constexpr int kTsvqLeaves = 6;
@@ -305,7 +348,9 @@ cv::Mat synthesizeWeiLevoy(const cv::Mat& exemplar, const cv::Mat& mask, const W
     cv::Mat cov;
     if (!o.coverage.empty()) cv::resize(o.coverage, cov, sizes[l], 0, 0, cv::INTER_NEAREST);
     // Where each output pixel was copied from (exemplar coordinates), for the
-    // coherence candidates; the noise's sources are unknown (-1).
+    // coherence candidates; the noise's sources are unknown (-1). Hertzmann et
+    // al.'s rule: a coherent candidate wins unless the appearance match is
+    // better by more than the factor, which shrinks towards coarse levels.
     src[l] = cv::Mat(sizes[l], CV_32SC2, cv::Scalar(-1, -1));
     cv::Mat candIndex(E.size(), CV_32S, cv::Scalar(-1));
     for (int i = 0; i < static_cast<int>(cand.size()); ++i) candIndex.at<int>(cand[i]) = i;
@@ -332,41 +377,8 @@ cv::Mat synthesizeWeiLevoy(const cv::Mat& exemplar, const cv::Mat& mask, const W
           }
         }
         if (o.coherence > 0) {
-          // Ashikhmin's coherence, with Hertzmann et al.'s rule: the sources of
-          // the already synthesised neighbours, shifted back, and the coarser
-          // level's source refined; the best of those wins unless the
-          // appearance match is better by more than the coherence factor.
-          coherent.clear();
-          const auto propose = [&](int sx, int sy) {
-            if (sx < 0 || sy < 0 || sx >= E.cols || sy >= E.rows) return;
-            const int idx = candIndex.at<int>(sy, sx);
-            if (idx >= 0 && std::find(coherent.begin(), coherent.end(), idx) == coherent.end()) coherent.push_back(idx);
-          };
-          for (const cv::Point& d : off.current) {
-            int nx = x + d.x, ny = y + d.y;
-            if (o.tileable) {
-              nx = wrapOrClamp(nx, out[l].cols, true);
-              ny = wrapOrClamp(ny, out[l].rows, true);
-            } else if (nx < 0 || ny < 0 || nx >= out[l].cols) {
-              continue;
-            }
-            const cv::Vec2i sp = src[l].at<cv::Vec2i>(ny, nx);
-            if (sp[0] >= 0) propose(sp[0] - d.x, sp[1] - d.y);
-          }
-          if (hasCoarse) {
-            const cv::Vec2i sp = src[l + 1].at<cv::Vec2i>(std::min(y / 2, src[l + 1].rows - 1), std::min(x / 2, src[l + 1].cols - 1));
-            if (sp[0] >= 0) propose(2 * sp[0] + (x & 1), 2 * sp[1] + (y & 1));
-          }
-          int bestCoherent = -1;
-          float coherentD = std::numeric_limits<float>::max();
-          for (int idx : coherent) {
-            const float dd = distance2(q.data(), C.ptr<float>(idx), dims);
-            if (dd < coherentD) {
-              coherentD = dd;
-              bestCoherent = idx;
-            }
-          }
-          if (bestCoherent >= 0 && coherentD <= bestD * coherenceFactor) best = bestCoherent;
+          const CoherentMatch c = bestCoherent(q.data(), C, candIndex, src[l], hasCoarse ? &src[l + 1] : nullptr, x, y, off, o.tileable, coherent);
+          if (c.index >= 0 && c.distance <= bestD * coherenceFactor) best = c.index;
         }
         out[l].at<cv::Vec3f>(y, x) = E.at<cv::Vec3f>(cand[best].y, cand[best].x);
         src[l].at<cv::Vec2i>(y, x) = cv::Vec2i(cand[best].x, cand[best].y);
