@@ -59,24 +59,30 @@ void holdOutErrors(const GeneralPixelSolver& solver, const DiffuseFalloff& fallo
   }
 }
 
-// Up to 12 directional lights: the pixel's re-fits are the lanes of one batch.
+// Up to 12 directional lights: the full fits of up to kLanes pixels are one
+// batch, and each pixel's re-fits another (one held-out sample per lane).
 void holdOutErrors(const RobustPixelSolver& solver, const DiffuseFalloff& falloff, const RobustOptions& o, int n, const glm::vec3* L,
-                   const float* I, std::vector<float>& out) {
+                   const float* I, int pixels, std::vector<float>* out) {
   constexpr int W = RobustPixelSolver::kLanes;
   static_assert(kHoldOutsPerPixel <= W);
-  float g[3];
-  int chosen[kHoldOutsPerPixel];
-  if (!solver.solve(I, g, nullptr)) return;
-  const int count = holdOuts(o, n, L, I, g, chosen);
-  float lanes[SubsetInverses::kMaxLights * W], h[3 * W];
+  float lanes[SubsetInverses::kMaxLights * W] = {}, g[3 * W], h[3 * W];
   PixelFit fits[W];
-  bool ok[W];
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < W; ++k) lanes[i * W + k] = I[i];
-  for (int k = 0; k < count; ++k) lanes[chosen[k] * W + k] = 2.0f;  // above saturation: left out
-  solver.solveLanes(lanes, count, h, fits, ok);
-  for (int k = 0; k < count; ++k)
-    if (ok[k]) predict(falloff, o, L[chosen[k]], I[chosen[k]], h + 3 * k, out);
+  bool solved[W], ok[W];
+  for (int p = 0; p < pixels; ++p)
+    for (int i = 0; i < n; ++i) lanes[i * W + p] = I[std::size_t(p) * n + i];
+  solver.solveLanes(lanes, pixels, g, fits, solved);
+  for (int p = 0; p < pixels; ++p) {
+    if (!solved[p]) continue;
+    const float* Ip = I + std::size_t(p) * n;
+    int chosen[kHoldOutsPerPixel];
+    const int count = holdOuts(o, n, L, Ip, g + 3 * p, chosen);
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < W; ++k) lanes[i * W + k] = Ip[i];
+    for (int k = 0; k < count; ++k) lanes[chosen[k] * W + k] = 2.0f;  // above saturation: left out
+    solver.solveLanes(lanes, count, h, fits, ok);
+    for (int k = 0; k < count; ++k)
+      if (ok[k]) predict(falloff, o, L[chosen[k]], Ip[chosen[k]], h + 3 * k, out[p]);
+  }
 }
 
 double medianPredictionError(const CalibrationSamples& s, const RobustOptions& o, double gamma) {
@@ -86,16 +92,18 @@ double medianPredictionError(const CalibrationSamples& s, const RobustOptions& o
   const GeneralPixelSolver general{o, float(gamma)};
   const std::unique_ptr<RobustPixelSolver> directional = fast ? std::make_unique<RobustPixelSolver>(s.directional, o, float(gamma)) : nullptr;
   std::vector<std::vector<float>> perPixel(pixels);
-  skg::parallelFor(cv::Range(0, pixels), [&](const cv::Range& r) {
+  constexpr int W = RobustPixelSolver::kLanes;
+  const int batches = fast ? (pixels + W - 1) / W : pixels;
+  skg::parallelFor(cv::Range(0, batches), [&](const cv::Range& r) {
     GeneralPixelSolver::Scratch scratch;
     std::vector<float> work;
-    for (int p = r.start; p < r.end; ++p) {
-      const glm::vec3* L = &s.L[std::size_t(p) * n];
-      const float* I = &s.I[std::size_t(p) * n];
-      if (fast)
-        holdOutErrors(*directional, falloff, o, n, L, I, perPixel[p]);
-      else
-        holdOutErrors(general, falloff, o, n, L, I, scratch, work, perPixel[p]);
+    for (int b = r.start; b < r.end; ++b) {
+      if (fast) {
+        const int first = b * W, count = std::min(W, pixels - first);
+        holdOutErrors(*directional, falloff, o, n, s.directional.data(), &s.I[std::size_t(first) * n], count, &perPixel[first]);
+      } else {
+        holdOutErrors(general, falloff, o, n, &s.L[std::size_t(b) * n], &s.I[std::size_t(b) * n], scratch, work, perPixel[b]);
+      }
     }
   });
   std::vector<float> all;
