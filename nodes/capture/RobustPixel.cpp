@@ -9,17 +9,35 @@
 
 namespace skg {
 
+namespace {
+
+// The cofactors and determinant of a symmetric 3x3 matrix given as its upper
+// entries, or false when it is singular relative to its trace cubed.
+struct Cofactors3x3 {
+  double c00, c01, c02, c11, c12, c22, det;
+};
+bool cofactors(double a00, double a01, double a02, double a11, double a12, double a22, double relativeTolerance, Cofactors3x3& c) {
+  c.c00 = a11 * a22 - a12 * a12;
+  c.c01 = a02 * a12 - a01 * a22;
+  c.c02 = a01 * a12 - a02 * a11;
+  c.det = a00 * c.c00 + a01 * c.c01 + a02 * c.c02;
+  const double trace = a00 + a11 + a22;
+  if (!(std::abs(c.det) > relativeTolerance * trace * trace * trace)) return false;
+  c.c11 = a00 * a22 - a02 * a02;
+  c.c12 = a01 * a02 - a00 * a12;
+  c.c22 = a00 * a11 - a01 * a01;
+  return true;
+}
+
+}  // namespace
+
 bool solveSymmetric3x3(const double a[6], const double b[3], double g[3]) {
-  const double a00 = a[0], a01 = a[1], a02 = a[2], a11 = a[3], a12 = a[4], a22 = a[5];
-  const double c00 = a11 * a22 - a12 * a12, c01 = a02 * a12 - a01 * a22, c02 = a01 * a12 - a02 * a11;
-  const double det = a00 * c00 + a01 * c01 + a02 * c02;
-  const double scale = a00 + a11 + a22;
-  if (!(std::abs(det) > 1e-9 * scale * scale * scale)) return false;
-  const double c11 = a00 * a22 - a02 * a02, c12 = a01 * a02 - a00 * a12, c22 = a00 * a11 - a01 * a01;
-  const double inv = 1.0 / det;
-  g[0] = (c00 * b[0] + c01 * b[1] + c02 * b[2]) * inv;
-  g[1] = (c01 * b[0] + c11 * b[1] + c12 * b[2]) * inv;
-  g[2] = (c02 * b[0] + c12 * b[1] + c22 * b[2]) * inv;
+  Cofactors3x3 c;
+  if (!cofactors(a[0], a[1], a[2], a[3], a[4], a[5], 1e-9, c)) return false;
+  const double inv = 1.0 / c.det;
+  g[0] = (c.c00 * b[0] + c.c01 * b[1] + c.c02 * b[2]) * inv;
+  g[1] = (c.c01 * b[0] + c.c11 * b[1] + c.c12 * b[2]) * inv;
+  g[2] = (c.c02 * b[0] + c.c12 * b[1] + c.c22 * b[2]) * inv;
   return true;
 }
 
@@ -55,7 +73,15 @@ float robustScale(float medianAbsResidual, float albedo) { return std::max(1.482
 
 float highlightCosine(double degrees) { return degrees > 0 ? float(std::cos(degrees * 3.14159265358979 / 180.0)) : 2.0f; }
 
+// Fixed-point steps after the last classification, on its inlier set.
+constexpr int kPolishSteps = 1;
+
 }  // namespace
+
+SampleRules::SampleRules(const RobustOptions& o)
+    : darkFraction(o.initialDarkFraction), brightFraction(o.initialBrightFraction), shadowCosine(o.shadowCosine),
+      highlightCosine(skg::highlightCosine(o.highlightHalfAngleDeg)), outlierScale(o.outlierScale), saturation(o.saturation),
+      iterations(o.iterations), refineIterations(o.refineIterations), minSamples(std::max(3, o.minSamples)) {}
 
 DiffuseFalloff::DiffuseFalloff(float gamma) : gamma_(gamma), shade_(kSize + 1), correction_(kSize + 1) {
   for (int k = 0; k <= kSize; ++k) {
@@ -80,14 +106,11 @@ SubsetInverses::SubsetInverses(const std::vector<glm::vec3>& L) : inv_(9u << L.s
       a12 += l.y * l.z;
       a22 += l.z * l.z;
     }
-    const double c00 = a11 * a22 - a12 * a12, c01 = a02 * a12 - a01 * a22, c02 = a01 * a12 - a02 * a11;
-    const double det = a00 * c00 + a01 * c01 + a02 * c02;
-    const double tr = a00 + a11 + a22;
-    if (!(std::abs(det) > 1e-6 * tr * tr * tr)) continue;
-    const double c11 = a00 * a22 - a02 * a02, c12 = a01 * a02 - a00 * a12, c22 = a00 * a11 - a01 * a01;
-    const double k = 1.0 / det;
+    Cofactors3x3 c;
+    if (!cofactors(a00, a01, a02, a11, a12, a22, 1e-6, c)) continue;
+    const double k = 1.0 / c.det;
     float* m = &inv_[9 * s];
-    const double v[9] = {c00, c01, c02, c01, c11, c12, c02, c12, c22};
+    const double v[9] = {c.c00, c.c01, c.c02, c.c01, c.c11, c.c12, c.c02, c.c12, c.c22};
     for (int i = 0; i < 9; ++i) m[i] = static_cast<float>(v[i] * k);
     ok_[s] = 1;
   }
@@ -96,10 +119,7 @@ SubsetInverses::SubsetInverses(const std::vector<glm::vec3>& L) : inv_(9u << L.s
 // --- up to 12 directional lights ------------------------------------------
 
 RobustPixelSolver::RobustPixelSolver(const std::vector<glm::vec3>& L, const RobustOptions& o, float gamma)
-    : n_(static_cast<int>(L.size())), inverses_(L), falloff_(gamma), darkFraction_(float(o.initialDarkFraction)),
-      brightFraction_(float(o.initialBrightFraction)), shadowCos_(float(o.shadowCosine)), outlierScale_(float(o.outlierScale)),
-      highlightCos_(highlightCosine(o.highlightHalfAngleDeg)), saturation_(float(o.saturation)), iterations_(o.iterations),
-      refineIterations_(o.refineIterations), minSamples_(std::max(3, o.minSamples)) {
+    : n_(static_cast<int>(L.size())), inverses_(L), falloff_(gamma), rules_(o) {
   for (int i = 0; i < n_; ++i) {
     const glm::vec3 h = glm::normalize(L[i] + glm::vec3(0, 0, 1));
     lx_[i] = L[i].x;
@@ -128,9 +148,10 @@ bool RobustPixelSolver::startLane(const float* I, int k, std::uint32_t& valid, s
   int order[SubsetInverses::kMaxLights];
   int m = 0;
   valid = 0;
+  const float saturation = float(rules_.saturation);
   for (int i = 0; i < n_; ++i) {
     const float v = I[i * kLanes + k];
-    if (!(v < saturation_)) continue;  // saturated samples carry no information
+    if (!(v < saturation)) continue;  // saturated samples carry no information
     valid |= 1u << i;
     int j = m++;  // insertion sort by intensity (n <= 12)
     while (j > 0 && I[order[j - 1] * kLanes + k] > v) {
@@ -139,10 +160,10 @@ bool RobustPixelSolver::startLane(const float* I, int k, std::uint32_t& valid, s
     }
     order[j] = i;
   }
-  const int dark = static_cast<int>(darkFraction_ * m), bright = static_cast<int>(brightFraction_ * m);
+  const int dark = static_cast<int>(float(rules_.darkFraction) * m), bright = static_cast<int>(float(rules_.brightFraction) * m);
   use = 0;
   for (int j = dark; j < m - bright; ++j) use |= 1u << order[j];
-  if (m - bright - dark < minSamples_ || !inverses_.inverse(use)) use = valid;
+  if (m - bright - dark < rules_.minSamples || !inverses_.inverse(use)) use = valid;
   return fitLane(use, I, k, g);
 }
 
@@ -167,12 +188,13 @@ bool RobustPixelSolver::fitLane(std::uint32_t subset, const float* I, int k, flo
 // over lanes vectorise: shading, residuals and the usable test per light,
 // then the median absolute residual by a sorting network over the lights
 // (odd-even transposition; unusable samples sort last as +inf), then the
-// inlier bits. shade[i * kLanes + k] and, with gamma != 1, correction[...]
-// = shade^(1 - gamma) are kept for the re-fit.
+// inlier bits. With gamma != 1, correction[i * kLanes + k] = (n.l)^(1 - gamma)
+// is kept for the re-fit.
 void RobustPixelSolver::classifyLanes(const float* I, int count, const float* g, const std::uint32_t* valid, bool lambertian,
-                                      float* shade, float* correction, std::uint32_t* inliers, int* kept) const {
+                                      float* correction, std::uint32_t* inliers, int* kept) const {
   constexpr int W = kLanes;
   const int n = n_;
+  const float shadowCos = float(rules_.shadowCosine), highlightCos = float(rules_.highlightCosine);
   float nx[W], ny[W], nz[W], len[W];
   for (int k = 0; k < W; ++k) {
     len[k] = std::sqrt(g[3 * k] * g[3 * k] + g[3 * k + 1] * g[3 * k + 1] + g[3 * k + 2] * g[3 * k + 2]);
@@ -185,7 +207,7 @@ void RobustPixelSolver::classifyLanes(const float* I, int count, const float* g,
   std::uint32_t usable[SubsetInverses::kMaxLights * W];
   std::uint32_t usableCount[W] = {};
   for (int i = 0; i < n; ++i) {
-    float* s = shade + i * W;
+    float s[W];
     const float* v = I + i * W;
     float* r = resid + i * W;
     float* a = sorted + i * W;
@@ -202,7 +224,7 @@ void RobustPixelSolver::classifyLanes(const float* I, int count, const float* g,
     std::uint32_t* u = usable + i * W;
     for (int k = 0; k < W; ++k) {
       const float spec = nx[k] * hx_[i] + ny[k] * hy_[i] + nz[k] * hz_[i];
-      u[k] = ((valid[k] >> i) & 1u) & std::uint32_t(s[k] > shadowCos_) & std::uint32_t(spec <= highlightCos_);
+      u[k] = ((valid[k] >> i) & 1u) & std::uint32_t(s[k] > shadowCos) & std::uint32_t(spec <= highlightCos);
       a[k] = u[k] ? std::abs(r[k]) : HUGE_VALF;
       usableCount[k] += u[k];
     }
@@ -221,9 +243,9 @@ void RobustPixelSolver::classifyLanes(const float* I, int count, const float* g,
   // the lane then keeps nothing), then the inlier bits, vectorised over lanes.
   float limit[W];
   for (int k = 0; k < W; ++k) {
-    const int enough = int(usableCount[k]) >= minSamples_ && len[k] > 1e-12f;
+    const int enough = int(usableCount[k]) >= rules_.minSamples && len[k] > 1e-12f;
     const float median = sorted[std::min<std::uint32_t>(usableCount[k] / 2, std::uint32_t(n - 1)) * W + k];
-    limit[k] = enough ? outlierScale_ * robustScale(median, len[k]) : -1.0f;
+    limit[k] = enough ? float(rules_.outlierScale) * robustScale(median, len[k]) : -1.0f;
   }
   std::uint32_t bits[W] = {}, counts[W] = {};
   for (int i = 0; i < n; ++i)
@@ -272,25 +294,28 @@ void RobustPixelSolver::solveLanes(const float* I, int count, float* g, PixelFit
   // point), so it runs at least twice even when the inlier set settles at
   // once. A lane that has settled (or failed) keeps its fit while the others go on.
   const bool lambertian = falloff_.lambertian();
-  const int rounds = lambertian ? iterations_ : refineIterations_;
-  float shade[SubsetInverses::kMaxLights * W], corrected[SubsetInverses::kMaxLights * W];
+  const int rounds = lambertian ? rules_.iterations : rules_.refineIterations;
+  const auto retire = [&](int k) {
+    active[k] = false;
+    --activeCount;
+  };
+  float corrected[SubsetInverses::kMaxLights * W];
   for (int it = 0; it < rounds && activeCount > 0; ++it) {
-    classifyLanes(I, count, g, valid, lambertian, shade, corrected, next, kept);
+    classifyLanes(I, count, g, valid, lambertian, corrected, next, kept);
     if (!lambertian)  // every lane's Lambertian-equivalent samples under its current normal
       for (int j = 0; j < n * W; ++j) corrected[j] *= I[j];
     for (int k = 0; k < count; ++k) {
       if (!active[k]) continue;
       float* gk = g + 3 * k;
-      if (kept[k] < minSamples_ || !inverses_.inverse(next[k])) {
+      if (kept[k] < rules_.minSamples || !inverses_.inverse(next[k])) {
         if (lambertian || it == 0) ok[k] = false;
-        active[k] = false;
-        --activeCount;
+        retire(k);
         continue;
       }
+      const bool settled = next[k] == use[k];
       if (lambertian) {
-        if (next[k] == use[k]) {
-          active[k] = false;
-          --activeCount;
+        if (settled) {
+          retire(k);
           continue;
         }
         use[k] = next[k];
@@ -299,15 +324,13 @@ void RobustPixelSolver::solveLanes(const float* I, int count, float* g, PixelFit
       }
       float h[3];
       fitLane(next[k], corrected, k, h);
-      const bool settled = next[k] == use[k];
-      if (!(h[0] * h[0] + h[1] * h[1] + h[2] * h[2] > 1e-24f) || (settled && it > 0)) {
-        if (h[0] * h[0] + h[1] * h[1] + h[2] * h[2] > 1e-24f) std::copy(h, h + 3, gk);
-        active[k] = false;
-        --activeCount;
+      if (!(h[0] * h[0] + h[1] * h[1] + h[2] * h[2] > 1e-24f)) {  // collapsed: keep the last good fit
+        retire(k);
         continue;
       }
       std::copy(h, h + 3, gk);
       use[k] = next[k];
+      if (settled && it > 0) retire(k);
     }
   }
   // The fixed point converges slowly where the inlier set settles at once:
@@ -345,10 +368,7 @@ bool fitSamples(int n, const glm::vec3* L, const float* I, const unsigned char* 
 
 }  // namespace
 
-GeneralPixelSolver::GeneralPixelSolver(const RobustOptions& o, float gamma)
-    : falloff_(gamma), darkFraction_(o.initialDarkFraction), brightFraction_(o.initialBrightFraction), shadowCos_(o.shadowCosine),
-      outlierScale_(o.outlierScale), highlightCos_(highlightCosine(o.highlightHalfAngleDeg)), saturation_(o.saturation),
-      iterations_(o.iterations), refineIterations_(o.refineIterations), minSamples_(std::max(3, o.minSamples)) {}
+GeneralPixelSolver::GeneralPixelSolver(const RobustOptions& o, float gamma) : falloff_(gamma), rules_(o) {}
 
 // Writes the inliers against g into s.next; returns their count (0 when the fit collapsed).
 int GeneralPixelSolver::classify(int n, const glm::vec3* L, const float* I, const float g[3], bool lambertian, Scratch& s) const {
@@ -364,20 +384,20 @@ int GeneralPixelSolver::classify(int n, const glm::vec3* L, const float* I, cons
     const double shade = glm::dot(nrm, l) / ll;
     const double model = lambertian ? std::max(0.0, shade) : double(falloff_.shade(float(shade)));
     s.resid[i] = static_cast<float>(I[i] - len * ll * model);
-    bool ok = s.valid[i] && shade > shadowCos_;
-    if (ok && highlightCos_ < 1.0f) ok = glm::dot(nrm, glm::normalize(l / ll + glm::dvec3(0, 0, 1))) <= highlightCos_;
+    bool ok = s.valid[i] && shade > rules_.shadowCosine;
+    if (ok && rules_.highlightCosine < 1.0) ok = glm::dot(nrm, glm::normalize(l / ll + glm::dvec3(0, 0, 1))) <= rules_.highlightCosine;
     s.next[i] = ok;
     if (ok) s.inliers.push_back(std::abs(s.resid[i]));
   }
-  if (static_cast<int>(s.inliers.size()) < minSamples_) return 0;
+  if (static_cast<int>(s.inliers.size()) < rules_.minSamples) return 0;
   std::nth_element(s.inliers.begin(), s.inliers.begin() + s.inliers.size() / 2, s.inliers.end());
-  const double limit = outlierScale_ * robustScale(s.inliers[s.inliers.size() / 2], float(len));
+  const double limit = rules_.outlierScale * robustScale(s.inliers[s.inliers.size() / 2], float(len));
   int count = 0;
   for (int i = 0; i < n; ++i) {
     s.next[i] = s.next[i] && std::abs(s.resid[i]) <= limit;
     count += s.next[i];
   }
-  return count >= minSamples_ ? count : 0;
+  return count >= rules_.minSamples ? count : 0;
 }
 
 // One fixed-point step: the samples' Lambertian equivalents under g, solved
@@ -400,20 +420,20 @@ bool GeneralPixelSolver::solve(int n, const glm::vec3* L, const float* I, Scratc
   s.valid.resize(n);
   s.order.clear();
   for (int i = 0; i < n; ++i) {
-    s.valid[i] = I[i] < saturation_;
+    s.valid[i] = I[i] < rules_.saturation;
     if (s.valid[i]) s.order.push_back(i);
   }
   const int nValid = static_cast<int>(s.order.size());
   // Trimmed start: drop the darkest and brightest valid samples by rank.
   std::sort(s.order.begin(), s.order.end(), [&](int a, int b) { return I[a] < I[b]; });
-  const int dark = static_cast<int>(darkFraction_ * nValid), bright = static_cast<int>(brightFraction_ * nValid);
+  const int dark = static_cast<int>(rules_.darkFraction * nValid), bright = static_cast<int>(rules_.brightFraction * nValid);
   s.use.assign(n, 0);
   for (int k = dark; k < nValid - bright; ++k) s.use[s.order[k]] = 1;
-  if (nValid - bright - dark < minSamples_) s.use = s.valid;
+  if (nValid - bright - dark < rules_.minSamples) s.use = s.valid;
   if (!fitSamples(n, L, I, s.use.data(), g)) return false;
   // The rounds of RobustPixelSolver::solveLanes, sample by sample.
   const bool lambertian = falloff_.lambertian();
-  const int rounds = lambertian ? iterations_ : refineIterations_;
+  const int rounds = lambertian ? rules_.iterations : rules_.refineIterations;
   for (int it = 0; it < rounds; ++it) {
     if (!classify(n, L, I, g, lambertian, s)) {
       if (lambertian || it == 0) return false;

@@ -7,8 +7,8 @@
 // less light is transmitted into the material at grazing incidence (the
 // Fresnel transmission term of Wolff's dielectric model) and because the
 // surface's roughness shadows itself. A single exponent per capture models
-// that: measured on DiLiGenT it is 1.1-1.3, and fitting it halves the error
-// of a Lambertian fit on the ball (docs/capture.md).
+// that: measured on DiLiGenT it is 1.09-1.40, and fitting it halves the
+// error of a Lambertian fit on the ball (docs/capture.md).
 //
 // A pixel is solved by a trimmed start (the darkest and brightest samples
 // left out of a first least-squares fit), then rounds of: classify every
@@ -40,9 +40,6 @@ bool solveSymmetric3x3(const double a[6], const double b[3], double g[3]);
 // with the RMS residual when asked; false with fewer than 3 samples or a
 // singular system.
 bool fitNormalEquations(int n, const glm::vec3* L, const float* I, const unsigned char* use, double g[3], double* rms);
-
-// Fixed-point steps after the last classification, on its inlier set.
-inline constexpr int kPolishSteps = 1;
 
 // s^gamma and s^(1 - gamma) for cosines s in [0, 1], tabulated (2,048
 // intervals, linear interpolation: relative error below 1e-4 above the
@@ -89,6 +86,15 @@ private:
   std::vector<unsigned char> ok_;
 };
 
+// RobustOptions as both solvers apply them to a pixel's samples.
+struct SampleRules {
+  explicit SampleRules(const RobustOptions& options);
+  double darkFraction, brightFraction;  // of the valid samples, left out of the trimmed start
+  double shadowCosine, highlightCosine;  // attached shadow below, specular peak above (2: no peak test)
+  double outlierScale, saturation;
+  int iterations, refineIterations, minSamples;
+};
+
 // What a pixel's fit reports besides g = rho n.
 struct PixelFit {
   float rms = 0.0f;  // RMS residual of the model over the samples used
@@ -115,16 +121,15 @@ private:
   bool startLane(const float* I, int k, std::uint32_t& valid, std::uint32_t& use, float g[3]) const;
   bool fitLane(std::uint32_t subset, const float* I, int k, float g[3]) const;
   void polishLane(std::uint32_t use, const float* I, int k, float g[3]) const;
-  void classifyLanes(const float* I, int count, const float* g, const std::uint32_t* valid, bool lambertian, float* shade,
-                     float* correction, std::uint32_t* inliers, int* kept) const;
+  void classifyLanes(const float* I, int count, const float* g, const std::uint32_t* valid, bool lambertian, float* correction,
+                     std::uint32_t* inliers, int* kept) const;
   int n_;
   // Light and half-vector directions, by component.
   float lx_[SubsetInverses::kMaxLights] = {}, ly_[SubsetInverses::kMaxLights] = {}, lz_[SubsetInverses::kMaxLights] = {};
   float hx_[SubsetInverses::kMaxLights] = {}, hy_[SubsetInverses::kMaxLights] = {}, hz_[SubsetInverses::kMaxLights] = {};
   SubsetInverses inverses_;
   DiffuseFalloff falloff_;
-  float darkFraction_, brightFraction_, shadowCos_, outlierScale_, highlightCos_, saturation_;
-  int iterations_, refineIterations_, minSamples_;
+  SampleRules rules_;
 };
 
 // The same fit for any number of lights, each sample with its own direction
@@ -144,8 +149,7 @@ private:
   int classify(int n, const glm::vec3* L, const float* I, const float g[3], bool lambertian, Scratch& s) const;
   bool refitCorrected(int n, const glm::vec3* L, const float* I, const std::vector<unsigned char>& use, Scratch& s, float g[3]) const;
   DiffuseFalloff falloff_;
-  double darkFraction_, brightFraction_, shadowCos_, outlierScale_, highlightCos_, saturation_;
-  int iterations_, refineIterations_, minSamples_;
+  SampleRules rules_;
 };
 
 }  // namespace skg
