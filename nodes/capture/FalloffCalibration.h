@@ -19,14 +19,14 @@ namespace skg {
 struct RobustOptions;
 
 // The samples of the pixels the calibration looks at: pixel p's n samples are
-// I[p * n .. p * n + n) under lights L[p * n ..] (per-pixel directions, any
-// fall-off folded into the vectors' lengths).
+// I[p * n .. p * n + n), under lights L[p * n ..] (per-pixel directions, any
+// fall-off folded into the vectors' lengths) or, when every pixel sees the
+// same unit directions and there are at most 12 (SubsetInverses::kMaxLights),
+// under `directional` (L empty): then the fast solver is used.
 struct CalibrationSamples {
   int lights = 0;
   std::vector<glm::vec3> L;
   std::vector<float> I;
-  // Set when every pixel sees the same unit directions and there are at
-  // most 12 (SubsetInverses::kMaxLights): the fast solver is used.
   std::vector<glm::vec3> directional;
   int pixels() const { return lights ? static_cast<int>(I.size()) / lights : 0; }
 };

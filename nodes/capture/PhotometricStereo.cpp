@@ -351,10 +351,13 @@ void robustGeneral(const PhotoSetValue& p, const std::vector<cv::Mat>& gray, con
   });
 }
 
-// The calibration's pixels: the mask on a regular stride, about `target` of them.
-CalibrationSamples calibrationSamples(const PhotoSetValue& p, const std::vector<cv::Mat>& gray, const cv::Mat& mask, int target) {
+// The calibration's pixels: the mask on a regular stride, about `target` of
+// them; for the fast rig their shared unit directions instead of per-pixel ones.
+CalibrationSamples calibrationSamples(const PhotoSetValue& p, const std::vector<cv::Mat>& gray, const cv::Mat& mask, int target, bool directional) {
   CalibrationSamples c;
   c.lights = static_cast<int>(gray.size());
+  if (directional)
+    for (const PhotoLight& l : p.lights()) c.directional.push_back(glm::normalize(l.direction));
   const int inside = cv::countNonZero(mask);
   if (inside == 0) return c;
   const int stride = std::max(1, static_cast<int>(std::sqrt(double(inside) / target)));
@@ -363,7 +366,7 @@ CalibrationSamples calibrationSamples(const PhotoSetValue& p, const std::vector<
     for (int x = stride / 2; x < mask.cols; x += stride) {
       if (!mask.at<unsigned char>(y, x)) continue;
       gatherPixel(p, gray, x, y, s);
-      c.L.insert(c.L.end(), s.L.begin(), s.L.end());
+      if (!directional) c.L.insert(c.L.end(), s.L.begin(), s.L.end());
       c.I.insert(c.I.end(), s.I.begin(), s.I.end());
     }
   return c;
@@ -381,10 +384,7 @@ PhotometricResult solveRobust(const PhotoSetValue& p, const RobustOptions& o) {
   if (!(gamma > 0)) {
     // A thousand or two pixels tell the material's exponent (fewer leave the
     // criterion noisy on a near-Lambertian object); with many lights each costs more.
-    CalibrationSamples samples = calibrationSamples(p, gray, r.mask, fast ? 2000 : 1000);
-    if (fast)
-      for (const PhotoLight& l : p.lights()) samples.directional.push_back(glm::normalize(l.direction));
-    gamma = calibrateFalloffExponent(samples, o).exponent;
+    gamma = calibrateFalloffExponent(calibrationSamples(p, gray, r.mask, fast ? 2000 : 1000, fast), o).exponent;
   }
   r.falloffExponent = gamma;
   if (fast)
