@@ -28,11 +28,7 @@ struct Scene {
   cv::Mat normals;
   Scene() {
     renderer = std::make_unique<PreviewRenderer>(ctx->procLoader());
-    HeadOptions o;
-    o.faceColumns = 100;
-    o.backColumns = 40;
-    o.rows = 108;  // 15,478 vertices
-    const MeshData head = makeDefaultHead(o);
+    const MeshData head = makeDefaultHead();  // about 50k vertices
     renderer->setMesh(head, bakePaperFrames(head));
     MoldOptions mo;
     mo.size = 256;

@@ -53,6 +53,13 @@ target_sources(skingraph_nodes PRIVATE
 target_link_libraries(skingraph_nodes PUBLIC opencv_flann)
 target_sources(skingraph_nodes PRIVATE
   mesh/DefaultHead.cpp
+  mesh/HeadAlbedo.cpp
+  mesh/HeadShape.cpp
+  mesh/SurfaceNets.cpp
+  mesh/ConformalMap.cpp
+  mesh/UvAtlas.cpp
+  mesh/UvRaster.cpp
+  mesh/UvSeams.cpp
   mesh/UvDistortion.cpp
   mesh/DefaultHeadNode.cpp
   mesh/LoadMeshNode.cpp

@@ -12,6 +12,7 @@ add_library(skingraph_preview STATIC
   LobeTable.cpp
   NormalVariance.cpp
   PreviewRenderer.cpp
+  SeamContrast.cpp
 )
 target_include_directories(skingraph_preview PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(skingraph_preview PUBLIC skingraph_runtime opencv_core PRIVATE opencv_imgproc skingraph_warnings)

@@ -274,13 +274,13 @@ PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
 }
 
 glm::vec3 PreviewRenderer::cameraPosition(const PreviewSettings& s) const {
-  const glm::vec3 target = 0.5f * (boundsMin_ + boundsMax_);
+  const glm::vec3 target = 0.5f * (boundsMin_ + boundsMax_) + glm::vec3(0, s.camera.targetHeight, 0);
   const float az = glm::radians(s.camera.azimuthDeg), el = glm::radians(s.camera.elevationDeg);
   return target + s.camera.distance * glm::vec3(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
 }
 
 glm::mat4 PreviewRenderer::viewProjection(const PreviewSettings& s) const {
-  const glm::vec3 target = 0.5f * (boundsMin_ + boundsMax_);
+  const glm::vec3 target = 0.5f * (boundsMin_ + boundsMax_) + glm::vec3(0, s.camera.targetHeight, 0);
   const glm::mat4 view = glm::lookAt(cameraPosition(s), target, glm::vec3(0, 1, 0));
   const float radius = 0.5f * glm::length(boundsMax_ - boundsMin_);
   const float nearPlane = std::max(1e-3f * s.camera.distance, s.camera.distance - 2.0f * radius);

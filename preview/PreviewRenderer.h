@@ -53,6 +53,7 @@ struct OrbitCamera {
   float azimuthDeg = 25.0f, elevationDeg = 5.0f;
   float distance = 0.55f;  // from the mesh's bounding-box centre, in mesh units
   float fovDeg = 35.0f;
+  float targetHeight = 0.0f;  // the point orbited and looked at: this far above the bounding box's centre
 };
 
 enum class SpecularMode { Vertex, Pixel };

@@ -54,6 +54,7 @@ skingraph_test(test_nodes
     nodes/test_maps.cpp
     nodes/test_default_head.cpp
     nodes/test_uv_distortion.cpp
+    nodes/test_mesh_flattening.cpp
     nodes/test_assembly.cpp
     nodes/test_multiresolution_spline.cpp
     nodes/test_curve_spline_incremental.cpp
@@ -72,6 +73,7 @@ skingraph_test(test_preview
     preview/test_cluster_culling.cpp
     preview/test_mikktspace_preview.cpp
     preview/test_specular_antialiasing.cpp
+    preview/test_seam_visibility.cpp
   LIBS skingraph_nodes skingraph_preview_headless OpenEXR::IlmThread)
 
 skingraph_test(test_app

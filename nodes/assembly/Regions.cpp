@@ -46,14 +46,14 @@ double curveNoise(std::uint64_t seed, double x, double y) {
 }
 
 std::vector<NamedPoint> defaultRegionPoints() {
-  // (u, v) from the default head's layout: u = 0.5 + 0.35 (phi / 75) w(eps),
-  // v = 0.03 + 0.94 (eps + 55) / 115, w = (1 + cos eps) / 2.
-  auto at = [](const char* name, double phi, double eps) {
-    const double w = 0.5 + 0.5 * std::cos(eps * 3.14159265358979 / 180.0);
-    return NamedPoint{name, {0.5 + 0.35 * (phi / 75.0) * w, 0.03 + 0.94 * (eps + 55.0) / 115.0}, 1.0};
-  };
-  return {at("forehead", -16, 32), at("forehead", 16, 32), at("nose", 0, 2),   at("cheek", -36, -6),
-          at("cheek", 36, -6),     at("chin", -16, -36),   at("chin", 16, -36)};
+  // Where the default head's landmarks (HeadShape.h's headLandmark: each side
+  // of the forehead, the nose, each cheek, each side of the chin) lie in its
+  // UV layout, rounded to 1e-3; the test RegionMask.DefaultPointsAreTheDefaultHeadsLandmarks
+  // recomputes them from the mesh (building the head here would cost every
+  // process that lists the node types a second).
+  auto at = [](const char* name, double u, double v) { return NamedPoint{name, {u, v}, 1.0}; };
+  return {at("forehead", 0.175, 0.447), at("forehead", 0.236, 0.447), at("nose", 0.205, 0.312), at("cheek", 0.134, 0.291),
+          at("cheek", 0.276, 0.291),    at("chin", 0.183, 0.132),     at("chin", 0.229, 0.132)};
 }
 
 std::vector<std::string> regionNamesOf(const std::vector<NamedPoint>& points) {

@@ -1,185 +1,206 @@
 #include "DefaultHead.h"
 
 #include <cmath>
+#include <array>
+#include <map>
+#include <unordered_map>
+#include <mutex>
+#include <numeric>
+#include <utility>
 
-#include <opencv2/imgproc.hpp>
-
-#include "common/SplitMix.h"
-#include "nodes/common/Parallel.h"
+#include "HeadShape.h"
+#include "SurfaceNets.h"
+#include "UvAtlas.h"
 
 namespace skg {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kAxisZ = -0.012;  // the head's vertical axis, for azimuths
 
-double gauss(double d2) { return std::exp(-d2); }
+double azimuthDeg(const glm::dvec3& p) { return std::atan2(p.x, p.z - kAxisZ) * 180.0 / kPi; }
 
-// A feature's falloff: elliptical Gaussian in (phi, eps) degrees.
-double bump(double phi, double eps, double p0, double e0, double sp, double se) {
-  const double a = (phi - p0) / sp, b = (eps - e0) / se;
-  return gauss(a * a + b * b);
-}
-
-double smoothstep(double e0, double e1, double x) {
-  const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
-  return t * t * (3 - 2 * t);
-}
-
-// Offset along the surface, in metres, of every facial feature at (phi, eps).
-double featureOffset(double phi, double eps) {
-  if (phi > 180) phi -= 360;  // the back island runs past 180 degrees
-  const double aphi = std::abs(phi);
-  double h = 0;
-  h += 0.006 * bump(phi, eps, 0, 21, 30, 4.5);                                  // brow ridge
-  h -= 0.013 * (bump(phi, eps, -18, 9, 9, 6.5) + bump(phi, eps, 18, 9, 9, 6.5));  // eye sockets
-  // Nose: a ridge growing from the brow to the tip, then the base tucking in.
-  const double ridge = smoothstep(16, -7, eps) * (eps > -7 ? 1.0 : std::max(0.0, 1.0 - (-7 - eps) / 7.0));
-  h += 0.026 * ridge * gauss(std::pow(phi / (3.2 + 2.0 * smoothstep(10, -8, eps)), 2));
-  h += 0.007 * (bump(phi, eps, -6, -10, 3.5, 3) + bump(phi, eps, 6, -10, 3.5, 3));  // nose wings
-  h += 0.006 * (bump(phi, eps, -37, -3, 13, 8) + bump(phi, eps, 37, -3, 13, 8));    // cheekbones
-  h += 0.006 * bump(phi, eps, 0, -20.5, 12, 2.4);                                // upper lip
-  h += 0.0065 * bump(phi, eps, 0, -26, 10.5, 2.6);                               // lower lip
-  h -= 0.003 * bump(phi, eps, 0, -23.2, 11, 0.9);                                // mouth line
-  h += 0.012 * bump(phi, eps, 0, -39, 12, 6);                                    // chin
-  h += 0.006 * (bump(phi, eps, -42, -36, 14, 7) + bump(phi, eps, 42, -36, 14, 7));   // jaw angles
-  h -= 0.004 * (bump(phi, eps, -25, -28, 8, 8) + bump(phi, eps, 25, -28, 8, 8));   // beside the mouth
-  h += 0.016 * (bump(aphi, eps, 92, 2, 5, 11));                                  // ears
-  return h;
-}
-
-// The UV layout (DefaultHead.h): face island u = 0.5 +- kFaceHalfWidth,
-// face elevations in v [kFaceV0, kFaceV1], back island u [kBackU0, kBackU1].
-constexpr double kFaceHalfWidth = 0.35, kFaceV0 = 0.03, kFaceV1 = 0.97, kBackU0 = 0.87, kBackU1 = 0.99;
-
-// The inverse of the layout's v(eps): face elevations get most of the height.
-double elevationOfV(double v) {
-  if (v < kFaceV0) return -90 + 35.0 * v / kFaceV0;
-  if (v <= kFaceV1) return -55 + 115.0 * (v - kFaceV0) / (kFaceV1 - kFaceV0);
-  return 60 + 30.0 * (v - kFaceV1) / (1 - kFaceV1);
-}
-double widthFactor(double eps) { return 0.5 + 0.5 * std::cos(std::clamp(eps, -70.0, 70.0) * kDeg); }
-
-glm::dvec3 headPoint(double phi, double eps) {
-  const double cp = std::cos(phi * kDeg), sp = std::sin(phi * kDeg), ce = std::cos(eps * kDeg), se = std::sin(eps * kDeg);
-  // Cranium: an ellipsoid, fuller at the back, narrowing into the jaw below the cheekbones.
-  // Every term is continuous in phi: a step here shows as a crease.
-  double ax = 0.075, ay = 0.112, az = 0.0985 - 0.0035 * cp;
-  const double jaw = smoothstep(0, -45, eps);
-  ax *= 1.0 - 0.2 * smoothstep(-5, -45, eps) * (0.6 + 0.4 * cp * cp);
-  az *= 1.0 - 0.08 * jaw * (0.75 + 0.25 * cp);
-  glm::dvec3 p(ax * ce * sp, ay * se, az * ce * cp);
-  // Neck: below the jaw the surface becomes a tube of ~5.5 cm radius going down.
-  const double neck = smoothstep(-48, -80, eps);
-  if (neck > 0) {
-    const glm::dvec3 tube(0.047 * sp, -0.095 - 0.05 * (-48 - eps) / 42.0, 0.05 * cp - 0.018);
-    p = p * (1 - neck) + tube * neck;
+HeadChart chartOf(const glm::dvec3& centroid) {
+  switch (headField(centroid).part) {
+    case HeadPart::EarLeft: return HeadChart::EarLeft;
+    case HeadPart::EarRight: return HeadChart::EarRight;
+    case HeadPart::Neck: return HeadChart::Neck;
+    case HeadPart::Cap: return HeadChart::Cap;
+    case HeadPart::Head: break;
   }
-  // Features along the ellipsoid's normal (its gradient direction).
-  const glm::dvec3 grad = glm::normalize(glm::dvec3(p.x / (ax * ax), p.y / (ay * ay), p.z / (az * az)));
-  return p + grad * featureOffset(phi, eps) * (1.0 - neck);
+  return std::abs(azimuthDeg(centroid)) <= kFaceSeamAzimuth && centroid.y <= kFaceTopY ? HeadChart::Face : HeadChart::Back;
 }
 
-glm::dvec3 headNormal(double phi, double eps) {
-  const double h = 0.05;
-  const glm::dvec3 dphi = headPoint(phi + h, eps) - headPoint(phi - h, eps);
-  const glm::dvec3 deps = headPoint(phi, std::min(eps + h, 89.99)) - headPoint(phi, std::max(eps - h, -89.99));
-  glm::dvec3 n = glm::cross(dphi, deps);
-  // Outward: away from the head's axis at the point's height below the
-  // cranium's centre (the neck's normals are horizontal), from the centre above.
-  const glm::dvec3 p = headPoint(phi, eps);
-  const glm::dvec3 axis(0, std::min(p.y, -0.02), p.y < -0.02 ? -0.018 : 0.0);
-  if (glm::length(n) < 1e-12) n = p - axis;
-  if (glm::dot(n, p - axis) < 0) n = -n;
-  return glm::normalize(n);
+// Charts follow the grid's staircase where a part boundary crosses it: a few
+// rounds of majority votes among each triangle's three neighbours straighten
+// the seams and absorb stray triangles.
+void smoothCharts(const MeshData& m, std::vector<int>& chart) {
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> edges;
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const unsigned a = m.triangles[t][k], b = m.triangles[t][(k + 1) % 3];
+      edges[(std::uint64_t(std::min(a, b)) << 32) | std::max(a, b)].push_back(t);
+    }
+  std::vector<std::array<std::size_t, 3>> neighbour(m.triangles.size());
+  std::vector<int> count(m.triangles.size(), 0);
+  for (const auto& [key, tris] : edges)
+    if (tris.size() == 2)
+      for (int s = 0; s < 2; ++s)
+        if (count[tris[s]] < 3) neighbour[tris[s]][count[tris[s]]++] = tris[1 - s];
+  for (int round = 0; round < 4; ++round) {
+    std::vector<int> next = chart;
+    for (std::size_t t = 0; t < chart.size(); ++t) {
+      if (count[t] < 3) continue;
+      const int a = chart[neighbour[t][0]], b = chart[neighbour[t][1]], c = chart[neighbour[t][2]];
+      if (a == b || a == c) next[t] = a;
+      else if (b == c) next[t] = b;
+    }
+    chart.swap(next);
+  }
+  // Pieces of a chart cut off from the rest of it (a few triangles where
+  // three parts meet) join the chart around them.
+  std::vector<std::size_t> parent(chart.size());
+  std::iota(parent.begin(), parent.end(), std::size_t(0));
+  auto find = [&](std::size_t a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  for (std::size_t t = 0; t < chart.size(); ++t)
+    for (int k = 0; k < count[t]; ++k)
+      if (chart[neighbour[t][k]] == chart[t]) {
+        const std::size_t a = find(t), b = find(neighbour[t][k]);
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      }
+  std::vector<int> size(chart.size(), 0);
+  for (std::size_t t = 0; t < chart.size(); ++t) ++size[find(t)];
+  constexpr int kSmallestPiece = 200;  // triangles
+  std::vector<int> next = chart;
+  for (std::size_t t = 0; t < chart.size(); ++t) {
+    if (size[find(t)] >= kSmallestPiece) continue;
+    for (int k = 0; k < count[t]; ++k)
+      if (size[find(neighbour[t][k])] >= kSmallestPiece) next[t] = chart[neighbour[t][k]];
+  }
+  // Spread into the rest of each small piece from its rim.
+  for (int round = 0; round < kSmallestPiece; ++round) {
+    bool changed = false;
+    for (std::size_t t = 0; t < chart.size(); ++t) {
+      if (size[find(t)] >= kSmallestPiece || next[t] != chart[t]) continue;
+      for (int k = 0; k < count[t]; ++k)
+        if (next[neighbour[t][k]] != chart[neighbour[t][k]]) {
+          next[t] = next[neighbour[t][k]];
+          changed = true;
+          break;
+        }
+    }
+    if (!changed) break;
+  }
+  chart.swap(next);
+}
+
+// Vertex normals: the field's gradient, except where it disagrees with a
+// triangle around the vertex (in the tightest creases): there the unit
+// normals of the triangles it disagrees with are added until it agrees with
+// all of them (a renderer would otherwise shade those triangles from behind).
+void agreeNormalsWithTriangles(MeshData& m) {
+  std::vector<glm::dvec3> unitNormal(m.triangles.size());
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    const glm::uvec3& tri = m.triangles[t];
+    const glm::dvec3 fn = glm::cross(glm::dvec3(m.positions[tri.y] - m.positions[tri.x]), glm::dvec3(m.positions[tri.z] - m.positions[tri.x]));
+    unitNormal[t] = glm::length(fn) > 0 ? glm::normalize(fn) : glm::dvec3(0.0);
+  }
+  for (int round = 0; round < 16; ++round) {
+    std::vector<glm::dvec3> push(m.positions.size(), glm::dvec3(0.0));
+    bool any = false;
+    for (std::size_t t = 0; t < m.triangles.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const unsigned v = m.triangles[t][k];
+        if (glm::dot(unitNormal[t], glm::dvec3(m.normals[v])) <= 0.02) push[v] += unitNormal[t], any = true;
+      }
+    if (!any) break;
+    for (std::size_t v = 0; v < m.positions.size(); ++v)
+      if (glm::length(push[v]) > 0) m.normals[v] = glm::vec3(glm::normalize(glm::dvec3(m.normals[v]) + push[v]));
+  }
+}
+
+DefaultHead buildHead(const HeadOptions& o) {
+  SurfaceNetOptions net;
+  headBounds(net.lo, net.hi);
+  net.cell = o.cellMm * 1e-3;
+  // Samples symmetric about x = 0 (x = 0 a cell's centre), so the mesh is its own mirror image.
+  net.hi.x = (std::ceil(net.hi.x / net.cell) + 0.5) * net.cell;
+  net.lo.x = -net.hi.x;
+  const MeshData surface = meshImplicitSurface(headDistance, net);
+
+  std::vector<int> chart(surface.triangles.size());
+  std::vector<glm::dvec3> centroid(surface.triangles.size());
+  for (std::size_t t = 0; t < surface.triangles.size(); ++t) {
+    const glm::uvec3& tri = surface.triangles[t];
+    centroid[t] = (glm::dvec3(surface.positions[tri.x]) + glm::dvec3(surface.positions[tri.y]) + glm::dvec3(surface.positions[tri.z])) / 3.0;
+    chart[t] = static_cast<int>(chartOf(centroid[t]));
+  }
+  // Rough flattenings with +y up, each seen from outside so that it is not mirrored.
+  auto cylinder = [](double turn) {
+    return [turn](const glm::dvec3& p) {
+      double a = azimuthDeg(p) - turn;
+      a -= 360.0 * std::round(a / 360.0);
+      return glm::dvec2(0.09 * a * kPi / 180.0, p.y);
+    };
+  };
+  std::vector<AtlasChart> charts(6);
+  // The face pinned on its mid-line, forehead and chin, so the map stays symmetric.
+  charts[int(HeadChart::Face)] = {1.0, cylinder(0), {glm::dvec3(0, 0.075, 0.09), glm::dvec3(0, -0.10, 0.06)}};
+  // The back of the head and the neck, pinned either side of their cut up the back.
+  charts[int(HeadChart::Back)] = {kRestDensity, cylinder(180), {glm::dvec3(-0.01, 0.0, -0.11), glm::dvec3(0.01, 0.0, -0.11)}};
+  charts[int(HeadChart::Neck)] = {kNeckDensity, cylinder(0), {glm::dvec3(-0.01, -0.14, -0.07), glm::dvec3(0.01, -0.14, -0.07)}};
+  charts[int(HeadChart::EarLeft)] = {kEarDensity, [](const glm::dvec3& p) { return glm::dvec2(p.z, p.y); }, {}};
+  charts[int(HeadChart::EarRight)] = {kEarDensity, [](const glm::dvec3& p) { return glm::dvec2(-p.z, p.y); }, {}};
+  charts[int(HeadChart::Cap)] = {kCapDensity, [](const glm::dvec3& p) { return glm::dvec2(p.x, p.z); }, {}};
+  smoothCharts(surface, chart);
+  // The neck is a tube: cut it up the back, where its triangles change side;
+  // the back of the head opens along its midline from the nape up to the crown.
+  auto seam = [&](std::size_t a, std::size_t b) {
+    const bool sides = centroid[a].z < kAxisZ && centroid[b].z < kAxisZ && (centroid[a].x < 0) != (centroid[b].x < 0);
+    return sides && (chart[a] == int(HeadChart::Neck) || (chart[a] == int(HeadChart::Back) && centroid[a].y < kBackSeamTopY));
+  };
+  AtlasResult atlas = buildUvAtlas(surface, chart, charts, seam);
+
+  DefaultHead head;
+  head.mesh = std::move(atlas.mesh);
+  MeshData& m = head.mesh;
+  agreeNormalsWithTriangles(m);
+  head.triangleChart.reserve(m.triangles.size());
+  for (int c : atlas.triangleChart) head.triangleChart.push_back(static_cast<HeadChart>(c));
+  if (o.scale != 1.0f)
+    for (glm::vec3& p : m.positions) p *= o.scale;
+  return head;
 }
 
 }  // namespace
 
-MeshData makeDefaultHead(const HeadOptions& o) {
-  MeshData m;
-  auto island = [&](int cols, double phi0, double phi1, auto uOf) {
-    const unsigned base = static_cast<unsigned>(m.positions.size());
-    for (int j = 0; j <= o.rows; ++j) {
-      // Rows uniform in v: face elevations get most of them.
-      const double v = double(j) / o.rows;
-      const double eps = std::clamp(elevationOfV(v), -89.5, 89.5);
-      for (int i = 0; i <= cols; ++i) {
-        const double phi = phi0 + (phi1 - phi0) * i / cols;
-        m.positions.push_back(glm::vec3(headPoint(phi, eps) * double(o.scale)));
-        m.normals.push_back(glm::vec3(headNormal(phi, eps)));
-        m.uvs.emplace_back(static_cast<float>(uOf(phi, eps)), static_cast<float>(v));
-      }
-    }
-    for (int j = 0; j < o.rows; ++j)
-      for (int i = 0; i < cols; ++i) {
-        const unsigned a = base + j * (cols + 1) + i, b = a + cols + 1;
-        // Counter-clockwise seen from outside.
-        m.triangles.emplace_back(a, a + 1, b + 1);
-        m.triangles.emplace_back(a, b + 1, b);
-      }
-  };
-  island(o.faceColumns, -75.0, 75.0, [](double phi, double eps) { return 0.5 + kFaceHalfWidth * (phi / 75.0) * widthFactor(eps); });
-  island(o.backColumns, 75.0, 285.0, [](double phi, double) { return kBackU0 + (kBackU1 - kBackU0) * (phi - 75.0) / 210.0; });
-  // Make every triangle face outward (the grids' orientation depends on the
-  // direction of phi): flip any whose normal disagrees with its vertices'.
-  for (glm::uvec3& t : m.triangles) {
-    const glm::vec3 n = glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x]);
-    if (glm::dot(n, m.normals[t.x] + m.normals[t.y] + m.normals[t.z]) < 0) std::swap(t.y, t.z);
+DefaultHead makeDefaultHeadWithCharts(const HeadOptions& o) {
+  static std::mutex mutex;
+  static std::map<std::pair<double, float>, DefaultHead> built;
+  std::lock_guard<std::mutex> lock(mutex);
+  const auto key = std::make_pair(o.cellMm, o.scale);
+  auto it = built.find(key);
+  if (it == built.end()) {
+    if (built.size() >= 4) built.clear();  // a few variants at most: each is a few MB
+    it = built.emplace(key, buildHead(o)).first;
   }
-  return m;
+  return it->second;
 }
 
-bool headDirectionAt(double u, double v, double& phi, double& eps) {
-  eps = elevationOfV(std::clamp(v, 0.0, 1.0));
-  if (u >= kBackU0 && u <= kBackU1) {
-    phi = 75.0 + 210.0 * (u - kBackU0) / (kBackU1 - kBackU0);
-    return true;
-  }
-  phi = (u - 0.5) / (kFaceHalfWidth * widthFactor(eps)) * 75.0;
-  const bool inside = std::abs(phi) <= 75.0;
-  phi = std::clamp(phi, -75.0, 75.0);
-  return inside;
-}
+MeshData makeDefaultHead(const HeadOptions& o) { return makeDefaultHeadWithCharts(o).mesh; }
 
-cv::Mat makeHeadAlbedo(int width, int height, std::uint64_t seed) {
-  cv::Mat img(height, width, CV_32FC4);
-  // Linear-light skin tones (a light-to-medium complexion).
-  const cv::Vec3d base(0.52, 0.31, 0.23), red(0.62, 0.26, 0.20), light(0.58, 0.37, 0.28), lip(0.45, 0.16, 0.14),
-      brow(0.10, 0.06, 0.04), hair(0.06, 0.035, 0.025);
-  auto noise = [seed](double x, double y) {
-    // Smooth value noise at the given scale (cells of 1 unit).
-    const double fx = std::floor(x), fy = std::floor(y), tx = x - fx, ty = y - fy;
-    auto at = [&](double a, double b) {
-      return double(splitMix64(seed ^ splitMix64(static_cast<std::uint64_t>(a + 1e6) * 73856093ull ^ static_cast<std::uint64_t>(b + 1e6) * 19349663ull)) >> 11) /
-             9007199254740992.0;
-    };
-    const double sx = tx * tx * (3 - 2 * tx), sy = ty * ty * (3 - 2 * ty);
-    return (at(fx, fy) * (1 - sx) + at(fx + 1, fy) * sx) * (1 - sy) + (at(fx, fy + 1) * (1 - sx) + at(fx + 1, fy + 1) * sx) * sy;
-  };
-  skg::parallelFor(cv::Range(0, height), [&](const cv::Range& rows) {
-    for (int y = rows.start; y < rows.end; ++y)
-      for (int x = 0; x < width; ++x) {
-        // Row 0 is the top of the image: v = 1 - (y + 0.5) / height.
-        const double u = (x + 0.5) / width, v = 1.0 - (y + 0.5) / height;
-        double phi, eps;
-        const bool inside = headDirectionAt(u, v, phi, eps);
-        const double aphi = std::abs(phi > 180 ? phi - 360 : phi);
-        cv::Vec3d c = base;
-        auto mix = [&c](const cv::Vec3d& t, double w) { c = c * (1 - w) + t * w; };
-        mix(light, 0.6 * smoothstep(12, 35, eps) * smoothstep(60, 20, aphi));                    // forehead
-        mix(red, 0.55 * (bump(phi, eps, -30, -8, 14, 10) + bump(phi, eps, 30, -8, 14, 10)));      // cheeks
-        mix(red, 0.5 * bump(phi, eps, 0, -4, 5, 9));                                             // nose
-        mix(lip, 0.85 * std::min(1.0, bump(phi, eps, 0, -20.5, 11, 2.2) + bump(phi, eps, 0, -26, 10, 2.4)));  // lips
-        mix(brow, 0.8 * (bump(phi, eps, -18, 18.5, 10, 1.6) + bump(phi, eps, 18, 18.5, 10, 1.6)));  // eyebrows
-        mix(hair, 0.95 * smoothstep(45, 62, eps + 10 * smoothstep(60, 110, aphi)));              // hairline
-        mix(hair, 0.9 * smoothstep(100, 120, aphi) * smoothstep(-45, -30, eps));                 // back of the head
-        // Subtle mottling at two scales.
-        const double n = 0.06 * (noise(u * 60, v * 30) - 0.5) + 0.03 * (noise(u * 400, v * 200) - 0.5);
-        c *= 1.0 + n;
-        img.at<cv::Vec4f>(y, x) = cv::Vec4f(float(c[0]), float(c[1]), float(c[2]), inside ? 1.0f : 0.0f);
-      }
-  });
-  return img;
+glm::vec2 defaultHeadUvNear(const glm::dvec3& point) {
+  const DefaultHead head = makeDefaultHeadWithCharts();
+  std::size_t best = 0;
+  double d = INFINITY;
+  for (std::size_t v = 0; v < head.mesh.positions.size(); ++v) {
+    const double e = glm::distance(glm::dvec3(head.mesh.positions[v]), point);
+    if (e < d) d = e, best = v;
+  }
+  return head.mesh.uvs[best];
 }
 
 }  // namespace skg

@@ -10,7 +10,9 @@ NodeTypeInfo makeDefaultHeadNode() {
   NodeTypeInfo t;
   t.name = "DefaultHead";
   t.category = "Mesh";
-  t.doc = "The embedded procedural head (about 13k vertices, face-centric UVs) and its procedural skin-tone albedo.";
+  t.doc = "The embedded procedural head (about 50k vertices, sculpted in code; conformal UV islands: face, back, neck, ears) and its procedural skin-tone albedo.";
+  t.version = 2;  // 2: the sculpted head and its conformal atlas (v1: a surface over directions, two islands)
+  t.upgradeParams = [](nlohmann::json&, int) {};  // the parameters are unchanged
   t.outputs = {
       {"mesh", ValueType::Mesh, "positions (metres, y up, facing +z), normals, UVs (v up), triangles"},
       {"albedo", ValueType::Image, "RGBA linear skin tone in the head's UV space; alpha = texels the UV islands use"},

@@ -14,12 +14,14 @@ std::vector<TriangleDistortion> uvDistortion(const MeshData& mesh, cv::Size map,
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
     const glm::uvec3& t = mesh.triangles[i];
     const glm::dvec3 p0(mesh.positions[t.x]), e1 = glm::dvec3(mesh.positions[t.y]) - p0, e2 = glm::dvec3(mesh.positions[t.z]) - p0;
-    const glm::dvec2 q0(mesh.uvs[t.x]), f1 = glm::dvec2(mesh.uvs[t.y]) - q0, f2 = glm::dvec2(mesh.uvs[t.z]) - q0;
+    // In texels: on a map that is not square, square texels are not square in UV.
+    const glm::dvec2 texels(map.width, map.height);
+    const glm::dvec2 q0 = glm::dvec2(mesh.uvs[t.x]) * texels, f1 = glm::dvec2(mesh.uvs[t.y]) * texels - q0, f2 = glm::dvec2(mesh.uvs[t.z]) * texels - q0;
     TriangleDistortion& d = out[i];
     d.surfaceCm2 = 0.5 * glm::length(glm::cross(e1, e2)) * toCm * toCm;
     const double det = f1.x * f2.y - f2.x * f1.y;
-    d.uvArea = 0.5 * std::abs(det);
-    if (std::abs(det) < 1e-18 || d.surfaceCm2 <= 0.0) {
+    d.uvArea = 0.5 * std::abs(det) / (texels.x * texels.y);
+    if (std::abs(det) < 1e-12 || d.surfaceCm2 <= 0.0) {
       d.anisotropy = std::numeric_limits<double>::infinity();
       continue;
     }

@@ -1,7 +1,8 @@
 #pragma once
 // How a mesh's UV layout stretches texels: per triangle, the Jacobian of the
-// map from UV to the surface (the 3x2 matrix [dP/du dP/dv] of the affine
-// map over the triangle), its singular values s1 >= s2, the anisotropy
+// map from texel coordinates to the surface (the 3x2 matrix [dP/dx dP/dy] of
+// the affine map over the triangle, x = u * width, y = v * height: on a 2:1
+// map a UV square is two texels by one), its singular values s1 >= s2, the anisotropy
 // s1 / s2 (1: texels stay square; 2: a texel covers a 2:1 rectangle) and the
 // texel density of a map of a given size (texels per cm^2 of surface). And
 // area-weighted summaries over a chosen set of triangles: "95 % of the face

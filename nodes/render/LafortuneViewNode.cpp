@@ -33,7 +33,8 @@ PreviewSettings previewSettingsFromParams(const ParamSet& p) {
     s.lights.push_back(l);
   }
   s.camera = {static_cast<float>(p.getFloat("azimuth_deg")), static_cast<float>(p.getFloat("elevation_deg")),
-              static_cast<float>(p.getFloat("distance")), static_cast<float>(p.getFloat("fov_deg"))};
+              static_cast<float>(p.getFloat("distance")), static_cast<float>(p.getFloat("fov_deg")),
+              static_cast<float>(p.getFloat("target_height"))};
   s.exposure = static_cast<float>(p.getFloat("exposure"));
   s.toneMap = p.getBool("tone_map");
   return s;
@@ -99,6 +100,8 @@ NodeTypeInfo makeLafortuneViewNode() {
   t.params.push_back(ParamSpec::real("elevation_deg", 5.0, -89.0, 89.0, "orbit camera: elevation"));
   t.params.push_back(ParamSpec::real("distance", 0.55, 0.01, 100.0, "orbit camera: distance from the mesh's centre"));
   t.params.push_back(ParamSpec::real("fov_deg", 35.0, 5.0, 120.0, "orbit camera: vertical field of view"));
+  t.params.push_back(ParamSpec::real("target_height", 0.0, -100.0, 100.0,
+                                     "orbit camera: the point it circles and looks at, this far above the mesh's centre (mesh units: a bust's head)"));
   t.params.push_back(ParamSpec::real("exposure", 2.5, 0.0, 100.0, "multiplies the radiance before tone mapping"));
   t.params.push_back(ParamSpec::boolean("tone_map", true, "filmic tone mapping (off: raw linear radiance)"));
   t.params.push_back(ParamSpec::choice("backend", "auto", {"auto", "egl", "osmesa"}, "headless OpenGL: EGL surfaceless or OSMesa"));

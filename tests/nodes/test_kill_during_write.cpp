@@ -108,12 +108,12 @@ TEST(KillDuringWrite, SaveImageLeavesTheOldOrTheWholeNewExrAndPng) {
 
 TEST(KillDuringWrite, SaveMeshLeavesTheOldOrTheWholeNewGlb) {
   test::TempDir dir;
-  killWhileWriting(dir.path(), "head.glb", 40, [](bool fresh) -> Writer {
-    HeadOptions o;
-    o.faceColumns = 180;
-    o.rows = 200;
-    o.scale = fresh ? 1.1f : 1.0f;
-    MeshData head = makeDefaultHead(o);
-    return [head = std::move(head)](const fs::path& p) { writeGltf(p, head, {}); };
+  // Both meshes built here, once: each trial's writer runs in a child process.
+  HeadOptions larger;
+  larger.scale = 1.1f;
+  const MeshData oldHead = makeDefaultHead(), newHead = makeDefaultHead(larger);
+  killWhileWriting(dir.path(), "head.glb", 40, [&](bool fresh) -> Writer {
+    const MeshData& head = fresh ? newHead : oldHead;
+    return [&head](const fs::path& p) { writeGltf(p, head, {}); };
   });
 }

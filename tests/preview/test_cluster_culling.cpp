@@ -29,11 +29,7 @@ int frontFacingCulled(const MeshData& m, const std::vector<glm::uvec3>& triangle
 }  // namespace
 
 TEST(ClusterCulling, NeverDropsAFrontFacingTriangleOfTheHeadAndDropsASixthOfItFromOutside) {
-  HeadOptions o;
-  o.faceColumns = 100;
-  o.backColumns = 40;
-  o.rows = 108;
-  const MeshData head = makeDefaultHead(o);
+  const MeshData head = makeDefaultHead();
   const std::vector<glm::uvec3> ordered = spatiallyCoherentOrder(head.positions, head.triangles);
   ASSERT_EQ(ordered.size(), head.triangles.size());
   const std::vector<TriangleCluster> clusters = buildTriangleClusters(head.positions, ordered);

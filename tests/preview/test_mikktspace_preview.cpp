@@ -134,7 +134,10 @@ TEST(MikkTSpacePreview, ConvertedMapThroughMikkTSpaceBasisMatchesThePaperBasisRe
             << cv::countNonZero(headPixels) << "): converted map mean " << converted.mean << " levels, p99 " << converted.p99
             << "; unconverted map mean " << wrong.mean << ", p99 " << wrong.p99 << "\n";
   ASSERT_GT(converted.pixels, 50000);
-  EXPECT_LE(converted.mean, 1.0);
-  // The criterion tells a converted map from an unconverted one.
-  EXPECT_GT(wrong.mean, 1.0);
+  EXPECT_LE(converted.mean, 0.5);
+  EXPECT_LE(converted.p99, 3);
+  // The criterion tells a converted map from an unconverted one (on conformal
+  // UVs the two bases differ less than on stretched ones: measured 0.27 against 0.69 levels).
+  EXPECT_GT(wrong.mean, 2.0 * converted.mean);
+  EXPECT_GT(wrong.p99, converted.p99);
 }

@@ -68,7 +68,11 @@ TEST(EditorMapPreview, LightingPresetsBackgroundAndTurntable) {
   auto w = openWindow(dir / "capture.json");
   PreviewWidget& p = w->preview();
   w->scene().selectNodes({"ps"});
-  ASSERT_TRUE(waitFor([&] { return p.hasNormalMap() && !w->scheduler().busy(); }, 60));
+  // The default head is built off the UI thread: wait for it too.
+  ASSERT_TRUE(waitFor([&] {
+    p.update();
+    return p.hasNormalMap() && p.hasHead() && !w->scheduler().busy();
+  }, 60));
   auto frameAfter = [&](const std::function<void()>& change) {
     change();
     EXPECT_TRUE(waitFor([&] { return p.lightingReady(); }, 60)) << p.statusText().toStdString();
