@@ -1,7 +1,11 @@
-// TangentBake of a 15k-vertex head-sized mesh (target <= 5 ms), both bases.
+// TangentBake of a 15k-vertex head-sized mesh (target <= 5 ms), both bases;
+// building the default head (meshing its field, the conformal atlas).
 #include <cmath>
 
 #include "BenchMain.h"
+#include "mesh/DefaultHead.h"
+#include "mesh/HeadShape.h"
+#include "mesh/SurfaceNets.h"
 #include "mesh/TangentBake.h"
 
 using namespace skg;
@@ -43,6 +47,28 @@ void BM_TangentBakeStandard15k(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(bakeStandardFrames(mesh15k()));
 }
 BENCHMARK(BM_TangentBakeStandard15k)->Unit(benchmark::kMillisecond);
+
+// The whole default head: each iteration at a scale of its own, so that the
+// per-process cache of built heads never answers.
+void BM_DefaultHeadBuild(benchmark::State& state) {
+  static HeadOptions o;  // across repetitions too
+  std::size_t vertices = 0;
+  for (auto _ : state) {
+    o.scale += 1e-4f;
+    vertices = makeDefaultHead(o).positions.size();
+  }
+  state.counters["vertices"] = static_cast<double>(vertices);
+}
+BENCHMARK(BM_DefaultHeadBuild)->Unit(benchmark::kMillisecond);
+
+// Its surface alone: surface nets over the head's field at 2.3 mm.
+void BM_DefaultHeadSurfaceNets(benchmark::State& state) {
+  SurfaceNetOptions o;
+  headBounds(o.lo, o.hi);
+  o.cell = 0.0023;
+  for (auto _ : state) benchmark::DoNotOptimize(meshImplicitSurface(headDistance, o));
+}
+BENCHMARK(BM_DefaultHeadSurfaceNets)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

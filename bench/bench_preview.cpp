@@ -28,7 +28,9 @@ struct Scene {
   cv::Mat normals;
   Scene() {
     renderer = std::make_unique<PreviewRenderer>(ctx->procLoader());
-    const MeshData head = makeDefaultHead();  // about 50k vertices
+    HeadOptions ho;
+    ho.targetVertices = std::getenv("SKG_BENCH_HEAD_VERTICES") ? std::strtoul(std::getenv("SKG_BENCH_HEAD_VERTICES"), nullptr, 10) : 24000;
+    const MeshData head = makeDefaultHead(ho);
     renderer->setMesh(head, bakePaperFrames(head));
     MoldOptions mo;
     mo.size = 256;

@@ -56,6 +56,7 @@ target_sources(skingraph_nodes PRIVATE
   mesh/HeadAlbedo.cpp
   mesh/HeadShape.cpp
   mesh/SurfaceNets.cpp
+  mesh/Decimate.cpp
   mesh/ConformalMap.cpp
   mesh/UvAtlas.cpp
   mesh/UvRaster.cpp

@@ -52,8 +52,8 @@ std::vector<NamedPoint> defaultRegionPoints() {
   // recomputes them from the mesh (building the head here would cost every
   // process that lists the node types a second).
   auto at = [](const char* name, double u, double v) { return NamedPoint{name, {u, v}, 1.0}; };
-  return {at("forehead", 0.175, 0.447), at("forehead", 0.236, 0.447), at("nose", 0.205, 0.312), at("cheek", 0.134, 0.291),
-          at("cheek", 0.276, 0.291),    at("chin", 0.183, 0.132),     at("chin", 0.229, 0.132)};
+  return {at("forehead", 0.174, 0.447), at("forehead", 0.239, 0.447), at("nose", 0.206, 0.314), at("cheek", 0.134, 0.290),
+          at("cheek", 0.278, 0.290),    at("chin", 0.184, 0.133),     at("chin", 0.229, 0.133)};
 }
 
 std::vector<std::string> regionNamesOf(const std::vector<NamedPoint>& points) {

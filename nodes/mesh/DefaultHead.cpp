@@ -3,11 +3,13 @@
 #include <cmath>
 #include <array>
 #include <map>
+#include <tuple>
 #include <unordered_map>
 #include <mutex>
 #include <numeric>
 #include <utility>
 
+#include "Decimate.h"
 #include "HeadShape.h"
 #include "SurfaceNets.h"
 #include "UvAtlas.h"
@@ -129,7 +131,26 @@ DefaultHead buildHead(const HeadOptions& o) {
   // Samples symmetric about x = 0 (x = 0 a cell's centre), so the mesh is its own mirror image.
   net.hi.x = (std::ceil(net.hi.x / net.cell) + 0.5) * net.cell;
   net.lo.x = -net.hi.x;
-  const MeshData surface = meshImplicitSurface(headDistance, net);
+  // Meshed finely enough for the thinnest creases, then simplified where the
+  // surface is flat (most of it), each collapsed vertex pulled back onto it.
+  auto onSurface = [](glm::dvec3 q) {
+    for (int step = 0; step < 4; ++step) {
+      const glm::dvec3 g = headGradient(q);
+      const double g2 = glm::dot(g, g);
+      if (g2 < 1e-12) break;
+      q -= g * (headDistance(q) / g2);
+    }
+    return q;
+  };
+  MeshData surface = meshImplicitSurface(headDistance, net);
+  if (o.targetVertices > 0 && o.targetVertices < surface.positions.size()) {
+    DecimateOptions d;
+    d.targetVertices = o.targetVertices;
+    d.project = onSurface;
+    surface = decimateMesh(surface, d);
+    surface.normals.resize(surface.positions.size());
+    for (std::size_t v = 0; v < surface.positions.size(); ++v) surface.normals[v] = glm::vec3(glm::normalize(headGradient(glm::dvec3(surface.positions[v]))));
+  }
 
   std::vector<int> chart(surface.triangles.size());
   std::vector<glm::dvec3> centroid(surface.triangles.size());
@@ -150,8 +171,8 @@ DefaultHead buildHead(const HeadOptions& o) {
   // The face pinned on its mid-line, forehead and chin, so the map stays symmetric.
   charts[int(HeadChart::Face)] = {1.0, cylinder(0), {glm::dvec3(0, 0.075, 0.09), glm::dvec3(0, -0.10, 0.06)}};
   // The back of the head and the neck, pinned either side of their cut up the back.
-  charts[int(HeadChart::Back)] = {kRestDensity, cylinder(180), {glm::dvec3(-0.01, 0.0, -0.11), glm::dvec3(0.01, 0.0, -0.11)}};
-  charts[int(HeadChart::Neck)] = {kNeckDensity, cylinder(0), {glm::dvec3(-0.01, -0.14, -0.07), glm::dvec3(0.01, -0.14, -0.07)}};
+  charts[int(HeadChart::Back)] = {kRestDensity, cylinder(180), {glm::dvec3(-0.03, 0.0, -0.105), glm::dvec3(0.03, 0.0, -0.105)}};
+  charts[int(HeadChart::Neck)] = {kNeckDensity, cylinder(0), {glm::dvec3(-0.03, -0.14, -0.06), glm::dvec3(0.03, -0.14, -0.06)}};
   charts[int(HeadChart::EarLeft)] = {kEarDensity, [](const glm::dvec3& p) { return glm::dvec2(p.z, p.y); }, {}};
   charts[int(HeadChart::EarRight)] = {kEarDensity, [](const glm::dvec3& p) { return glm::dvec2(-p.z, p.y); }, {}};
   charts[int(HeadChart::Cap)] = {kCapDensity, [](const glm::dvec3& p) { return glm::dvec2(p.x, p.z); }, {}};
@@ -179,9 +200,9 @@ DefaultHead buildHead(const HeadOptions& o) {
 
 DefaultHead makeDefaultHeadWithCharts(const HeadOptions& o) {
   static std::mutex mutex;
-  static std::map<std::pair<double, float>, DefaultHead> built;
+  static std::map<std::tuple<double, std::size_t, float>, DefaultHead> built;
   std::lock_guard<std::mutex> lock(mutex);
-  const auto key = std::make_pair(o.cellMm, o.scale);
+  const auto key = std::make_tuple(o.cellMm, o.targetVertices, o.scale);
   auto it = built.find(key);
   if (it == built.end()) {
     if (built.size() >= 4) built.clear();  // a few variants at most: each is a few MB

@@ -35,6 +35,7 @@ namespace skg {
 
 struct HeadOptions {
   double cellMm = 2.3;  // the meshing grid's spacing (checked sound at 2.1-2.5; thin creases may pinch much below)
+  std::size_t targetVertices = 24000;  // simplified to about this many (0: the grid's mesh, about 53k)
   float scale = 1.0f;   // metres x scale
 };
 

@@ -159,7 +159,7 @@ TEST(DefaultHead, ProportionsAndFeaturesOfAnAdultHead) {
   EXPECT_TRUE(inside(0.0, -0.0585, 0.1005)) << "the lower lip";
   int earVertices = 0;
   for (const auto& p : m.positions) earVertices += std::abs(p.x) > 0.082 && p.y > -0.04 && p.y < 0.035;
-  EXPECT_GT(earVertices, 400) << "ears standing off both sides of the head";
+  EXPECT_GT(earVertices, 150) << "ears standing off both sides of the head";
 }
 
 TEST(DefaultHead, UvAtlasKeepsTexelsSquareAndTheRestAtOverAThirdOfTheFacesDensity) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "mesh/ConformalMap.h"
+#include "mesh/Decimate.h"
 #include "mesh/SurfaceNets.h"
 #include "mesh/UvAtlas.h"
 #include "mesh/UvDistortion.h"
@@ -195,4 +196,33 @@ TEST(UvRaster, EachTexelHoldsTheSurfacePointItShows) {
   const cv::Mat half = rasterizeSurfacePositions(m, cv::Size(40, 20));
   EXPECT_EQ(half.at<cv::Vec4f>(2, 30)[3], 0.0f) << "outside the layout";
   EXPECT_EQ(half.at<cv::Vec4f>(15, 5)[3], 1.0f);
+}
+
+TEST(Decimate, ASphereSimplifiesToItsTargetClosedAndOnItsSurface) {
+  const MeshData s = sphere(0.5, 0.02);
+  ASSERT_GT(s.positions.size(), 5000u);
+  DecimateOptions o;
+  o.targetVertices = 800;
+  o.project = [](const glm::dvec3& p) { return 0.5 * glm::normalize(p); };
+  const MeshData d = decimateMesh(s, o);
+  EXPECT_LE(d.positions.size(), 800u);
+  EXPECT_GT(d.positions.size(), 700u);
+  for (const auto& p : d.positions) ASSERT_NEAR(glm::length(p), 0.5f, 1e-5f) << "collapsed vertices pulled back onto the surface";
+  std::map<std::pair<unsigned, unsigned>, int> directed;
+  for (const glm::uvec3& t : d.triangles)
+    for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
+  for (const auto& [e, n] : directed) {
+    ASSERT_EQ(n, 1);
+    ASSERT_EQ(directed.count({e.second, e.first}), 1u) << "still closed and consistently wound";
+  }
+  EXPECT_EQ(long(d.positions.size()) - long(directed.size() / 2) + long(d.triangles.size()), 2) << "still a sphere";
+  double volume = 0, worst = 1;
+  for (const glm::uvec3& t : d.triangles) {
+    const glm::dvec3 a(d.positions[t.x]), b(d.positions[t.y]), c(d.positions[t.z]);
+    volume += glm::dot(a, glm::cross(b, c)) / 6;
+    const double area = 0.5 * glm::length(glm::cross(b - a, c - a)), edges = glm::dot(b - a, b - a) + glm::dot(c - b, c - b) + glm::dot(a - c, a - c);
+    worst = std::min(worst, 4.0 * std::sqrt(3.0) * area / edges);
+  }
+  EXPECT_NEAR(volume, 4.0 / 3.0 * kPi * 0.125, 0.01) << "outward, and the sphere's volume";
+  EXPECT_GE(worst, 0.2) << "no slivers";
 }

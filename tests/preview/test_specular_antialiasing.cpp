@@ -245,11 +245,11 @@ TEST(SpecularAntialiasing, TheDistantHeadMatchesASupersampledRenderWherePlainMip
   // Lit from the front, as the preview's studio light.
   const ViewErrors front = compareView(r, {0.2f, 0.4f, 1.0f}, 20.0f);
   EXPECT_GT(front.plain.pixels, 500);
-  EXPECT_LE(front.toksvig.meanError, 3.5) << "measured 3.17 levels per pixel";
+  EXPECT_LE(front.toksvig.meanError, 3.5) << "measured 3.32 levels per pixel";
   EXPECT_LE(front.toksvigBlocks.meanError, 2.5) << "measured 1.92 over 4x4 blocks";
   EXPECT_GT(front.plainBlocks.meanSigned, 3.5) << "plain mip-maps: brighter in the highlight (measured +5.3)";
   EXPECT_GT(front.plainBlocks.meanError, 2.0 * front.toksvigBlocks.meanError);
-  EXPECT_NEAR(front.specularToksvig, front.specularReference, 0.1 * front.specularReference) << "the specular's energy kept (measured +8 %)";
+  EXPECT_NEAR(front.specularToksvig, front.specularReference, 0.1 * front.specularReference) << "the specular's energy kept (measured +6 %)";
   // Lit from the side and from behind: still closer than plain mip-maps,
   // though the lobes' clamp at the mean normal's horizon (bumps that face a
   // light the mean does not) keeps both far from the supersampled render.
