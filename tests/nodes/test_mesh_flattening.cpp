@@ -27,6 +27,18 @@ MeshData sphere(double radius, double cell) {
   return meshImplicitSurface([radius](const glm::dvec3& p) { return glm::length(p) - radius; }, o);
 }
 
+// Every edge used once in each direction (closed, consistently wound) and the
+// Euler characteristic of a sphere.
+void expectClosedGenusZero(const MeshData& m) {
+  std::map<std::pair<unsigned, unsigned>, int> directed;
+  for (const glm::uvec3& t : m.triangles)
+    for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
+  int bad = 0;
+  for (const auto& [e, n] : directed) bad += n != 1 || directed.count({e.second, e.first}) != 1;
+  EXPECT_EQ(bad, 0) << "edges not used exactly once each way";
+  EXPECT_EQ(long(m.positions.size()) - long(directed.size() / 2) + long(m.triangles.size()), 2);
+}
+
 // A grid patch of (n + 1)^2 vertices over [0, 1]^2 lifted by `lift`, wound counter-clockwise seen from +z.
 void gridPatch(int n, const std::function<glm::dvec3(double, double)>& lift, std::vector<glm::dvec3>& p, std::vector<glm::uvec3>& t) {
   for (int j = 0; j <= n; ++j)
@@ -68,14 +80,7 @@ TEST(SurfaceNets, ASphereMeshesClosedOutwardAndOnItsSurface) {
     ASSERT_NEAR(glm::length(m.positions[v]), 0.5f, 1e-4f) << "projected onto the zero level";
     ASSERT_GT(glm::dot(m.normals[v], glm::normalize(m.positions[v])), 0.9999f) << "the gradient's normal";
   }
-  std::map<std::pair<unsigned, unsigned>, int> directed;
-  for (const glm::uvec3& t : m.triangles)
-    for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
-  for (const auto& [e, n] : directed) {
-    ASSERT_EQ(n, 1);
-    ASSERT_EQ(directed.count({e.second, e.first}), 1u) << "closed and consistently wound";
-  }
-  EXPECT_EQ(long(m.positions.size()) - long(directed.size() / 2) + long(m.triangles.size()), 2);
+  expectClosedGenusZero(m);
   double volume = 0;
   for (const glm::uvec3& t : m.triangles) volume += glm::dot(glm::dvec3(m.positions[t.x]), glm::cross(glm::dvec3(m.positions[t.y]), glm::dvec3(m.positions[t.z]))) / 6;
   EXPECT_NEAR(volume, 4.0 / 3.0 * kPi * 0.125, 0.01) << "outward: positive volume, the sphere's";
@@ -208,14 +213,7 @@ TEST(Decimate, ASphereSimplifiesToItsTargetClosedAndOnItsSurface) {
   EXPECT_LE(d.positions.size(), 800u);
   EXPECT_GT(d.positions.size(), 700u);
   for (const auto& p : d.positions) ASSERT_NEAR(glm::length(p), 0.5f, 1e-5f) << "collapsed vertices pulled back onto the surface";
-  std::map<std::pair<unsigned, unsigned>, int> directed;
-  for (const glm::uvec3& t : d.triangles)
-    for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
-  for (const auto& [e, n] : directed) {
-    ASSERT_EQ(n, 1);
-    ASSERT_EQ(directed.count({e.second, e.first}), 1u) << "still closed and consistently wound";
-  }
-  EXPECT_EQ(long(d.positions.size()) - long(directed.size() / 2) + long(d.triangles.size()), 2) << "still a sphere";
+  expectClosedGenusZero(d);
   double volume = 0, worst = 1;
   for (const glm::uvec3& t : d.triangles) {
     const glm::dvec3 a(d.positions[t.x]), b(d.positions[t.y]), c(d.positions[t.z]);

@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "AlbedoProbe.h"
 #include "GLTestContext.h"
 #include "export/TangentSpaceBake.h"
 #include "mesh/DefaultHead.h"
@@ -115,14 +116,7 @@ TEST(MikkTSpacePreview, ConvertedMapThroughMikkTSpaceBasisMatchesThePaperBasisRe
   seamAlbedo.setTo(cv::Scalar(1, 1, 0, 1), band);
   r.setMesh(head, paper);
   r.setAlbedo(seamAlbedo);
-  PreviewSettings probe = s;
-  probe.output = PreviewOutput::Linear;
-  probe.toneMap = false;
-  probe.fineStructure = false;
-  probe.exposure = 10.0f;
-  for (auto& lobe : probe.brdf.lobes) lobe = {glm::vec3(0), glm::vec3(0), glm::vec3(1)};
-  probe.lights = {PreviewLight{r.cameraPosition(s), false, glm::vec3(1), 1.0f}};
-  const cv::Mat where = r.render(probe);
+  const cv::Mat where = r.render(test::albedoProbe(r, s, 10.0f));
   std::vector<cv::Mat> ch;
   cv::split(where, ch);
   cv::Mat seam = ch[0] > 0.02f, headPixels = ch[1] > 0.02f;

@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "AlbedoProbe.h"
 #include "GLTestContext.h"
 #include "io/ImageFile.h"
 #include "mesh/DefaultHead.h"
@@ -139,18 +140,11 @@ TEST(SeamVisibility, TheDefaultGraphsSeamsShowNoMoreFineContrastThanTheCheek) {
     cv::Mat(with - without).convertTo(levels, CV_32FC3, 255.0);
 
     // The probe: the same camera as the graph's LafortuneView `render`.
-    PreviewSettings probe;
-    probe.camera = {azimuths[v], 6.0f, 0.52f, 35.0f, 0.048f};
-    probe.width = 1280, probe.height = 960;
-    probe.samples = 1;
-    probe.output = PreviewOutput::Linear;
-    probe.toneMap = false;
-    probe.fineStructure = false;
-    probe.specularAntialiasing = false;
-    probe.exposure = 4.0f;
-    for (auto& lobe : probe.brdf.lobes) lobe = {glm::vec3(0), glm::vec3(0), glm::vec3(1)};
-    probe.lights = {PreviewLight{r.cameraPosition(probe), false, glm::vec3(1), 1.0f}};
-    const cv::Mat where = r.render(probe);
+    PreviewSettings view;
+    view.camera = {azimuths[v], 6.0f, 0.52f, 35.0f, 0.048f};
+    view.width = 1280, view.height = 960;
+    view.samples = 1;
+    const cv::Mat where = r.render(test::albedoProbe(r, view, 4.0f));
     std::vector<cv::Mat> ch;
     cv::split(where, ch);
     const cv::Mat sum = ch[0] + ch[1] + ch[2];
