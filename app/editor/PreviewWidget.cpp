@@ -16,6 +16,7 @@
 #include "EditorModel.h"
 #include "PreviewSources.h"
 #include "ThreadMailbox.h"
+#include "mesh/DefaultHead.h"
 #include "render/LafortuneViewNode.h"
 #include "graph_runtime/values/ImageValue.h"
 #include "graph_runtime/values/MeshValue.h"
@@ -56,6 +57,8 @@ PreviewWidget::PreviewWidget(EditorModel& model, CookScheduler& scheduler, QWidg
   setObjectName("preview");
   setMinimumSize(320, 240);
   for (const ParamSpec& p : model_.graph().registry().get("LafortuneView").params) viewerParams_.set(p.name, p.defaultValue);
+  // The default head is a bust: look at its head, as the default graph's view does.
+  viewerParams_.set("target_height", ParamValue(kDefaultHeadTargetHeight));
   connect(&scheduler_, &CookScheduler::resultReady, this, [this](const std::string&) { update(); });
   connect(&model_, &EditorModel::paramChanged, this, [this](const std::string& node, const std::string&) {
     if (node == view_) update();  // BRDF, light, camera: just draw again

@@ -53,6 +53,11 @@ constexpr double kBackSeamTopY = 0.060;    // the back of the head opens along i
 // the cap is no skin.
 constexpr double kRestDensity = 0.6, kNeckDensity = 0.8, kEarDensity = 0.5, kCapDensity = 0.02;
 
+// How far above the bust's bounding-box centre its head is: an orbit camera's
+// target for views of the head (presets/full_face.json's LafortuneViews, the
+// editor's preview of the default head).
+constexpr double kDefaultHeadTargetHeight = 0.048;
+
 struct DefaultHead {
   MeshData mesh;
   std::vector<HeadChart> triangleChart;  // per triangle
