@@ -135,6 +135,9 @@ MeshData decimateMesh(const MeshData& mesh, const DecimateOptions& options) {
     p[a] = target;
     q[a].add(q[b]);
     around[a].erase(std::remove_if(around[a].begin(), around[a].end(), [&](unsigned t) { return !triAlive[t]; }), around[a].end());
+    // Every edge round a's neighbours is queued again, not only a's own
+    // (whose cost changed): a collapse refused before may be allowed now that
+    // the triangles round it have moved.
     ++stamp[a];
     for (unsigned w : neighbours(a)) {
       ++stamp[w];

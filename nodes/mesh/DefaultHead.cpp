@@ -133,15 +133,7 @@ DefaultHead buildHead(const HeadOptions& o) {
   net.lo.x = -net.hi.x;
   // Meshed finely enough for the thinnest creases, then simplified where the
   // surface is flat (most of it), each collapsed vertex pulled back onto it.
-  auto onSurface = [](glm::dvec3 q) {
-    for (int step = 0; step < 4; ++step) {
-      const glm::dvec3 g = headGradient(q);
-      const double g2 = glm::dot(g, g);
-      if (g2 < 1e-12) break;
-      q -= g * (headDistance(q) / g2);
-    }
-    return q;
-  };
+  auto onSurface = [](const glm::dvec3& q) { return projectOntoZeroLevel(headDistance, q, 4, 2e-4, INFINITY); };
   MeshData surface = meshImplicitSurface(headDistance, net);
   if (o.targetVertices > 0 && o.targetVertices < surface.positions.size()) {
     DecimateOptions d;

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "SurfaceNets.h"
+
 namespace skg {
 namespace {
 
@@ -133,12 +135,7 @@ HeadSample headField(const dvec3& p) {
   return s;
 }
 
-glm::dvec3 headGradient(const dvec3& p, double h) {
-  return dvec3(headDistance(p + dvec3(h, 0, 0)) - headDistance(p - dvec3(h, 0, 0)),
-               headDistance(p + dvec3(0, h, 0)) - headDistance(p - dvec3(0, h, 0)),
-               headDistance(p + dvec3(0, 0, h)) - headDistance(p - dvec3(0, 0, h))) /
-         (2.0 * h);
-}
+glm::dvec3 headGradient(const dvec3& p, double h) { return fieldGradient(headDistance, p, h); }
 
 void headBounds(dvec3& lo, dvec3& hi) {
   lo = dvec3(-0.145, kHeadCutY - 0.006, -0.125);

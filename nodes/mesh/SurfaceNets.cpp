@@ -22,7 +22,7 @@ struct Grid {
 };
 
 // Samples of the field near the surface; elsewhere the sign of the nearest block's centre.
-std::vector<float> sampleField(const std::function<double(const glm::dvec3&)>& field, const Grid& g) {
+std::vector<float> sampleField(const ImplicitField& field, const Grid& g) {
   const int bx = (g.nx + kBlock - 1) / kBlock, by = (g.ny + kBlock - 1) / kBlock, bz = (g.nz + kBlock - 1) / kBlock;
   const std::size_t blocks = std::size_t(bx) * by * bz;
   std::vector<float> centre(blocks);
@@ -66,7 +66,26 @@ std::vector<float> sampleField(const std::function<double(const glm::dvec3&)>& f
 
 }  // namespace
 
-MeshData meshImplicitSurface(const std::function<double(const glm::dvec3&)>& field, const SurfaceNetOptions& o) {
+glm::dvec3 fieldGradient(const ImplicitField& field, const glm::dvec3& p, double h) {
+  return glm::dvec3(field(p + glm::dvec3(h, 0, 0)) - field(p - glm::dvec3(h, 0, 0)), field(p + glm::dvec3(0, h, 0)) - field(p - glm::dvec3(0, h, 0)),
+                    field(p + glm::dvec3(0, 0, h)) - field(p - glm::dvec3(0, 0, h))) /
+         (2.0 * h);
+}
+
+glm::dvec3 projectOntoZeroLevel(const ImplicitField& field, glm::dvec3 p, int steps, double h, double maxStep) {
+  for (int s = 0; s < steps; ++s) {
+    const glm::dvec3 grad = fieldGradient(field, p, h);
+    const double g2 = glm::dot(grad, grad);
+    if (g2 < 1e-12) break;
+    glm::dvec3 step = grad * (field(p) / g2);
+    const double len = glm::length(step);
+    if (len > maxStep) step *= maxStep / len;
+    p -= step;
+  }
+  return p;
+}
+
+MeshData meshImplicitSurface(const ImplicitField& field, const SurfaceNetOptions& o) {
   const glm::dvec3 extent = o.hi - o.lo;
   if (!(o.cell > 0) || !(extent.x > 0 && extent.y > 0 && extent.z > 0))
     throw std::invalid_argument("surface net: the box must have a positive size and the cell a positive spacing");
@@ -106,23 +125,9 @@ MeshData meshImplicitSurface(const std::function<double(const glm::dvec3&)>& fie
   m.normals.resize(m.positions.size());
   parallelFor(cv::Range(0, static_cast<int>(m.positions.size())), [&](const cv::Range& r) {
     const double e = 0.05 * o.cell;
-    auto gradient = [&](const glm::dvec3& p) {
-      return glm::dvec3(field(p + glm::dvec3(e, 0, 0)) - field(p - glm::dvec3(e, 0, 0)), field(p + glm::dvec3(0, e, 0)) - field(p - glm::dvec3(0, e, 0)),
-                        field(p + glm::dvec3(0, 0, e)) - field(p - glm::dvec3(0, 0, e))) /
-             (2.0 * e);
-    };
     for (int v = r.start; v < r.end; ++v) {
-      glm::dvec3 p(m.positions[v]);
-      for (int s = 0; s < o.projectionSteps; ++s) {
-        const glm::dvec3 grad = gradient(p);
-        const double g2 = glm::dot(grad, grad);
-        if (g2 < 1e-12) break;
-        glm::dvec3 step = grad * (field(p) / g2);
-        const double len = glm::length(step);
-        if (len > o.cell) step *= o.cell / len;
-        p -= step;
-      }
-      const glm::dvec3 grad = gradient(p);
+      const glm::dvec3 p = projectOntoZeroLevel(field, glm::dvec3(m.positions[v]), o.projectionSteps, e, o.cell);
+      const glm::dvec3 grad = fieldGradient(field, p, e);
       m.positions[v] = glm::vec3(p);
       m.normals[v] = glm::length(grad) > 1e-12 ? glm::vec3(glm::normalize(grad)) : glm::vec3(0, 0, 1);
     }

@@ -27,9 +27,18 @@ struct SurfaceNetOptions {
   int projectionSteps = 3;      // Newton steps onto the zero level (each moves at most one cell)
 };
 
+using ImplicitField = std::function<double(const glm::dvec3&)>;
+
+// The field's gradient by central differences of step h.
+glm::dvec3 fieldGradient(const ImplicitField& field, const glm::dvec3& p, double h);
+
+// p moved toward the field's zero level by `steps` Newton steps along that
+// gradient, each at most maxStep long (stopping where the gradient vanishes).
+glm::dvec3 projectOntoZeroLevel(const ImplicitField& field, glm::dvec3 p, int steps, double h, double maxStep);
+
 // field(p) < 0 inside. Normals are the normalised gradient at each vertex.
 // Throws std::invalid_argument on a box or cell that gives no grid or more
 // than 2^31 samples.
-MeshData meshImplicitSurface(const std::function<double(const glm::dvec3&)>& field, const SurfaceNetOptions& options);
+MeshData meshImplicitSurface(const ImplicitField& field, const SurfaceNetOptions& options);
 
 }  // namespace skg
