@@ -11,6 +11,8 @@
 #include "graph_runtime/GraphFile.h"
 #include "graph_runtime/GraphInstance.h"
 #include "io/ImageFile.h"
+#include "mesh/DefaultHead.h"
+#include "mesh/UvDistortion.h"
 #include "support/GltfValidator.h"
 #include "support/TestPaths.h"
 
@@ -97,6 +99,27 @@ TEST(Presets, FullFaceRendersTheHeadWithVisibleFineStructure) {
   ASSERT_EQ(with.size(), cv::Size(200, 150));
   EXPECT_GT(cv::mean(with)[0], 0.02) << "the head is lit, not black";
   EXPECT_GT(cv::norm(with, without, cv::NORM_L1) / cv::norm(without, cv::NORM_L1), 0.002) << "fine structure changes the render";
+}
+
+// The displacement a renderer reads is slope x texel size: the preset's
+// texel_mm must be the default head's, or every height lands scaled (a face
+// map laid out anew would otherwise leave a stale constant behind).
+TEST(Presets, FullFaceIntegratesHeightAtTheDefaultHeadsFaceTexelSize) {
+  std::ifstream in(test::presets() / "full_face.json");
+  const nlohmann::json graph = nlohmann::json::parse(in);
+  double texelMm = 0.0;
+  int faceWidth = 0, faceHeight = 0;
+  for (const nlohmann::json& n : graph.at("nodes")) {
+    if (n.at("type") == "HeightFromNormals") texelMm = n.at("params").at("texel_mm").get<double>();
+    if (n.at("id") == "spline") faceWidth = n.at("params").value("width", 4096), faceHeight = n.at("params").value("height", 2048);
+  }
+  ASSERT_GT(texelMm, 0.0) << "full_face.json has a HeightFromNormals with texel_mm";
+  ASSERT_GT(faceWidth, 0) << "full_face.json's face map (spline)";
+  const DefaultHead head = makeDefaultHeadWithCharts();
+  const DistortionSummary face = summarizeDistortion(uvDistortion(head.mesh, cv::Size(faceWidth, faceHeight)),
+                                                     [&](std::size_t t) { return head.triangleChart[t] == HeadChart::Face; });
+  const double faceTexelMm = 10.0 / std::sqrt(face.densityP50);  // texels per cm^2 to mm per texel
+  EXPECT_NEAR(texelMm, faceTexelMm, 0.05 * faceTexelMm) << "the face island's median texel is " << faceTexelMm << " mm";
 }
 
 TEST(Presets, EveryRegionPresetCooksAndItsExposedParametersWork) {
