@@ -147,6 +147,13 @@ uniform sampler2D uDiffuseSpread;       // LobeTable.h's DiffuseSpreadTable
 uniform vec2 uDiffuseSpreadCoord;  // N.L to its columns: scale, offset
 float gNormalSpread = 0.0;    // the encoded variance
 float gNormalVariance = 0.0;  // s2 itself (NormalVariance.h's decoding)
+// The clamped cosine max(0, n.L) averaged over the texel's spread of
+// normals (LobeTable.h's DiffuseSpreadTable): light past the mean normal's
+// terminator still reaches the bumps that face it. The diffuse and the
+// lobes both take it for their cosine.
+float spreadCosine(float ndl) {
+  return texture(uDiffuseSpread, vec2(ndl * uDiffuseSpreadCoord.x + uDiffuseSpreadCoord.y, gNormalSpread * uLobeLayerCoord.x + uLobeLayerCoord.y)).r;
+}
 vec3 lafortuneTabulated(vec3 u, vec3 v, vec3 n) {
   float cosine = dot(u, v), mirror = 2.0 * dot(u, n) * dot(v, n) - cosine;
   vec3 at = vec3(vec2(cosine, mirror) * uLobeTableScale + 0.5, gNormalSpread * uLobeLayerCoord.x + uLobeLayerCoord.y);
@@ -300,14 +307,18 @@ void main() {
     c += albedo * (uDiffuseScale / 3.14159265 * diffuseLength) * uLightE[i] *
          texture(uScattering, vec2(dot(Nd, L) * uScatteringCoord.x + uScatteringCoord.y, scatterY)).rgb;
 #ifdef SPECULAR_PIXEL
-    if (ndl > 0.0) c += lafortuneTabulated(L, V, N) * uLightE[i] * ndl;
+#ifdef TOKSVIG
+    float cosine = spreadCosine(ndl);
+#else
+    float cosine = ndl;
+#endif
+    if (cosine > 0.0) c += lafortuneTabulated(L, V, N) * uLightE[i] * cosine;
 #endif
 #elif defined(TOKSVIG)
-    // The clamped cosine over the texel's spread of normals reaches past the mean's terminator.
-    c += albedo * (uDiffuseScale / 3.14159265) * uLightE[i] *
-         texture(uDiffuseSpread, vec2(ndl * uDiffuseSpreadCoord.x + uDiffuseSpreadCoord.y, gNormalSpread * uLobeLayerCoord.x + uLobeLayerCoord.y)).r;
+    float cosine = spreadCosine(ndl);
+    c += albedo * (uDiffuseScale / 3.14159265) * uLightE[i] * cosine;
 #ifdef SPECULAR_PIXEL
-    if (ndl > 0.0) c += lafortuneTabulated(L, V, N) * uLightE[i] * ndl;
+    if (cosine > 0.0) c += lafortuneTabulated(L, V, N) * uLightE[i] * cosine;
 #endif
 #else
     // Unlit texels skip the lobes (llvmpipe skips a branch no pixel of a block takes).

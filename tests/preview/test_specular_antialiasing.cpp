@@ -245,14 +245,14 @@ TEST(SpecularAntialiasing, TheDistantHeadMatchesASupersampledRenderWherePlainMip
   // Lit from the front, as the preview's studio light.
   const ViewErrors front = compareView(r, {0.2f, 0.4f, 1.0f}, 20.0f);
   EXPECT_GT(front.plain.pixels, 500);
-  EXPECT_LE(front.toksvig.meanError, 3.5) << "measured 3.32 levels per pixel";
-  EXPECT_LE(front.toksvigBlocks.meanError, 2.5) << "measured 1.92 over 4x4 blocks";
+  EXPECT_LE(front.toksvig.meanError, 3.5) << "measured 3.30 levels per pixel";
+  EXPECT_LE(front.toksvigBlocks.meanError, 2.5) << "measured 1.80 over 4x4 blocks";
   EXPECT_GT(front.plainBlocks.meanSigned, 3.5) << "plain mip-maps: brighter in the highlight (measured +5.3)";
   EXPECT_GT(front.plainBlocks.meanError, 2.0 * front.toksvigBlocks.meanError);
-  EXPECT_NEAR(front.specularToksvig, front.specularReference, 0.1 * front.specularReference) << "the specular's energy kept (measured +6 %)";
+  EXPECT_NEAR(front.specularToksvig, front.specularReference, 0.1 * front.specularReference) << "the specular's energy kept (measured within 1 %)";
   // Lit from the side and from behind: still closer than plain mip-maps,
-  // though the lobes' clamp at the mean normal's horizon (bumps that face a
-  // light the mean does not) keeps both far from the supersampled render.
+  // though the lobes, read about the mean normal, miss the bumps that face a
+  // light the mean does not, which keeps both far from the supersampled render.
   for (const auto& [light, azimuth] : {std::pair{glm::vec3(0.3f, 0.2f, -1.0f), 60.0f}, std::pair{glm::vec3(1.0f, 0.5f, 0.2f), -40.0f}}) {
     const ViewErrors e = compareView(r, light, azimuth);
     EXPECT_LT(e.toksvig.meanError, e.plain.meanError);
