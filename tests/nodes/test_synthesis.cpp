@@ -105,6 +105,31 @@ TEST(PatchSynthesis, FaithfulOnEveryVirtualMoldRegion) {
   }
 }
 
+// Issue #17's thresholds for growth from small exemplars (hist <= 0.10, psd
+// <= 0.15, pores within 15 %, coverage >= 0.95, repetition <= 0.25), 4x, five
+// seeds, on the VirtualMold exemplars that meet them since the seams keep
+// their walls (docs/synthesis.md, "Small exemplars", has the whole table:
+// the forehead and the nose at 64 and 96 px, and one seed of the cheek at
+// 128 px, pores +16 %, still miss).
+TEST(PatchSynthesis, SmallExemplarsGrowFourTimesWithinTheThresholds) {
+  const std::pair<SkinRegion, int> cases[] = {{SkinRegion::Cheek, 64}, {SkinRegion::Cheek, 96}, {SkinRegion::Chin, 64},     {SkinRegion::Chin, 96},
+                                              {SkinRegion::Chin, 128}, {SkinRegion::Nose, 128}, {SkinRegion::Forehead, 128}};
+  for (const auto& [region, size] : cases) {
+    const cv::Mat ex = moldNormals(region, size);
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      PatchSynthesisOptions o = fourTimes(ex);
+      o.seed = seed;
+      const TextureReport r = measureTexture(ex, synthesizePatches(ex, {}, o));
+      const std::string what = skinRegionNames()[int(region)] + " " + std::to_string(size) + " px, seed " + std::to_string(seed);
+      EXPECT_LE(r.histL1, 0.10) << what;
+      EXPECT_LE(r.psd, 0.15) << what;
+      EXPECT_NEAR(r.poreDensityRatio(), 1.0, 0.15) << what;
+      EXPECT_GE(r.coverage, 0.95) << what;
+      EXPECT_LE(r.repetition, 0.25) << what;
+    }
+  }
+}
+
 TEST(PatchSynthesis, NeverCollapsesToFlatSkinOnSparsePores) {
   // Public coherence-based implementations lose 50-100 % of the pores here.
   for (SkinRegion r : {SkinRegion::Cheek, SkinRegion::Nose}) {
