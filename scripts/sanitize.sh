@@ -38,12 +38,12 @@ if [ $quick = 1 ]; then
   # 20-70 s each under ASan, all of it the same loops as shorter tests run
   # (a 200,000-node file, the exhaustive Wei-Levoy search) or Blender's own
   # time: the full run keeps them.
-  exclude="$exclude|GraphsOverTheNodeOrLinkLimit|ExhaustiveAndTsvqAgreeOnASmallCase|^BlenderImport\."
+  exclude="$exclude|GraphsOverTheNodeOrLinkLimit|ExhaustiveAndTsvqAgreeOnASmallCase|^BlenderImport\.|PatchSynthesis\.SmallExemplars"
   # Each of these builds the default head (about 40 s under ASan, once per
   # test process) to check layout figures, not new code paths: the head's
   # meshing, simplification and atlas stay covered by the two structural
   # DefaultHead tests, and the exporters by the tests that write it.
-  exclude="$exclude|^DefaultHead\.(Proportions|UvAtlas|OneFace|FramesBake|ScaleOnly|Albedo)|^RegionMask\.DefaultPoints|SaveMeshLeavesTheOldOrTheWholeNewGlb"
+  exclude="$exclude|^DefaultHead\.(Proportions|UvAtlas|OneFace|FramesBake|ScaleOnly|Albedo)|^RegionMask\.DefaultPoints|SaveMeshLeavesTheOldOrTheWholeNewGlb|FullFaceIntegratesHeightAtTheDefaultHeadsFaceTexelSize"
 fi
 cd build-sanitize
 status=0
