@@ -46,7 +46,7 @@ NodeTypeInfo makeLafortuneViewNode() {
   t.name = "LafortuneView";
   t.category = "Render";
   t.farmJob = true;
-  t.version = 2;  // 2: specular anti-aliasing (the normal map's spread widens the lobes where it is minified)
+  t.version = 3;  // 2: specular anti-aliasing (the normal map's spread widens the lobes where it is minified); 3: its lobes take the spread-averaged cosine
   t.doc = "Renders the mesh with texture-space bump mapping and the 3-lobe Lafortune skin BRDF (OpenGL, headless).";
   t.inputs = {
       {"mesh", {ValueType::Mesh}, true, false, "the head"},

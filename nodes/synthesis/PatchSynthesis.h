@@ -10,9 +10,7 @@
 // window, picked at random among those within a tolerance of the best (so
 // the output neither tiles nor collapses onto one favourite patch), and is
 // joined to each placed neighbour along the minimum-error path through their
-// overlap (dynamic programming), feathered over a pixel, renormalised; where
-// both sides of the feather are walls (furrows, pores), the steeper normal is
-// kept, so that a furrow crossing the seam is not flattened into pieces.
+// overlap (dynamic programming), feathered over a pixel, renormalised.
 // Copying whole patches keeps pores, cells and furrows intact: coherence-only
 // pixel methods drift to flat skin on sparse pore patterns, this cannot.
 
