@@ -58,6 +58,7 @@ target_sources(skingraph_nodes PRIVATE
   mesh/SurfaceNets.cpp
   mesh/Decimate.cpp
   mesh/ConformalMap.cpp
+  mesh/MeshTopology.cpp
   mesh/UvAtlas.cpp
   mesh/UvRaster.cpp
   mesh/UvSeams.cpp

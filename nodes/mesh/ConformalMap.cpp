@@ -1,8 +1,9 @@
 #include "ConformalMap.h"
 
+#include "MeshTopology.h"
+
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <stdexcept>
 #include <unordered_map>
 #include <utility>
@@ -111,19 +112,11 @@ CoarsePatch coarsen(const std::vector<glm::dvec3>& p, const std::vector<glm::uve
   };
   std::vector<std::uint64_t> key(n);
   for (std::size_t i = 0; i < n; ++i) key[i] = cellKey(p[i]);
-  std::vector<std::size_t> parent(n);
-  std::iota(parent.begin(), parent.end(), std::size_t(0));
-  auto find = [&](std::size_t a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  };
+  DisjointSets cells(n);
+  auto find = [&](std::size_t a) { return cells.find(a); };
   for (const glm::uvec3& t : triangles)
-    for (int k = 0; k < 3; ++k) {
-      const unsigned a = t[k], b = t[(k + 1) % 3];
-      if (key[a] != key[b]) continue;
-      const std::size_t ra = find(a), rb = find(b);
-      if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
-    }
+    for (int k = 0; k < 3; ++k)
+      if (key[t[k]] == key[t[(k + 1) % 3]]) cells.join(t[k], t[(k + 1) % 3]);
   CoarsePatch c;
   c.clusterOf.assign(n, -1);
   std::vector<int> clusterOfRoot(n, -1);

@@ -4,13 +4,12 @@
 #include <array>
 #include <map>
 #include <tuple>
-#include <unordered_map>
 #include <mutex>
-#include <numeric>
 #include <utility>
 
 #include "Decimate.h"
 #include "HeadShape.h"
+#include "MeshTopology.h"
 #include "SurfaceNets.h"
 #include "UvAtlas.h"
 
@@ -37,12 +36,7 @@ HeadChart chartOf(const glm::dvec3& centroid) {
 // rounds of majority votes among each triangle's three neighbours straighten
 // the seams and absorb stray triangles.
 void smoothCharts(const MeshData& m, std::vector<int>& chart) {
-  std::unordered_map<std::uint64_t, std::vector<std::size_t>> edges;
-  for (std::size_t t = 0; t < m.triangles.size(); ++t)
-    for (int k = 0; k < 3; ++k) {
-      const unsigned a = m.triangles[t][k], b = m.triangles[t][(k + 1) % 3];
-      edges[(std::uint64_t(std::min(a, b)) << 32) | std::max(a, b)].push_back(t);
-    }
+  const auto edges = trianglesByEdge(m.triangles);
   std::vector<std::array<std::size_t, 3>> neighbour(m.triangles.size());
   std::vector<int> count(m.triangles.size(), 0);
   for (const auto& [key, tris] : edges)
@@ -61,18 +55,11 @@ void smoothCharts(const MeshData& m, std::vector<int>& chart) {
   }
   // Pieces of a chart cut off from the rest of it (a few triangles where
   // three parts meet) join the chart around them.
-  std::vector<std::size_t> parent(chart.size());
-  std::iota(parent.begin(), parent.end(), std::size_t(0));
-  auto find = [&](std::size_t a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  };
+  DisjointSets pieces(chart.size());
+  auto find = [&](std::size_t a) { return pieces.find(a); };
   for (std::size_t t = 0; t < chart.size(); ++t)
     for (int k = 0; k < count[t]; ++k)
-      if (chart[neighbour[t][k]] == chart[t]) {
-        const std::size_t a = find(t), b = find(neighbour[t][k]);
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
-      }
+      if (chart[neighbour[t][k]] == chart[t]) pieces.join(t, neighbour[t][k]);
   std::vector<int> size(chart.size(), 0);
   for (std::size_t t = 0; t < chart.size(); ++t) ++size[find(t)];
   constexpr int kSmallestPiece = 200;  // triangles

@@ -7,24 +7,10 @@
 #include <unordered_map>
 
 #include "ConformalMap.h"
+#include "MeshTopology.h"
 
 namespace skg {
 namespace {
-
-struct DisjointSets {
-  std::vector<std::size_t> parent;
-  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), std::size_t(0)); }
-  std::size_t find(std::size_t a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  }
-  void join(std::size_t a, std::size_t b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);  // the smaller index leads: deterministic
-  }
-};
-
-std::uint64_t edgeKey(unsigned a, unsigned b) { return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b); }
 
 struct Island {
   int chart = 0;
@@ -103,11 +89,8 @@ AtlasResult buildUvAtlas(const MeshData& mesh, const std::vector<int>& chartOf, 
     if (c < 0 || c >= int(charts.size())) throw std::invalid_argument("UV atlas: a triangle's chart is out of range");
 
   // Edges and the triangles on them; triangles join across an edge unless it is a seam.
-  std::unordered_map<std::uint64_t, std::vector<std::size_t>> edges;
-  edges.reserve(T * 2);
+  const auto edges = trianglesByEdge(mesh.triangles);
   auto corner = [&](std::size_t t, int k) { return mesh.triangles[t][k]; };
-  for (std::size_t t = 0; t < T; ++t)
-    for (int k = 0; k < 3; ++k) edges[edgeKey(corner(t, k), corner(t, (k + 1) % 3))].push_back(t);
   auto joined = [&](std::size_t a, std::size_t b) { return chartOf[a] == chartOf[b] && !(seam && seam(a, b)); };
   DisjointSets islandSets(T);
   for (const auto& [key, tris] : edges)

@@ -1,16 +1,13 @@
 #include "UvSeams.h"
 
 #include <map>
-#include <tuple>
+
+#include "MeshTopology.h"
 
 namespace skg {
 
 std::vector<SeamEdge> uvSeamEdges(const MeshData& m) {
-  // Position ids: split copies share one.
-  std::map<std::tuple<float, float, float>, unsigned> ids;
-  std::vector<unsigned> id(m.positions.size());
-  for (std::size_t v = 0; v < m.positions.size(); ++v)
-    id[v] = ids.emplace(std::make_tuple(m.positions[v].x, m.positions[v].y, m.positions[v].z), static_cast<unsigned>(ids.size())).first->second;
+  const std::vector<unsigned> id = weldedVertexIds(m.positions);  // split copies share one
   // Per welded edge, the triangles on it and the vertex pair each uses.
   struct Use {
     std::size_t triangle;

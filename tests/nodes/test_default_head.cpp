@@ -10,6 +10,7 @@
 
 #include "mesh/DefaultHead.h"
 #include "mesh/HeadShape.h"
+#include "mesh/MeshTopology.h"
 #include "mesh/TangentBake.h"
 #include "mesh/UvDistortion.h"
 
@@ -18,15 +19,6 @@ using namespace skg;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// Vertices welded by position (the atlas splits them at seams with identical positions).
-std::vector<unsigned> weldByPosition(const MeshData& m) {
-  std::map<std::tuple<float, float, float>, unsigned> id;
-  std::vector<unsigned> out(m.positions.size());
-  for (std::size_t v = 0; v < m.positions.size(); ++v)
-    out[v] = id.emplace(std::make_tuple(m.positions[v].x, m.positions[v].y, m.positions[v].z), static_cast<unsigned>(id.size())).first->second;
-  return out;
-}
 
 double azimuthDeg(const glm::vec3& p) { return std::atan2(double(p.x), double(p.z) + 0.012) * 180.0 / kPi; }
 
@@ -51,7 +43,7 @@ TEST(DefaultHead, IsAClosedManifoldOfGenusZeroWoundOutward) {
   const MeshData m = makeDefaultHead();
   EXPECT_GE(m.positions.size(), 15000u);
   EXPECT_LE(m.positions.size(), 60000u);
-  const std::vector<unsigned> w = weldByPosition(m);
+  const std::vector<unsigned> w = weldedVertexIds(m.positions);
   // Every edge is used twice, once in each direction: closed, manifold, consistently wound.
   std::map<std::pair<unsigned, unsigned>, int> directed;
   for (const glm::uvec3& t : m.triangles)
@@ -95,7 +87,7 @@ TEST(DefaultHead, IsAClosedManifoldOfGenusZeroWoundOutward) {
 
 TEST(DefaultHead, TheSkinDoesNotIntersectItself) {
   const MeshData m = makeDefaultHead();
-  const std::vector<unsigned> w = weldByPosition(m);
+  const std::vector<unsigned> w = weldedVertexIds(m.positions);
   // Triangles binned in a 6 mm grid; every edge tested against the triangles of
   // the cells it touches that share no vertex with it.
   const double cell = 0.006;
