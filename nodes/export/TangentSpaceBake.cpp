@@ -7,6 +7,7 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "common/Dilate.h"
 #include "common/NormalMaps.h"
 #include "common/Vectors.h"
 #include "graph_runtime/TileGrid.h"
@@ -116,37 +117,8 @@ void rasterise(const BakeContext& c, std::size_t f) {
 }  // namespace
 
 void dilateNormals(cv::Mat& normals, cv::Mat& coverage, int rings) {
-  cv::Mat previous;
-  for (int ring = 0; ring < rings; ++ring) {
-    coverage.copyTo(previous);
-    // Texels covered before this ring are only read, uncovered ones only
-    // written, so the normals are updated in place.
-    skg::parallelFor(cv::Range(0, normals.rows), [&](const cv::Range& r) {
-      for (int y = r.start; y < r.end; ++y) {
-        const std::uint8_t* prevRow = previous.ptr<std::uint8_t>(y);
-        for (int x = 0; x < normals.cols; ++x) {
-          if (prevRow[x]) continue;
-          cv::Vec3f sum(0, 0, 0);
-          int n = 0;
-          for (int dy = -1; dy <= 1; ++dy) {
-            const int yy = y + dy;
-            if (yy < 0 || yy >= normals.rows) continue;
-            const std::uint8_t* pr = previous.ptr<std::uint8_t>(yy);
-            const cv::Vec3f* nr = normals.ptr<cv::Vec3f>(yy);
-            for (int dx = -1; dx <= 1; ++dx) {
-              const int xx = x + dx;
-              if (xx < 0 || xx >= normals.cols || !pr[xx]) continue;
-              sum += nr[xx];
-              ++n;
-            }
-          }
-          if (!n) continue;
-          normals.at<cv::Vec3f>(y, x) = unitNormal(sum);
-          coverage.at<std::uint8_t>(y, x) = 128;
-        }
-      }
-    });
-  }
+  growCoverage<cv::Vec3f, cv::Vec3f>(
+      normals, coverage, rings, 128, [](cv::Vec3f& sum, const cv::Vec3f& n) { sum += n; }, [](const cv::Vec3f& sum, int) { return unitNormal(sum); });
 }
 
 TangentSpaceBakeResult bakeTangentSpaceNormals(const TangentMesh& mesh, const TangentFramesData& paper, const cv::Mat& detail,

@@ -8,6 +8,7 @@
 
 #include "DefaultHead.h"
 #include "UvRaster.h"
+#include "common/Dilate.h"
 #include "common/SplitMix.h"
 #include "nodes/common/Parallel.h"
 
@@ -83,34 +84,16 @@ cv::Mat makeHeadAlbedo(int width, int height, std::uint64_t seed) {
   });
   // The islands' borders extended outward a few rings (the mean of the
   // coloured 8-neighbours), so mip levels do not bleed the background in.
-  const int rings = std::max(2, width / 256);
-  cv::Mat done;
-  cv::extractChannel(img, done, 3);
-  for (int r = 0; r < rings; ++r) {
-    cv::Mat next = done.clone(), grown = img.clone();
-    skg::parallelFor(cv::Range(0, height), [&](const cv::Range& rows) {
-      for (int y = rows.start; y < rows.end; ++y)
-        for (int x = 0; x < width; ++x) {
-          if (done.at<float>(y, x) > 0) continue;
-          cv::Vec3d sum(0, 0, 0);
-          int n = 0;
-          for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-              const int yy = y + dy, xx = x + dx;
-              if (yy < 0 || xx < 0 || yy >= height || xx >= width || done.at<float>(yy, xx) == 0) continue;
-              const cv::Vec4f c = img.at<cv::Vec4f>(yy, xx);
-              sum += cv::Vec3d(c[0], c[1], c[2]);
-              ++n;
-            }
-          if (n == 0) continue;
-          sum /= n;
-          grown.at<cv::Vec4f>(y, x) = cv::Vec4f(float(sum[0]), float(sum[1]), float(sum[2]), 0.0f);
-          next.at<float>(y, x) = 1.0f;
-        }
-    });
-    img = grown;
-    done = next;
-  }
+  // Grown texels keep alpha 0: they are not skin.
+  cv::Mat alpha, covered;
+  cv::extractChannel(img, alpha, 3);
+  covered = alpha > 0;
+  growCoverage<cv::Vec4f, cv::Vec3d>(
+      img, covered, std::max(2, width / 256), 255, [](cv::Vec3d& sum, const cv::Vec4f& c) { sum += cv::Vec3d(c[0], c[1], c[2]); },
+      [](cv::Vec3d sum, int n) {
+        sum /= n;
+        return cv::Vec4f(float(sum[0]), float(sum[1]), float(sum[2]), 0.0f);
+      });
   return img;
 }
 
