@@ -38,7 +38,9 @@ if [ $quick = 1 ]; then
   # 20-70 s each under ASan, all of it the same loops as shorter tests run
   # (a 200,000-node file, the exhaustive Wei-Levoy search) or Blender's own
   # time: the full run keeps them.
-  exclude="$exclude|GraphsOverTheNodeOrLinkLimit|ExhaustiveAndTsvqAgreeOnASmallCase|^BlenderImport\.|PatchSynthesis\.SmallExemplars"
+  # The seam measure cooks the default graph's growth three times over
+  # (realizations of one computation): the full run keeps it.
+  exclude="$exclude|GraphsOverTheNodeOrLinkLimit|ExhaustiveAndTsvqAgreeOnASmallCase|^BlenderImport\.|PatchSynthesis\.SmallExemplars|^SeamVisibility\."
   # Each of these builds the default head (about 40 s under ASan, once per
   # test process) to check layout figures, not new code paths: the head's
   # meshing, simplification and atlas stay covered by the two structural

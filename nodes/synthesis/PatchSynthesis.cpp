@@ -15,6 +15,13 @@
 namespace skg {
 namespace {
 
+// A seam's feather band keeps the steeper normal where both sides tilt by
+// more than about 8 degrees (Quilter::paste). Measured on the
+// VirtualMold regions at 64-128 px, 4x growth, five seeds: 0.98 and 0.995
+// both fail more of the exemplar's thresholds than 0.99; always keeping the
+// steeper one (no feather on walls or skin) fails twice as many.
+constexpr float kSeamWallZ = 0.99f;
+
 struct Grid {
   std::vector<int> xs, ys;  // top-left corner of each column / row of patches, canvas coordinates
   int canvasW = 0, canvasH = 0;
@@ -304,7 +311,12 @@ private:
     if (placed(ci, cj - 1)) cutHorizontal(errMap, overlapWith(-1, grid_.ys, cj, grid_.canvasH), true, keep);
     if (placed(ci, cj + 1)) cutHorizontal(errMap, overlapWith(+1, grid_.ys, cj, grid_.canvasH), false, keep);
     keep &= oldMask;
-    // Feather the seam over about a pixel so it does not read as a step.
+    // Feather the seam over about a pixel so it does not read as a step;
+    // but where both sides of the band are walls (a furrow met by a furrow
+    // or a pore), keep the steeper normal: the mean of two walls tilted
+    // different ways is a flatter pixel, which breaks a furrow, or the cell
+    // network, where the seam crosses it; the pieces count as extra pores
+    // (the cheek grew +17-30 % of them, docs/synthesis.md).
     cv::Mat alpha;
     keep.convertTo(alpha, CV_32F);
     cv::Mat soft;
@@ -315,7 +327,11 @@ private:
         if (x >= grid_.canvasW || y >= grid_.canvasH) continue;
         const float a = oldMask.at<unsigned char>(dy, dx) ? soft.at<float>(dy, dx) : 0.0f;
         const cv::Vec3f n = ex_.at<cv::Vec3f>(src.y + dy, src.x + dx);
-        cv::Vec3f v = a > 0 ? canvas_.at<cv::Vec3f>(y, x) * a + n * (1.0f - a) : n;
+        cv::Vec3f v = n;
+        if (a > 0) {
+          const cv::Vec3f old = canvas_.at<cv::Vec3f>(y, x);
+          v = a < 1 && std::max(old[2], n[2]) < kSeamWallZ ? (old[2] < n[2] ? old : n) : old * a + n * (1.0f - a);
+        }
         const float len = std::sqrt(v.dot(v));
         canvas_.at<cv::Vec3f>(y, x) = len > 1e-6f ? v / len : n;
         filled_.at<unsigned char>(y, x) = 1;

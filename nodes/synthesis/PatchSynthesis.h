@@ -10,7 +10,8 @@
 // window, picked at random among those within a tolerance of the best (so
 // the output neither tiles nor collapses onto one favourite patch), and is
 // joined to each placed neighbour along the minimum-error path through their
-// overlap (dynamic programming), feathered over a pixel, renormalised.
+// overlap (dynamic programming), feathered over a pixel (except where both
+// sides are walls: there the steeper normal stays), renormalised.
 // Copying whole patches keeps pores, cells and furrows intact: coherence-only
 // pixel methods drift to flat skin on sparse pore patterns, this cannot.
 

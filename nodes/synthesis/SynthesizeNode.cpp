@@ -48,7 +48,7 @@ NodeTypeInfo makeSynthesizeNode() {
   t.name = "Synthesize";
   t.category = "Synthesis";
   t.farmJob = true;
-  t.version = 2;  // 2: wei_levoy's coherence term (default 5; 0 is the version-1 result)
+  t.version = 3;  // 2: wei_levoy's coherence term (default 5; 0 is the version-1 result); 3: patch seams keep their walls
   t.doc = "Grows a small captured normal map into a large one with the same pores, cells and furrows, without repetition.";
   t.inputs = {
       {"exemplar", {ValueType::NormalMap}, true, false, "the captured normal map (its mask, if any, is respected)"},

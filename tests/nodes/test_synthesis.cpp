@@ -107,12 +107,13 @@ TEST(PatchSynthesis, FaithfulOnEveryVirtualMoldRegion) {
 
 // Issue #17's thresholds for growth from small exemplars (hist <= 0.10, psd
 // <= 0.15, pores within 15 %, coverage >= 0.95, repetition <= 0.25), 4x, five
-// seeds, on the VirtualMold exemplars that meet them (docs/synthesis.md,
-// "Small exemplars", has the whole table: the cheek at every size and the
-// forehead and nose at 64 and 96 px still miss).
+// seeds, on the VirtualMold exemplars that meet them since the seams keep
+// their walls (docs/synthesis.md, "Small exemplars", has the whole table:
+// the forehead and the nose at 64 and 96 px, and one seed of the cheek at
+// 128 px, pores +16 %, still miss).
 TEST(PatchSynthesis, SmallExemplarsGrowFourTimesWithinTheThresholds) {
-  const std::pair<SkinRegion, int> cases[] = {{SkinRegion::Chin, 64}, {SkinRegion::Chin, 96}, {SkinRegion::Chin, 128}, {SkinRegion::Nose, 128},
-                                              {SkinRegion::Forehead, 128}};
+  const std::pair<SkinRegion, int> cases[] = {{SkinRegion::Cheek, 64}, {SkinRegion::Cheek, 96}, {SkinRegion::Chin, 64},     {SkinRegion::Chin, 96},
+                                              {SkinRegion::Chin, 128}, {SkinRegion::Nose, 128}, {SkinRegion::Forehead, 128}};
   for (const auto& [region, size] : cases) {
     const cv::Mat ex = moldNormals(region, size);
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
