@@ -9,11 +9,21 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "TextureMetrics.h"
 #include "common/SplitMix.h"
 #include "nodes/common/Parallel.h"
 
 namespace skg {
 namespace {
+
+// Auto half turn only for an exemplar whose turned copy has a histogram of
+// normals within this of its own: mixing in a copy at distance d moves the
+// output's histogram by about d / 2, kept within a third of the 0.10 that
+// issue #17 allows the whole synthesis. Measured (halfTurnAsymmetry):
+// VirtualMold regions at 64-128 px 0.021-0.060; DiLiGenT captures (cat, pot1,
+// reading, flattened) 0.025-0.156, their photographs' light leaving a
+// direction in the walls.
+constexpr double kHalfTurnAsymmetry = 0.07;
 
 // A seam's feather band keeps the steeper normal where both sides tilt by
 // more than about 8 degrees (Quilter::paste). Measured on the
@@ -389,12 +399,46 @@ private:
 
 }  // namespace
 
+double halfTurnAsymmetry(const cv::Mat& exemplar, const cv::Mat& mask) {
+  cv::Mat valid;
+  if (mask.empty()) {
+    valid = exemplar.reshape(3, static_cast<int>(exemplar.total()));
+  } else {
+    for (int y = 0; y < exemplar.rows; ++y)
+      for (int x = 0; x < exemplar.cols; ++x)
+        if (mask.at<unsigned char>(y, x)) valid.push_back(exemplar.at<cv::Vec3f>(y, x));
+  }
+  if (valid.empty()) return 0.0;
+  cv::Mat turned;
+  cv::multiply(valid, cv::Scalar(-1.0, -1.0, 1.0), turned);
+  return histogramL1(valid, turned);
+}
+
 cv::Mat synthesizePatches(const cv::Mat& exemplar, const cv::Mat& mask, const PatchSynthesisOptions& o) {
   if (exemplar.type() != CV_32FC3) throw std::invalid_argument("the exemplar must be a float32 xyz normal map");
   if (o.width < 1 || o.height < 1) throw std::invalid_argument("the output size must be positive");
   if (!o.coverage.empty() && (o.coverage.type() != CV_8UC1 || o.coverage.size() != cv::Size(o.width, o.height)))
     throw std::invalid_argument("the coverage mask must be 8-bit and the size of the output");
-  Quilter q(exemplar, mask, o);
+  const int patch = o.patch, side = std::min(exemplar.cols, exemplar.rows);
+  if (patch < 4 || patch > side)
+    throw std::invalid_argument("patch size " + std::to_string(patch) + " must be between 4 and the exemplar's side (" + std::to_string(side) + ")");
+  const bool halfTurn = o.halfTurn == PatchSynthesisOptions::HalfTurn::On ||
+                        (o.halfTurn == PatchSynthesisOptions::HalfTurn::Auto && side <= 4 * patch && halfTurnAsymmetry(exemplar, mask) <= kHalfTurnAsymmetry);
+  if (!halfTurn) {
+    Quilter q(exemplar, mask, o);
+    return q.run();
+  }
+  // The exemplar and its half-turned copy side by side, a masked-out column
+  // between them so that no window spans both.
+  const cv::Mat whole = mask.empty() ? cv::Mat(exemplar.size(), CV_8UC1, cv::Scalar(255)) : mask;
+  cv::Mat turned, turnedMask;
+  cv::flip(exemplar, turned, -1);
+  cv::multiply(turned, cv::Scalar(-1.0, -1.0, 1.0), turned);
+  cv::flip(whole, turnedMask, -1);
+  cv::Mat both, bothMask;
+  cv::hconcat(std::vector<cv::Mat>{exemplar, cv::Mat(exemplar.rows, 1, CV_32FC3, cv::Scalar(0, 0, 1)), turned}, both);
+  cv::hconcat(std::vector<cv::Mat>{whole, cv::Mat(exemplar.rows, 1, CV_8UC1, cv::Scalar(0)), turnedMask}, bothMask);
+  Quilter q(both, bothMask, o);
   return q.run();
 }
 

@@ -32,6 +32,19 @@ struct PatchSynthesisOptions {
   // Each earlier use of a source within half a patch multiplies a candidate's
   // error by (1 + reusePenalty x uses) (keeps variety, prevents repetition).
   float reusePenalty = 0.3f;
+  // Also draw patches from the exemplar turned by 180 degrees (its relief
+  // turned over in the plane: positions and the normals' x and y negated).
+  // Skin's pores, cells and wrinkles look the same turned half round (a
+  // wrinkle stays horizontal, a cell stays a cell), so the turned copy is more
+  // of the same skin, and a small exemplar gets twice the windows to choose
+  // from. Auto: on when the exemplar's shorter side is at most four patches
+  // (128 px at patch 32), where the output otherwise repeats its few windows
+  // (docs/synthesis.md, "Small exemplars"), and the exemplar is close to
+  // symmetric under the turn (halfTurnAsymmetry <= 0.07: a capture whose
+  // lights left a direction in its walls is not). Off for relief with a
+  // direction that turning would reverse (scales, a combed texture).
+  enum class HalfTurn { Auto, Off, On };
+  HalfTurn halfTurn = HalfTurn::Auto;
   bool tileable = false;     // the output wraps seamlessly (a torus)
   cv::Mat coverage;          // optional CV_8UC1 width x height: grow only where set
   cv::Point2d seedPoint{0.5, 0.5};  // where growth starts, in [0,1]^2 of the output (with coverage)
@@ -43,5 +56,10 @@ struct PatchSynthesisOptions {
 // fully valid windows). Returns CV_32FC3 unit normals of width x height;
 // where coverage is unset the result is (0, 0, 1).
 cv::Mat synthesizePatches(const cv::Mat& exemplar, const cv::Mat& mask, const PatchSynthesisOptions& options);
+
+// How far the exemplar's normals (within the mask) are from symmetric under a
+// half turn: histogramL1 (TextureMetrics.h) between them and themselves with
+// x and y negated. 0 for a symmetric relief.
+double halfTurnAsymmetry(const cv::Mat& exemplar, const cv::Mat& mask);
 
 }  // namespace skg

@@ -48,7 +48,7 @@ NodeTypeInfo makeSynthesizeNode() {
   t.name = "Synthesize";
   t.category = "Synthesis";
   t.farmJob = true;
-  t.version = 3;  // 2: wei_levoy's coherence term (default 5; 0 is the version-1 result); 3: patch seams keep their walls
+  t.version = 3;  // 2: wei_levoy's coherence term (default 5; 0 is the version-1 result); 3: patch seams keep their walls, small exemplars also half-turned (half_turn)
   t.doc = "Grows a small captured normal map into a large one with the same pores, cells and furrows, without repetition.";
   t.inputs = {
       {"exemplar", {ValueType::NormalMap}, true, false, "the captured normal map (its mask, if any, is respected)"},
@@ -73,6 +73,10 @@ NodeTypeInfo makeSynthesizeNode() {
       ParamSpec::integer("patch", 32, 8, 256, "patch: patch side in pixels (larger keeps bigger structures whole)")
           .asResolution()
           .labelled("Patch (px)")
+          .shownWhen("method", {"patch"}),
+      ParamSpec::choice("half_turn", "auto", {"auto", "off", "on"},
+                        "patch: also take patches from the exemplar turned by 180 degrees (auto: when it is at most four patches across "
+                        "and looks the same turned; off for relief with a direction)")
           .shownWhen("method", {"patch"}),
       ParamSpec::real("exemplar_scale", 1.0, 0.05, 1.0,
                       "resample the exemplar by this factor first (< 1: coarser texels, e.g. a proxy cook's quarter resolution)")
@@ -114,6 +118,10 @@ NodeTypeInfo makeSynthesizeNode() {
       o.seed = static_cast<std::uint64_t>(p.getInt("seed"));
       o.patch = static_cast<int>(p.getInt("patch"));
       o.tileable = p.getBool("tileable");
+      const std::string halfTurn = p.getString("half_turn");
+      o.halfTurn = halfTurn == "on"    ? PatchSynthesisOptions::HalfTurn::On
+                   : halfTurn == "off" ? PatchSynthesisOptions::HalfTurn::Off
+                                       : PatchSynthesisOptions::HalfTurn::Auto;
       o.coverage = coverage;
       const glm::dvec2 sp = p.getVec2("seed_point");
       o.seedPoint = cv::Point2d(sp.x, sp.y);
