@@ -161,6 +161,12 @@ TEST(PatchSynthesis, HalfTurnedPatchesOnlyWhereTheReliefLooksTheSameTurned) {
   cv::Mat mask(64, 64, CV_8UC1, cv::Scalar(255));
   mask(cv::Rect(0, 0, 64, 20)).setTo(0);
   saw(cv::Rect(0, 0, 64, 20)).setTo(cv::Scalar(0.0, 0.6, 0.8));
+  // The asymmetry is measured inside the mask: the marked band does not count.
+  EXPECT_GT(halfTurnAsymmetry(saw, mask), 0.3);
+  cv::Mat cheek = moldNormals(SkinRegion::Cheek, 64);
+  cheek(cv::Rect(0, 0, 64, 20)).setTo(cv::Scalar(0.0, 0.6, 0.8));
+  EXPECT_GT(halfTurnAsymmetry(cheek, {}), 0.15);
+  EXPECT_LT(halfTurnAsymmetry(cheek, mask), 0.07);
   std::vector<cv::Mat> ch;
   cv::split(synthesizePatches(saw, mask, o), ch);
   EXPECT_EQ(cv::countNonZero(cv::abs(ch[1]) > 0.4f), 0);
