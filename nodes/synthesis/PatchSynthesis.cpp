@@ -25,12 +25,6 @@ namespace {
 // direction in the walls.
 constexpr double kHalfTurnAsymmetry = 0.07;
 
-// A seam's feather band keeps the steeper normal where both sides tilt by
-// more than about 8 degrees (Quilter::paste). Measured on the
-// VirtualMold regions at 64-128 px, 4x growth, five seeds: 0.98 and 0.995
-// both fail more of the exemplar's thresholds than 0.99; always keeping the
-// steeper one (no feather on walls or skin) fails twice as many.
-constexpr float kSeamWallZ = 0.99f;
 
 struct Grid {
   std::vector<int> xs, ys;  // top-left corner of each column / row of patches, canvas coordinates
@@ -337,13 +331,7 @@ private:
         if (x >= grid_.canvasW || y >= grid_.canvasH) continue;
         const float a = oldMask.at<unsigned char>(dy, dx) ? soft.at<float>(dy, dx) : 0.0f;
         const cv::Vec3f n = ex_.at<cv::Vec3f>(src.y + dy, src.x + dx);
-        cv::Vec3f v = n;
-        if (a > 0) {
-          const cv::Vec3f old = canvas_.at<cv::Vec3f>(y, x);
-          v = a < 1 && std::max(old[2], n[2]) < kSeamWallZ ? (old[2] < n[2] ? old : n) : old * a + n * (1.0f - a);
-        }
-        const float len = std::sqrt(v.dot(v));
-        canvas_.at<cv::Vec3f>(y, x) = len > 1e-6f ? v / len : n;
+        canvas_.at<cv::Vec3f>(y, x) = a > 0 ? blendAcrossSeam(canvas_.at<cv::Vec3f>(y, x), n, a) : n;
         filled_.at<unsigned char>(y, x) = 1;
       }
   }
@@ -398,6 +386,18 @@ private:
 };
 
 }  // namespace
+
+cv::Vec3f blendAcrossSeam(const cv::Vec3f& kept, const cv::Vec3f& placed, float keptWeight) {
+  // Measured on the VirtualMold regions at 64-128 px, 4x growth, five seeds:
+  // wall thresholds of 0.98 and 0.995 both fail more of issue #17's
+  // thresholds than 0.99; always keeping the steeper normal (no feather on
+  // walls or flat skin) fails twice as many.
+  constexpr float kSeamWallZ = 0.99f;
+  const bool walls = std::max(kept[2], placed[2]) < kSeamWallZ;
+  const cv::Vec3f v = keptWeight >= 1.0f ? kept : walls ? (kept[2] < placed[2] ? kept : placed) : kept * keptWeight + placed * (1.0f - keptWeight);
+  const float len = std::sqrt(v.dot(v));
+  return len > 1e-6f ? v / len : placed;
+}
 
 double halfTurnAsymmetry(const cv::Mat& exemplar, const cv::Mat& mask) {
   cv::Mat valid;

@@ -57,6 +57,14 @@ struct PatchSynthesisOptions {
 // where coverage is unset the result is (0, 0, 1).
 cv::Mat synthesizePatches(const cv::Mat& exemplar, const cv::Mat& mask, const PatchSynthesisOptions& options);
 
+// One pixel of a seam's feather: the kept (old) and the placed patch's unit
+// normals, the kept one's weight in (0, 1] (1: the old pixel stays). Where
+// both tilt by more than about 8 degrees (z < 0.99) and the weight is below
+// 1, the steeper of the two, since the mean of two walls tilted different
+// ways is a flatter pixel that breaks the furrow or the cell network the seam
+// crosses; otherwise their weighted mean, renormalised.
+cv::Vec3f blendAcrossSeam(const cv::Vec3f& kept, const cv::Vec3f& placed, float keptWeight);
+
 // How far the exemplar's normals (within the mask) are from symmetric under a
 // half turn: histogramL1 (TextureMetrics.h) between them and themselves with
 // x and y negated. 0 for a symmetric relief.

@@ -173,6 +173,31 @@ TEST(PatchSynthesis, HalfTurnedPatchesOnlyWhereTheReliefLooksTheSameTurned) {
   EXPECT_GT(cv::countNonZero((ch[0] > 0.3f) & (ch[0] < 0.6f)), int(saw.total()) / 2);
 }
 
+// A seam's feather: two walls tilted opposite ways (a furrow's two sides met
+// at a seam) keep the steeper wall, where their mean would be a flat pixel
+// cutting the furrow; a wall beside flat skin, or flat skin on both sides,
+// blends by the weights.
+TEST(PatchSynthesis, ASeamBetweenTwoWallsKeepsTheSteeperOne) {
+  auto tilted = [](float degrees, float azimuth) {
+    const float t = degrees * float(CV_PI) / 180.0f, a = azimuth * float(CV_PI) / 180.0f;
+    return cv::Vec3f(std::sin(t) * std::cos(a), std::sin(t) * std::sin(a), std::cos(t));
+  };
+  const cv::Vec3f left = tilted(30, 0), right = tilted(25, 180);
+  const cv::Vec3f kept = blendAcrossSeam(left, right, 0.5f);
+  EXPECT_LT(cv::norm(kept - left), 1e-6) << "the steeper wall stays";
+  EXPECT_LT(cv::norm(blendAcrossSeam(right, left, 0.3f) - left), 1e-6);
+  // Their mean would have been nearly flat: what broke the furrow.
+  const cv::Vec3f mean = (left + right) * 0.5f;
+  EXPECT_GT(mean[2] / cv::norm(mean), 0.99);
+  // A wall beside skin flatter than 8 degrees: the weighted mean, unit length.
+  const cv::Vec3f flat = tilted(5, 90);
+  const cv::Vec3f blended = blendAcrossSeam(left, flat, 0.25f);
+  const cv::Vec3f expected = (left * 0.25f + flat * 0.75f) / float(cv::norm(left * 0.25f + flat * 0.75f));
+  EXPECT_LT(cv::norm(blended - expected), 1e-6);
+  // Weight 1: the kept pixel itself.
+  EXPECT_LT(cv::norm(blendAcrossSeam(right, left, 1.0f) - right), 1e-6);
+}
+
 TEST(PatchSynthesis, NeverCollapsesToFlatSkinOnSparsePores) {
   // Public coherence-based implementations lose 50-100 % of the pores here.
   for (SkinRegion r : {SkinRegion::Cheek, SkinRegion::Nose}) {
