@@ -331,7 +331,8 @@ private:
         if (x >= grid_.canvasW || y >= grid_.canvasH) continue;
         const float a = oldMask.at<unsigned char>(dy, dx) ? soft.at<float>(dy, dx) : 0.0f;
         const cv::Vec3f n = ex_.at<cv::Vec3f>(src.y + dy, src.x + dx);
-        canvas_.at<cv::Vec3f>(y, x) = a > 0 ? blendAcrossSeam(canvas_.at<cv::Vec3f>(y, x), n, a) : n;
+        // (The exemplar's normals are renormalised on the way in too: their float length is not exactly 1.)
+        canvas_.at<cv::Vec3f>(y, x) = a > 0 ? blendAcrossSeam(canvas_.at<cv::Vec3f>(y, x), n, a) : blendAcrossSeam(n, n, 1.0f);
         filled_.at<unsigned char>(y, x) = 1;
       }
   }
