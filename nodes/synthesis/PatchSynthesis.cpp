@@ -25,6 +25,12 @@ namespace {
 // direction in the walls.
 constexpr double kHalfTurnAsymmetry = 0.07;
 
+// Normals (any shape of CV_32FC3) as a half turn leaves them: x and y negated.
+cv::Mat tiltNegated(const cv::Mat& normals) {
+  cv::Mat turned;
+  cv::multiply(normals, cv::Scalar(-1.0, -1.0, 1.0), turned);
+  return turned;
+}
 
 struct Grid {
   std::vector<int> xs, ys;  // top-left corner of each column / row of patches, canvas coordinates
@@ -53,9 +59,6 @@ public:
   Quilter(const cv::Mat& ex, const cv::Mat& mask, const PatchSynthesisOptions& o) : ex_(ex), o_(o) {
     P_ = o.patch;
     O_ = o.overlap > 0 ? o.overlap : std::max(2, P_ / 4);
-    if (P_ < 4 || P_ > std::min(ex.cols, ex.rows))
-      throw std::invalid_argument("patch size " + std::to_string(P_) + " must be between 4 and the exemplar's side (" +
-                                  std::to_string(std::min(ex.cols, ex.rows)) + ")");
     if (O_ >= P_) throw std::invalid_argument("the overlap must be smaller than the patch");
     const int step = P_ - O_;
     grid_.torus = o.tileable;
@@ -315,12 +318,8 @@ private:
     if (placed(ci, cj - 1)) cutHorizontal(errMap, overlapWith(-1, grid_.ys, cj, grid_.canvasH), true, keep);
     if (placed(ci, cj + 1)) cutHorizontal(errMap, overlapWith(+1, grid_.ys, cj, grid_.canvasH), false, keep);
     keep &= oldMask;
-    // Feather the seam over about a pixel so it does not read as a step;
-    // but where both sides of the band are walls (a furrow met by a furrow
-    // or a pore), keep the steeper normal: the mean of two walls tilted
-    // different ways is a flatter pixel, which breaks a furrow, or the cell
-    // network, where the seam crosses it; the pieces count as extra pores
-    // (the cheek grew +17-30 % of them, docs/synthesis.md).
+    // Feather the seam over about a pixel so it does not read as a step,
+    // except between two walls (blendAcrossSeam).
     cv::Mat alpha;
     keep.convertTo(alpha, CV_32F);
     cv::Mat soft;
@@ -331,8 +330,7 @@ private:
         if (x >= grid_.canvasW || y >= grid_.canvasH) continue;
         const float a = oldMask.at<unsigned char>(dy, dx) ? soft.at<float>(dy, dx) : 0.0f;
         const cv::Vec3f n = ex_.at<cv::Vec3f>(src.y + dy, src.x + dx);
-        // (The exemplar's normals are renormalised on the way in too: their float length is not exactly 1.)
-        canvas_.at<cv::Vec3f>(y, x) = a > 0 ? blendAcrossSeam(canvas_.at<cv::Vec3f>(y, x), n, a) : blendAcrossSeam(n, n, 1.0f);
+        canvas_.at<cv::Vec3f>(y, x) = blendAcrossSeam(canvas_.at<cv::Vec3f>(y, x), n, a);
         filled_.at<unsigned char>(y, x) = 1;
       }
   }
@@ -395,7 +393,10 @@ cv::Vec3f blendAcrossSeam(const cv::Vec3f& kept, const cv::Vec3f& placed, float 
   // walls or flat skin) fails twice as many.
   constexpr float kSeamWallZ = 0.99f;
   const bool walls = std::max(kept[2], placed[2]) < kSeamWallZ;
-  const cv::Vec3f v = keptWeight >= 1.0f ? kept : walls ? (kept[2] < placed[2] ? kept : placed) : kept * keptWeight + placed * (1.0f - keptWeight);
+  const cv::Vec3f v = keptWeight <= 0.0f ? placed
+                      : keptWeight >= 1.0f ? kept
+                      : walls ? (kept[2] < placed[2] ? kept : placed)
+                              : kept * keptWeight + placed * (1.0f - keptWeight);
   const float len = std::sqrt(v.dot(v));
   return len > 1e-6f ? v / len : placed;
 }
@@ -410,9 +411,7 @@ double halfTurnAsymmetry(const cv::Mat& exemplar, const cv::Mat& mask) {
         if (mask.at<unsigned char>(y, x)) valid.push_back(exemplar.at<cv::Vec3f>(y, x));
   }
   if (valid.empty()) return 0.0;
-  cv::Mat turned;
-  cv::multiply(valid, cv::Scalar(-1.0, -1.0, 1.0), turned);
-  return histogramL1(valid, turned);
+  return histogramL1(valid, tiltNegated(valid));
 }
 
 cv::Mat synthesizePatches(const cv::Mat& exemplar, const cv::Mat& mask, const PatchSynthesisOptions& o) {
@@ -432,9 +431,9 @@ cv::Mat synthesizePatches(const cv::Mat& exemplar, const cv::Mat& mask, const Pa
   // The exemplar and its half-turned copy side by side, a masked-out column
   // between them so that no window spans both.
   const cv::Mat whole = mask.empty() ? cv::Mat(exemplar.size(), CV_8UC1, cv::Scalar(255)) : mask;
-  cv::Mat turned, turnedMask;
-  cv::flip(exemplar, turned, -1);
-  cv::multiply(turned, cv::Scalar(-1.0, -1.0, 1.0), turned);
+  cv::Mat flipped, turnedMask;
+  cv::flip(exemplar, flipped, -1);
+  const cv::Mat turned = tiltNegated(flipped);
   cv::flip(whole, turnedMask, -1);
   cv::Mat both, bothMask;
   cv::hconcat(std::vector<cv::Mat>{exemplar, cv::Mat(exemplar.rows, 1, CV_32FC3, cv::Scalar(0, 0, 1)), turned}, both);

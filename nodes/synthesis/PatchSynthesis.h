@@ -57,10 +57,11 @@ struct PatchSynthesisOptions {
 // where coverage is unset the result is (0, 0, 1).
 cv::Mat synthesizePatches(const cv::Mat& exemplar, const cv::Mat& mask, const PatchSynthesisOptions& options);
 
-// One pixel of a seam's feather: the kept (old) and the placed patch's unit
-// normals, the kept one's weight in (0, 1] (1: the old pixel stays). Where
-// both tilt by more than about 8 degrees (z < 0.99) and the weight is below
-// 1, the steeper of the two, since the mean of two walls tilted different
+// One pixel of a patch being pasted: the kept (old) and the placed patch's
+// unit normals, the kept one's weight in [0, 1] (0: the placed pixel, away
+// from the seam; 1: the old pixel stays), renormalised (the exemplar's float
+// normals are not exactly unit). Where both tilt by more than about 8
+// degrees (z < 0.99) and the weight is strictly between, the steeper of the two, since the mean of two walls tilted different
 // ways is a flatter pixel that breaks the furrow or the cell network the seam
 // crosses; otherwise their weighted mean, renormalised.
 cv::Vec3f blendAcrossSeam(const cv::Vec3f& kept, const cv::Vec3f& placed, float keptWeight);

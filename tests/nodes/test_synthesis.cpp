@@ -194,8 +194,9 @@ TEST(PatchSynthesis, ASeamBetweenTwoWallsKeepsTheSteeperOne) {
   const cv::Vec3f blended = blendAcrossSeam(left, flat, 0.25f);
   const cv::Vec3f expected = (left * 0.25f + flat * 0.75f) / float(cv::norm(left * 0.25f + flat * 0.75f));
   EXPECT_LT(cv::norm(blended - expected), 1e-6);
-  // Weight 1: the kept pixel itself.
+  // Weight 1: the kept pixel itself; weight 0 (away from the seam): the placed one, even between walls.
   EXPECT_LT(cv::norm(blendAcrossSeam(right, left, 1.0f) - right), 1e-6);
+  EXPECT_LT(cv::norm(blendAcrossSeam(left, right, 0.0f) - right), 1e-6);
 }
 
 TEST(PatchSynthesis, NeverCollapsesToFlatSkinOnSparsePores) {
