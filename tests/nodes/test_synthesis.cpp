@@ -167,16 +167,16 @@ TEST(PatchSynthesis, HalfTurnedPatchesOnlyWhereTheReliefLooksTheSameTurned) {
   cheek(cv::Rect(0, 0, 64, 20)).setTo(cv::Scalar(0.0, 0.6, 0.8));
   EXPECT_GT(halfTurnAsymmetry(cheek, {}), 0.15);
   EXPECT_LT(halfTurnAsymmetry(cheek, mask), 0.07);
+  const cv::Mat out = synthesizePatches(saw, mask, o);
   std::vector<cv::Mat> ch;
-  cv::split(synthesizePatches(saw, mask, o), ch);
+  cv::split(out, ch);
   EXPECT_EQ(cv::countNonZero(cv::abs(ch[1]) > 0.4f), 0);
-  EXPECT_GT(cv::countNonZero((ch[0] > 0.3f) & (ch[0] < 0.6f)), int(saw.total()) / 2);
+  EXPECT_GT(gentleLeaningLeft(out), int(saw.total()) / 2);
 }
 
 // A seam's feather: two walls tilted opposite ways (a furrow's two sides met
 // at a seam) keep the steeper wall, where their mean would be a flat pixel
-// cutting the furrow; a wall beside flat skin, or flat skin on both sides,
-// blends by the weights.
+// cutting the furrow; a wall beside flat skin blends by the weights.
 TEST(PatchSynthesis, ASeamBetweenTwoWallsKeepsTheSteeperOne) {
   auto tilted = [](float degrees, float azimuth) {
     const float t = degrees * float(CV_PI) / 180.0f, a = azimuth * float(CV_PI) / 180.0f;
