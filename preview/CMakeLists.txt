@@ -10,6 +10,7 @@ add_library(skingraph_preview STATIC
   GLFunctions.cpp
   Lafortune.cpp
   LobeTable.cpp
+  PrefilteredLobes.cpp
   NormalVariance.cpp
   PreviewRenderer.cpp
   SeamContrast.cpp

@@ -99,7 +99,7 @@ const LayerKernels& layerKernels(int size, int layers) {
     std::vector<double> w;
     for (int lr = rows.start; lr < rows.end; ++lr) {
       const int layer = 1 + lr / size, r = lr % size;
-      vonMisesFisherWeights(std::acos(std::clamp(-1.0 + step * double(r), -1.0, 1.0)), 1.0 / (4.0 * double(lobeTableLayerVariance(layer, layers))), w);
+      vonMisesFisherWeights(std::acos(std::clamp(-1.0 + step * double(r), -1.0, 1.0)), 0.25 * spreadConcentration(double(lobeTableLayerVariance(layer, layers))), w);
       int first = kConvolutionAngles, last = 0;
       for (int j = 0; j < kConvolutionAngles; ++j) {
         k->weights[std::size_t(lr) * kConvolutionAngles + j] = float(w[std::size_t(j)]);
@@ -182,7 +182,7 @@ DiffuseSpreadTable tabulateDiffuseSpread(int size, int layers) {
       const float variance = lobeTableLayerVariance(layer, t.layers);
       double d = std::max(0.0, cosine);
       if (variance > 0.0f) {
-        vonMisesFisherWeights(std::acos(cosine), 1.0 / double(variance), weights);
+        vonMisesFisherWeights(std::acos(cosine), spreadConcentration(double(variance)), weights);
         d = 0.0;
         for (int j = 0; j < kConvolutionAngles; ++j) d += weights[std::size_t(j)] * std::max(0.0, std::cos((double(j) + 0.5) * 3.14159265358979 / kConvolutionAngles));
       }

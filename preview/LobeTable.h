@@ -20,20 +20,23 @@
 // Specular anti-aliasing (Toksvig 2005) adds a third axis: layers of the
 // same table for a spread of the normal inside the pixel's footprint
 // (NormalVariance.h: the variance s2 = (1 - |N|) / |N| of the mip level's
-// averaged normal, about the per-axis angular variance of the normals it
-// averages). Tilting the normal by d turns the mirror direction R(v) by 2d
-// and leaves u.v alone, so over the footprint the table's second cosine
-// u.R(v) spreads as if R(v) were drawn about its mean with per-axis variance
-// 4 s2, while the first stays: each layer is the lobes convolved, at every
-// u.v, with a von Mises-Fisher kernel of concentration 1 / (4 s2) about the
-// mirror direction (a zonal convolution: the kernel over the angle to R(v)
-// is I0(k sin t sin t') exp(k cos t cos t') sin t'). That keeps each lobe's
-// energy, dims and widens the mirror-like lobes (1 and 2 of skin) as
-// Toksvig's s' = s / (1 + s s2) does for Phong, and leaves the lobe of u.v
-// alone (skin's forward-scattering lobe 0), which no spread of normals can
-// blur. Layer k holds the s2 whose encoding (NormalVariance.h) is
-// k / (layers - 1), the normal map's alpha, so that the shader's layer
-// coordinate is that alpha itself; layer 0 is the lobes themselves.
+// averaged normal; a von Mises-Fisher spread of concentration
+// k = (1 + s2) / s2 has that mean length). Tilting the normal by d turns
+// the mirror direction R(v) by 2d and leaves u.v alone, so over the
+// footprint the table's second cosine u.R(v) spreads as if R(v) were drawn
+// about its mean with per-axis variance 4 / k, while the first stays: each
+// layer is the lobes convolved, at every u.v, with a von Mises-Fisher
+// kernel of concentration k / 4 about the mirror direction (a zonal
+// convolution: the kernel over the angle to R(v) is
+// I0(k sin t sin t') exp(k cos t cos t') sin t'). That keeps each lobe's
+// energy and dims and widens the mirror-like lobes (1 and 2 of skin) as
+// Toksvig's s' = s / (1 + s s2) does for Phong. (Across the plane of the
+// normal and the view the mirror direction turns less; the shader reads the
+// layers at a narrowed variance, and gives the lobes of u.v alone, which no
+// spread blurs, a table of their own: PrefilteredLobes.h.) Layer k holds the
+// s2 whose encoding (NormalVariance.h) is k / (layers - 1), the normal map's
+// alpha, so that the shader's layer coordinate is that alpha itself; layer 0
+// is the lobes themselves.
 
 #include <vector>
 
@@ -70,7 +73,7 @@ inline float lobeTableScale(int size) { return float(size - 1) / float(2 * size)
 float lobeTableLayerVariance(int layer, int layers);
 
 // The diffuse's clamped cosine max(0, N.L) averaged over normals spread
-// about N with variance s2 (the same kernel, concentration 1 / s2): |N| times
+// about N with variance s2 (the same kernel, concentration (1 + s2) / s2): |N| times
 // N.L where the light is well above every normal, light past the mean's
 // terminator where some normals still face it. A size x layers RGBA table
 // (R = G = B, A = 0) over N.L from -1 (columns) and the layers' variances (rows).

@@ -27,6 +27,12 @@ inline constexpr float kMaxNormalVariance = 1.0f;
 inline constexpr float kNormalVarianceKnee = 0.002f;
 
 inline float toksvigVariance(float meanLength) { return meanLength > 0.0f ? (1.0f - std::min(meanLength, 1.0f)) / meanLength : kMaxNormalVariance; }
+// The von Mises-Fisher concentration of a spread of normals whose mean is
+// 1 / (1 + s2) long, as Toksvig's s2 says: its mean length A(k) = coth k - 1/k
+// is 1 - 1/k to within e^-2k, so k = (1 + s2) / s2 (and 1/k, the per-axis
+// angular variance, is s2 / (1 + s2)). The tables that model the spread
+// (LobeTable.h) use it, so that their mean normal is the texel's.
+inline double spreadConcentration(double variance) { return (1.0 + variance) / variance; }
 float encodeNormalVariance(float variance);  // to [0, 1]
 float decodeNormalVariance(float encoded);
 

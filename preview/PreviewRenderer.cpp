@@ -12,6 +12,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "LobeTable.h"
+#include "PrefilteredLobes.h"
 #include "NormalVariance.h"
 #include "nodes/common/Parallel.h"
 #include "PreviewShaders.h"
@@ -42,6 +43,7 @@ struct PreviewRenderer::Program {
   GLuint id = 0;
   GLint viewProj, model, cameraObj, lightObj, lightE, cxy, cz, n, normalMap, albedo, diffuseScale, exposure, toneMap, lobeTable, lobeTableScale, normalRepeat, albedoRepeat;
   GLint scattering, scatteringCoord, curvatureScale, softenLevels, lobeLayerCoord, lobeSpread, diffuseSpread, diffuseSpreadCoord;
+  GLint otherLobeTable, mirrorLobeShape;
 };
 
 PreviewRenderer::PreviewRenderer(const gl::ProcLoader& getProc) {
@@ -77,6 +79,7 @@ PreviewRenderer::~PreviewRenderer() {
   gl_.DeleteTextures(1, &albedoTex_);
   if (lobeTex_) gl_.DeleteTextures(1, &lobeTex_);
   if (layeredLobeTex_) gl_.DeleteTextures(1, &layeredLobeTex_);
+  if (otherLobeTex_) gl_.DeleteTextures(1, &otherLobeTex_);
   if (diffuseSpreadTex_) gl_.DeleteTextures(1, &diffuseSpreadTex_);
   if (scatteringTex_) gl_.DeleteTextures(1, &scatteringTex_);
   if (fboMsaa_) gl_.DeleteFramebuffers(1, &fboMsaa_);
@@ -207,18 +210,29 @@ void PreviewRenderer::bindLookupTable(unsigned& texture, int unit, int sampler, 
   gl_.Uniform1i(sampler, unit);
 }
 
-// The pixel shader's lobes (LobeTable.h), rebuilt when the BRDF changes;
-// the variance layers only for frames with specular anti-aliasing (they
-// cost 5 ms of a BRDF edit and a 16 MiB upload, the first layer 1.5 ms).
+// The pixel shader's lobes (LobeTable.h), rebuilt when the BRDF changes:
+// for plain frames the summed lobes (one bilinear fetch); for specular
+// anti-aliasing the mirror lobes' variance layers and the other lobes' plain
+// table (PrefilteredLobes.h: 5 ms of a BRDF edit and a 16 MiB upload, the
+// plain table alone 1.5 ms), each built at the first frame that needs it.
 void PreviewRenderer::updateLobeTable(const LafortuneBrdf& brdf, bool layered) {
-  const bool current = lobeTableBuilds_ > 0 && brdf == lobeTableBrdf_;
-  if (current && (lobeTableLayered_ || !layered)) return;
-  const LobeTable t = tabulateLobes(brdf, kLobeTableSize, layered ? kLobeTableLayers : 1);
-  // Layer 0 alone for the unwidened lobes (one bilinear fetch), all of them for specular anti-aliasing.
-  gl::uploadFloatTable(gl_, lobeTex_, GL_TEXTURE2, t.size, t.size, t.log2Rgba.data());
-  if (layered) gl::uploadFloatTable3D(gl_, layeredLobeTex_, GL_TEXTURE2, t.size, t.size, t.layers, t.log2Rgba.data());
-  lobeTableBrdf_ = brdf;
-  lobeTableLayered_ = layered;
+  if (lobeTableBuilds_ == 0 || !(brdf == lobeTableBrdf_)) {
+    lobeTableBrdf_ = brdf;
+    plainLobeTableCurrent_ = layeredLobeTablesCurrent_ = false;
+  }
+  if (layered ? layeredLobeTablesCurrent_ : plainLobeTableCurrent_) return;
+  if (layered) {
+    const SplitLobes split = splitLobes(brdf);
+    const LobeTable mirror = tabulateLobes(split.mirror, kLobeTableSize, kLobeTableLayers), other = tabulateLobes(split.other, kLobeTableSize, 1);
+    gl::uploadFloatTable3D(gl_, layeredLobeTex_, GL_TEXTURE2, mirror.size, mirror.size, mirror.layers, mirror.log2Rgba.data());
+    gl::uploadFloatTable(gl_, otherLobeTex_, GL_TEXTURE7, other.size, other.size, other.log2Rgba.data());
+    mirrorLobeShape_ = widestMirrorLobe(brdf);
+    layeredLobeTablesCurrent_ = true;
+  } else {
+    const LobeTable t = tabulateLobes(brdf, kLobeTableSize, 1);
+    gl::uploadFloatTable(gl_, lobeTex_, GL_TEXTURE2, t.size, t.size, t.log2Rgba.data());
+    plainLobeTableCurrent_ = true;
+  }
   ++lobeTableBuilds_;
 }
 
@@ -232,6 +246,7 @@ PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
   std::string defines = "#version 330 core\n#define LIGHT_COUNT " + std::to_string(lights) + "\n";
   defines += s.specular == SpecularMode::Pixel ? "#define SPECULAR_PIXEL\n" : "#define SPECULAR_VERTEX\n";
   if (s.fineStructure) defines += "#define FINE_STRUCTURE\n";
+  if (const char* e = std::getenv("SKG_X")) defines += e;
   if (s.output == PreviewOutput::Display) defines += "#define DISPLAY_OUTPUT\n";
   if (mikkTSpace_) defines += "#define BASIS_MIKKTSPACE\n";
   if (environmentOn(s)) defines += "#define ENVIRONMENT\n";
@@ -269,6 +284,8 @@ PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
   p->lobeSpread = loc("uLobeSpread");
   p->diffuseSpread = loc("uDiffuseSpread");
   p->diffuseSpreadCoord = loc("uDiffuseSpreadCoord");
+  p->otherLobeTable = loc("uOtherLobeTable");
+  p->mirrorLobeShape = loc("uMirrorLobeShape");
   programs_[index] = std::move(p);
   return *programs_[index];
 }
@@ -346,6 +363,11 @@ void PreviewRenderer::draw(const PreviewSettings& s) {
     gl_.ActiveTexture(GL_TEXTURE2);
     if (toksvigOn(s)) {
       gl_.BindTexture(GL_TEXTURE_3D, layeredLobeTex_);
+      gl_.ActiveTexture(GL_TEXTURE7);
+      gl_.BindTexture(GL_TEXTURE_2D, otherLobeTex_);
+      gl_.Uniform1i(p.otherLobeTable, 7);
+      const float shape[3] = {mirrorLobeShape_.a, mirrorLobeShape_.b, mirrorLobeShape_.n};
+      gl_.Uniform3fv(p.mirrorLobeShape, 1, shape);
     } else {
       gl_.BindTexture(GL_TEXTURE_2D, lobeTex_);
     }

@@ -37,6 +37,7 @@
 #include "EnvironmentPass.h"
 #include "GLFunctions.h"
 #include "Lafortune.h"
+#include "PrefilteredLobes.h"
 #include "graph_runtime/values/MeshValue.h"
 #include "graph_runtime/values/TangentFramesValue.h"
 
@@ -176,11 +177,14 @@ private:
   int uploads_ = 0;
   static constexpr int kLobeTableSize = 256;
   static constexpr int kScatteringTableWidth = 256, kScatteringTableHeight = 32;
-  unsigned lobeTex_ = 0, layeredLobeTex_ = 0;  // the lobes' table: layer 0 (2D) and every layer (3D)
+  unsigned lobeTex_ = 0;          // the summed lobes (2D), for plain frames
+  unsigned layeredLobeTex_ = 0;   // with specular anti-aliasing: the mirror lobes' layers (3D)
+  unsigned otherLobeTex_ = 0;     // and the other lobes (2D; PrefilteredLobes.h)
+  MirrorLobeShape mirrorLobeShape_;
   unsigned diffuseSpreadTex_ = 0;              // LobeTable.h's DiffuseSpreadTable, at the first frame that needs it
   static constexpr int kDiffuseSpreadSize = 256;
   LafortuneBrdf lobeTableBrdf_;
-  bool lobeTableLayered_ = false;  // the 3D texture holds lobeTableBrdf_'s layers
+  bool plainLobeTableCurrent_ = false, layeredLobeTablesCurrent_ = false;  // built from lobeTableBrdf_
   int lobeTableBuilds_ = 0;
   bool anisotropy_ = false;
   int anisotropyLevel_ = 1;

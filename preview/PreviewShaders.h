@@ -136,28 +136,53 @@ void main() {
 )";
 
 // The per-pixel lobes, from the table LobeTable.h describes; with TOKSVIG,
-// from its layers at the normal map's spread (gNormalSpread: the map's
-// alpha, the encoded variance NormalVariance.h describes, set by main).
+// the mirror lobes from its layers at the normal map's spread (gNormalSpread:
+// the map's alpha, the encoded variance NormalVariance.h describes, set by
+// main) and the other lobes from a plain table, each with its own cosine
+// (PrefilteredLobes.h).
 inline constexpr const char* kLobeTable = R"(
 uniform float uLobeTableScale;
 #ifdef TOKSVIG
-uniform sampler3D uLobeTable;
+uniform sampler3D uLobeTable;       // the mirror lobes' layers
+uniform sampler2D uOtherLobeTable;  // the lobes of u.v alone
+uniform vec3 uMirrorLobeShape;      // the widest mirror lobe: a, b, n (PrefilteredLobes.h)
 uniform vec2 uLobeLayerCoord;  // the encoded variance to the layers' coordinate: scale, offset
 uniform sampler2D uDiffuseSpread;       // LobeTable.h's DiffuseSpreadTable
 uniform vec2 uDiffuseSpreadCoord;  // N.L to its columns: scale, offset
 float gNormalSpread = 0.0;    // the encoded variance
 float gNormalVariance = 0.0;  // s2 itself (NormalVariance.h's decoding)
+float gMirrorSpread = 0.0;    // the encoded variance the mirror lobes read (set by main)
+// The mirror directions spread less across the plane of N and V (by N.V):
+// the lobes' layers are read at the narrowed variance (PrefilteredLobes.h, mirrorSpreadVariance).
+void setMirrorSpread(float cosNV) {
+  float share = gNormalVariance / (1.0 + gNormalVariance) * max(cosNV, 0.0);
+  gMirrorSpread = log2(1.0 + share / ((1.0 - share) * NORMAL_VARIANCE_KNEE)) / NORMAL_VARIANCE_LOG2_RANGE;
+}
 // The clamped cosine max(0, n.L) averaged over the texel's spread of
 // normals (LobeTable.h's DiffuseSpreadTable): light past the mean normal's
 // terminator still reaches the bumps that face it. The diffuse and the
-// lobes both take it for their cosine.
+// lobes of u.v alone take it for their cosine.
 float spreadCosine(float ndl) {
   return texture(uDiffuseSpread, vec2(ndl * uDiffuseSpreadCoord.x + uDiffuseSpreadCoord.y, gNormalSpread * uLobeLayerCoord.x + uLobeLayerCoord.y)).r;
 }
-vec3 lafortuneTabulated(vec3 u, vec3 v, vec3 n) {
+// The lights' lobes times their cosines, given the spread cosine (> 0):
+// the mirror lobes take the cosine of the most likely lit normal, between N
+// and H (PrefilteredLobes.h, mirrorLobeCosine).
+vec3 prefilteredLobes(vec3 u, vec3 v, vec3 n, float spread) {
   float cosine = dot(u, v), mirror = 2.0 * dot(u, n) * dot(v, n) - cosine;
-  vec3 at = vec3(vec2(cosine, mirror) * uLobeTableScale + 0.5, gNormalSpread * uLobeLayerCoord.x + uLobeLayerCoord.y);
-  return exp2(texture(uLobeTable, at).rgb);
+  vec2 at = vec2(cosine, mirror) * uLobeTableScale + 0.5;
+  float peak = uMirrorLobeShape.x * cosine + uMirrorLobeShape.y;
+  float sharpness = peak > 1e-3 ? 4.0 * uMirrorLobeShape.y * uMirrorLobeShape.z / peak : 0.0;
+  vec3 h = u + v;
+  h *= inversesqrt(max(dot(h, h), 1e-8));
+  vec3 across = cross(u, v);
+  across *= inversesqrt(max(dot(across, across), 1e-12));
+  float k = (1.0 + gNormalVariance) / max(gNormalVariance, 1e-8), sharpnessAcross = sharpness * max(0.0, 0.5 + 0.5 * cosine);
+  vec3 d = h - n, dAcross = dot(d, across) * across;
+  vec3 m = n + (sharpness / (k + sharpness)) * (d - dAcross) + (sharpnessAcross / (k + sharpnessAcross)) * dAcross;
+  float mirrorCosine = max(0.0, dot(m, u)) * inversesqrt(max(dot(m, m), 1e-20));
+  return exp2(texture(uLobeTable, vec3(at, gMirrorSpread * uLobeLayerCoord.x + uLobeLayerCoord.y)).rgb) * mirrorCosine +
+         exp2(texture(uOtherLobeTable, at).rgb) * spread;
 }
 #else
 uniform sampler2D uLobeTable;
@@ -272,6 +297,22 @@ void main() {
   gNormalSpread = texel.a;
   gNormalVariance = NORMAL_VARIANCE_KNEE * (exp2(gNormalSpread * NORMAL_VARIANCE_LOG2_RANGE) - 1.0);
   diffuseLength = 1.0 / (1.0 + gNormalVariance);
+  // The alpha holds the spread inside each texel; the filter's blend of
+  // texels (trilinear, and the anisotropic taps along the footprint) adds
+  // the spread between them, which shortens the blended mean further
+  // (Toksvig's own measure: |t| against the 1 / (1 + s2) the alpha gives).
+  // Counted where the pixel covers more than a texel (blending a magnified
+  // map interpolates, it does not average), past the most an 8-bit texel's
+  // rounding can shorten it (sqrt(3) / 255 of a length about 0.9).
+  vec2 texels = vUv * uNormalRepeat * vec2(textureSize(uNormalMap, 0));
+  vec2 dx = dFdx(texels), dy = dFdy(texels);
+  float minified = clamp((max(dot(dx, dx), dot(dy, dy)) - 1.0) / 3.0, 0.0, 1.0);  // from 1 to 2 texels a pixel
+  float between = minified * max(0.0, diffuseLength / max(length(t), 1e-3) - 1.0 - 0.008);
+  if (between > 0.0) {
+    gNormalVariance = min((1.0 + gNormalVariance) * (1.0 + between) - 1.0, 1.0);
+    gNormalSpread = log2(1.0 + gNormalVariance / NORMAL_VARIANCE_KNEE) / NORMAL_VARIANCE_LOG2_RANGE;
+    diffuseLength = 1.0 / (1.0 + gNormalVariance);
+  }
 #endif
 #ifdef BASIS_MIKKTSPACE
   vec3 B = vSign * cross(vN, vT);
@@ -284,6 +325,9 @@ void main() {
   float diffuseLength = 1.0;
 #endif
   vec3 V = normalize(uCameraObj - vPosition);
+#ifdef TOKSVIG
+  setMirrorSpread(dot(N, V));
+#endif
   vec3 albedo = albedoLinear(texture(uAlbedo, vUv * uAlbedoRepeat).rgb);
   vec3 c = vec3(0.0);
 #ifdef SCATTERING
@@ -309,16 +353,16 @@ void main() {
 #ifdef SPECULAR_PIXEL
 #ifdef TOKSVIG
     float cosine = spreadCosine(ndl);
+    if (cosine > 0.0) c += prefilteredLobes(L, V, N, cosine) * uLightE[i];
 #else
-    float cosine = ndl;
+    if (ndl > 0.0) c += lafortuneTabulated(L, V, N) * uLightE[i] * ndl;
 #endif
-    if (cosine > 0.0) c += lafortuneTabulated(L, V, N) * uLightE[i] * cosine;
 #endif
 #elif defined(TOKSVIG)
     float cosine = spreadCosine(ndl);
     c += albedo * (uDiffuseScale / 3.14159265) * uLightE[i] * cosine;
 #ifdef SPECULAR_PIXEL
-    if (cosine > 0.0) c += lafortuneTabulated(L, V, N) * uLightE[i] * cosine;
+    if (cosine > 0.0) c += prefilteredLobes(L, V, N, cosine) * uLightE[i];
 #endif
 #else
     // Unlit texels skip the lobes (llvmpipe skips a branch no pixel of a block takes).

@@ -46,7 +46,7 @@ NodeTypeInfo makeLafortuneViewNode() {
   t.name = "LafortuneView";
   t.category = "Render";
   t.farmJob = true;
-  t.version = 3;  // 2: specular anti-aliasing (the normal map's spread widens the lobes where it is minified); 3: its lobes take the spread-averaged cosine
+  t.version = 4;  // 2: specular anti-aliasing (the normal map's spread widens the lobes where it is minified); 3: its lobes take the spread-averaged cosine; 4: the mirror lobes take the lit normal's cosine and a spread narrowed across the view, the spread between blended texels counts (preview/PrefilteredLobes.h)
   t.doc = "Renders the mesh with texture-space bump mapping and the 3-lobe Lafortune skin BRDF (OpenGL, headless).";
   t.inputs = {
       {"mesh", {ValueType::Mesh}, true, false, "the head"},

@@ -161,8 +161,14 @@ namespace {
 struct ViewErrors {
   HighlightComparison plain, toksvig;            // per pixel
   HighlightComparison plainBlocks, toksvigBlocks;  // over 4x4-pixel blocks: the highlight's level, without the bumps' sampling noise
+  // The mean of the supersampled renders of other realizations of the same
+  // bumps: what the reference is on average, so how far its own sampling
+  // noise keeps it from any render that does not resolve these bumps.
+  HighlightComparison realizations, realizationsBlocks;
   double specularReference = 0, specularPlain = 0, specularToksvig = 0;  // mean specular over the head
 };
+
+constexpr int kOtherRealizations = 4;
 
 cv::Mat blocks(const cv::Mat& m) {
   cv::Mat out;
@@ -175,7 +181,7 @@ cv::Mat blocks(const cv::Mat& m) {
 // light), in 8-bit display levels over the highlight, with the normal map
 // filtered anisotropically (16 taps) so that the mip footprint follows the
 // pixel's on the sloping parts of the head.
-ViewErrors compareView(PreviewRenderer& r, const glm::vec3& light, float azimuthDeg) {
+ViewErrors compareView(PreviewRenderer& r, const cv::Size& map, const glm::vec3& light, float azimuthDeg) {
   PreviewSettings s;
   s.samples = 1;
   s.toneMap = false;  // radiance x exposure: averaged before the display curve
@@ -217,11 +223,26 @@ ViewErrors compareView(PreviewRenderer& r, const glm::vec3& light, float azimuth
   coveredBlocks = blocks(coveredBlocks) > 0.999f;
   e.plainBlocks = compareHighlights(blocks(plain), blocks(reference), blocks(referenceSpecular), coveredBlocks);
   e.toksvigBlocks = compareHighlights(blocks(toksvig), blocks(reference), blocks(referenceSpecular), coveredBlocks);
+  s.specularAntialiasing = false;
+  s.width = 1280;
+  s.height = 960;
+  cv::Mat others(120, 160, CV_32FC3, cv::Scalar::all(0));
+  for (int k = 1; k <= kOtherRealizations; ++k) {
+    r.setNormalMap(bumpyNormals(map.width, map.height, 11 + k));
+    cv::Mat small;
+    cv::resize(r.render(s), small, cv::Size(160, 120), 0, 0, cv::INTER_AREA);
+    others += small / double(kOtherRealizations);
+  }
+  r.setNormalMap(bumpyNormals(map.width, map.height, 11));
+  e.realizations = compareHighlights(others, reference, referenceSpecular, covered);
+  e.realizationsBlocks = compareHighlights(blocks(others), blocks(reference), blocks(referenceSpecular), coveredBlocks);
   std::printf("light (%.1f %.1f %.1f), camera %.0f deg: highlight %d px, plain mip-maps %.2f levels off (%+.2f), Toksvig %.2f (%+.2f); "
               "4x4 blocks: plain %.2f (%+.2f), Toksvig %.2f (%+.2f); mean specular: supersampled %.4f, plain %.4f, Toksvig %.4f\n",
               light.x, light.y, light.z, azimuthDeg, e.plain.pixels, e.plain.meanError, e.plain.meanSigned, e.toksvig.meanError, e.toksvig.meanSigned,
               e.plainBlocks.meanError, e.plainBlocks.meanSigned, e.toksvigBlocks.meanError, e.toksvigBlocks.meanSigned, e.specularReference,
               e.specularPlain, e.specularToksvig);
+  std::printf("  the mean of %d other realizations' supersampled renders: %.2f levels off (%+.2f), 4x4 blocks %.2f (%+.2f)\n", kOtherRealizations,
+              e.realizations.meanError, e.realizations.meanSigned, e.realizationsBlocks.meanError, e.realizationsBlocks.meanSigned);
   return e;
 }
 
@@ -240,22 +261,72 @@ TEST(SpecularAntialiasing, TheDistantHeadMatchesASupersampledRenderWherePlainMip
   const DefaultHead charts = makeDefaultHeadWithCharts();
   const double face = summarizeDistortion(d, [&](std::size_t t) { return charts.triangleChart[t] == HeadChart::Face; }).densityP50;
   const int width = 16 * static_cast<int>(std::lround(1024.0 * std::sqrt(11184.0 / face) / 16.0));
-  r.setNormalMap(bumpyNormals(width, width / 2, 11));
+  const cv::Size map(width, width / 2);
+  r.setNormalMap(bumpyNormals(map.width, map.height, 11));
   r.setAlbedo(cv::Mat(4, 4, CV_32FC3, cv::Scalar(0.45, 0.30, 0.25)));  // linear skin tone
-  // Lit from the front, as the preview's studio light.
-  const ViewErrors front = compareView(r, {0.2f, 0.4f, 1.0f}, 20.0f);
+  // Lit from the front, as the preview's studio light, from behind-side and from the side.
+  const ViewErrors front = compareView(r, map, {0.2f, 0.4f, 1.0f}, 20.0f);
+  const ViewErrors behind = compareView(r, map, {0.3f, 0.2f, -1.0f}, 60.0f);
+  const ViewErrors side = compareView(r, map, {1.0f, 0.5f, 0.2f}, -40.0f);
   EXPECT_GT(front.plain.pixels, 500);
-  EXPECT_LE(front.toksvig.meanError, 3.5) << "measured 3.30 levels per pixel";
-  EXPECT_LE(front.toksvigBlocks.meanError, 2.5) << "measured 1.80 over 4x4 blocks";
   EXPECT_GT(front.plainBlocks.meanSigned, 3.5) << "plain mip-maps: brighter in the highlight (measured +5.3)";
-  EXPECT_GT(front.plainBlocks.meanError, 2.0 * front.toksvigBlocks.meanError);
-  EXPECT_NEAR(front.specularToksvig, front.specularReference, 0.1 * front.specularReference) << "the specular's energy kept (measured within 1 %)";
-  // Lit from the side and from behind: still closer than plain mip-maps,
-  // though the lobes, read about the mean normal, miss the bumps that face a
-  // light the mean does not, which keeps both far from the supersampled render.
-  for (const auto& [light, azimuth] : {std::pair{glm::vec3(0.3f, 0.2f, -1.0f), 60.0f}, std::pair{glm::vec3(1.0f, 0.5f, 0.2f), -40.0f}}) {
-    const ViewErrors e = compareView(r, light, azimuth);
-    EXPECT_LT(e.toksvig.meanError, e.plain.meanError);
-    EXPECT_LT(e.toksvigBlocks.meanError, e.plainBlocks.meanError);
+  EXPECT_GT(front.plainBlocks.meanError, 4.0 * front.toksvigBlocks.meanError);
+  // Issue #18's target, over 4x4 blocks: within 3 levels of the supersampled render in the highlight.
+  EXPECT_LE(front.toksvigBlocks.meanError, 1.5) << "measured 0.83";
+  EXPECT_LE(behind.toksvigBlocks.meanError, 3.0) << "measured 2.26";
+  EXPECT_LE(side.toksvigBlocks.meanError, 3.0) << "measured 2.99";
+  for (const ViewErrors* e : {&front, &behind, &side}) {
+    EXPECT_LT(e->toksvigBlocks.meanError, 0.6 * e->plainBlocks.meanError) << "plain mip-maps: measured 5.31, 11.96, 12.96";
+    EXPECT_NEAR(e->specularToksvig, e->specularReference, 0.1 * e->specularReference) << "the specular's energy kept (measured +2 %, 0 %, +7 %)";
+    // Per pixel the reference's own sampling noise (64 samples of bumps a few
+    // texels wide) dominates: the mean over other realizations of the same
+    // bumps is further from it than the prefiltered render, which knows this
+    // realization's mean normals.
+    EXPECT_LT(e->toksvig.meanError, e->realizations.meanError) << "measured 3.59 against 5.51, 9.00 against 12.31, 10.39 against 14.68";
+    EXPECT_LT(e->toksvig.meanError, e->plain.meanError);
+  }
+  EXPECT_LE(front.toksvig.meanError, 4.0) << "measured 3.59 levels per pixel";
+}
+
+// Close up, where the map is magnified (about three pixels a texel), there
+// is no spread to model: the prefiltered path shades as the plain one (the
+// lobes split over two tables, the cosines on a spread of 0, the texels'
+// blend not counted as spread where the pixel covers less than a texel).
+TEST(SpecularAntialiasing, AMagnifiedMapShadesAsWithoutIt) {
+  SKG_REQUIRE_GL();
+  PreviewRenderer r(test::glContext()->procLoader());
+  const MeshData head = makeDefaultHead();
+  r.setMesh(head, bakePaperFrames(head));
+  r.setNormalMap(bumpyNormals(1968, 984, 11));
+  r.setAlbedo(cv::Mat(4, 4, CV_32FC3, cv::Scalar(0.45, 0.30, 0.25)));
+  PreviewSettings s;
+  s.samples = 1;
+  s.width = 320;
+  s.height = 240;
+  s.camera = {20.0f, 5.0f, 0.55f, 2.0f, 0.048f};  // 2 degrees of field: about 2 cm of the face
+  s.toneMap = false;
+  s.background = glm::vec3(-1.0f);
+  for (const glm::vec3& light : {glm::vec3(0.2f, 0.4f, 1.0f), glm::vec3(1.0f, 0.5f, 0.2f)}) {
+    s.lights = {PreviewLight{light, true, glm::vec3(1), 3.14159265f}};
+    s.specularAntialiasing = false;
+    const cv::Mat plain = r.render(s);
+    s.specularAntialiasing = true;
+    const cv::Mat prefiltered = r.render(s);
+    double sum = 0, largest = 0;
+    int covered = 0;
+    for (int y = 0; y < plain.rows; ++y)
+      for (int x = 0; x < plain.cols; ++x)
+        for (int c = 0; c < 3; ++c) {
+          if (plain.at<cv::Vec3f>(y, x)[c] < -0.5f) continue;
+          covered += c == 0;
+          const double d = std::abs(displayLevel(prefiltered.at<cv::Vec3f>(y, x)[c]) - displayLevel(plain.at<cv::Vec3f>(y, x)[c]));
+          sum += d;
+          largest = std::max(largest, d);
+        }
+    ASSERT_GT(covered, int(plain.total()) * 9 / 10) << "the face fills the view";
+    const double mean = sum / (3.0 * covered);
+    std::printf("light (%.1f %.1f %.1f), magnified: prefiltered against plain %.3f levels on average, at most %.2f\n", light.x, light.y, light.z, mean, largest);
+    EXPECT_LT(mean, 0.3);
+    EXPECT_LT(largest, 4.0);
   }
 }
