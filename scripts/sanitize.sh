@@ -41,6 +41,9 @@ if [ $quick = 1 ]; then
   # The seam measure cooks the default graph's growth three times over
   # (realizations of one computation): the full run keeps it.
   exclude="$exclude|GraphsOverTheNodeOrLinkLimit|ExhaustiveAndTsvqAgreeOnASmallCase|^BlenderImport\.|PatchSynthesis\.SmallExemplars|^SeamVisibility\."
+  # Every shader variant: 288 programs, llvmpipe's compiler is most of its
+  # 47 s (uncached); the full run keeps it.
+  exclude="$exclude|Preview\.EveryShaderVariant"
   # Each of these builds the default head (about 40 s under ASan, once per
   # test process) to check layout figures, not new code paths: the head's
   # meshing, simplification and atlas stay covered by the two structural

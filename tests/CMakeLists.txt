@@ -74,6 +74,7 @@ skingraph_test(test_preview
     preview/test_mikktspace_preview.cpp
     preview/test_specular_antialiasing.cpp
     preview/test_prefiltered_lobes.cpp
+    preview/test_shader_variants.cpp
     preview/test_seam_visibility.cpp
   LIBS skingraph_nodes skingraph_preview_headless OpenEXR::IlmThread)
 
