@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <set>
 #include <stdexcept>
 
@@ -127,7 +128,13 @@ double exemplarCoverage(const cv::Mat& exemplar, const cv::Mat& output, int patc
   const cv::Mat srcRows = patchRows(exemplar, src, patch), dstRows = patchRows(output, dst, patch);
   const cv::PCA pca(srcRows, cv::Mat(), cv::PCA::DATA_AS_ROW, std::min(16, srcRows.cols));
   cv::Mat srcP = pca.project(srcRows), dstP = pca.project(dstRows);
+  // The randomised forest draws its split dimensions from OpenCV's
+  // per-thread RNG: seeded for the build (and restored), so that the share
+  // is one number for one pair of maps, whatever ran on the thread before.
+  const std::uint64_t callersState = cv::theRNG().state;
+  cv::theRNG().state = 0x5eedc0ffeeULL;
   cv::flann::Index index(srcP, cv::flann::KDTreeIndexParams(4));
+  cv::theRNG().state = callersState;
   cv::Mat idx, dist;
   index.knnSearch(dstP, idx, dist, 1, cv::flann::SearchParams(64));
   // The patch's centre pixel decides which exemplar cell it came from.

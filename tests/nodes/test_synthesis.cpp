@@ -79,6 +79,23 @@ TEST(TextureMetrics, KnownAnswers) {
   EXPECT_NEAR(poreDensity(pits), 10 * 1000.0 / (64 * 64), 1e-9);
 }
 
+// The coverage's k-d forest is randomised: one pair of maps still gives one
+// number, whatever drew from the thread's RNG before, and the caller's RNG
+// is left where it was.
+TEST(TextureMetrics, CoverageIsOneNumberForOnePairOfMaps) {
+  const cv::Mat ex = moldNormals(SkinRegion::Forehead, 128);
+  PatchSynthesisOptions small;
+  small.width = small.height = 96;
+  const cv::Mat out = synthesizePatches(ex, {}, small);
+  const double first = exemplarCoverage(ex, out);
+  EXPECT_GT(first, 0.3);
+  EXPECT_LT(first, 0.95) << "a partial coverage, where the search's misses would show";
+  for (int k = 0; k < 1000; ++k) cv::theRNG().next();
+  const std::uint64_t state = cv::theRNG().state;
+  EXPECT_EQ(exemplarCoverage(ex, out), first);
+  EXPECT_EQ(cv::theRNG().state, state);
+}
+
 TEST(TextureMetrics, CalibrateAgainstTilingShufflingAndAnIndependentSample) {
   const cv::Mat ex = moldNormals(SkinRegion::Nose, 128);
   cv::Mat tiled;
