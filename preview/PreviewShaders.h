@@ -75,12 +75,16 @@ uniform vec2 uLobeAlbedoCoord;  // n.v to the table's coordinate: scale, offset
 #ifdef TOKSVIG
 uniform float uLobeSpread[3];  // per lobe: LobeTable.h's spread x the mean exponent
 #endif
-vec3 environmentDiffuse(vec3 N) {
+// The irradiance at N, averaged over normals spread about it: each SH band
+// l is scaled by the spread's A_l (a von Mises-Fisher's: band 0 by 1, band 1
+// by its mean length |N|, band 2 by 1 - 3 |N| / k); 1 and 1 without a spread.
+vec3 environmentDiffuse(vec3 N, float band1, float band2) {
   vec3 n = uEnvRotation * N;
-  vec3 e = uIrradianceSH[0] * 0.282095 + uIrradianceSH[1] * (0.488603 * n.y) + uIrradianceSH[2] * (0.488603 * n.z) +
-           uIrradianceSH[3] * (0.488603 * n.x) + uIrradianceSH[4] * (1.092548 * n.x * n.y) +
-           uIrradianceSH[5] * (1.092548 * n.y * n.z) + uIrradianceSH[6] * (0.315392 * (3.0 * n.z * n.z - 1.0)) +
-           uIrradianceSH[7] * (1.092548 * n.x * n.z) + uIrradianceSH[8] * (0.546274 * (n.x * n.x - n.y * n.y));
+  vec3 e = uIrradianceSH[0] * 0.282095 +
+           band1 * (uIrradianceSH[1] * (0.488603 * n.y) + uIrradianceSH[2] * (0.488603 * n.z) + uIrradianceSH[3] * (0.488603 * n.x)) +
+           band2 * (uIrradianceSH[4] * (1.092548 * n.x * n.y) + uIrradianceSH[5] * (1.092548 * n.y * n.z) +
+                    uIrradianceSH[6] * (0.315392 * (3.0 * n.z * n.z - 1.0)) + uIrradianceSH[7] * (1.092548 * n.x * n.z) +
+                    uIrradianceSH[8] * (0.546274 * (n.x * n.x - n.y * n.y)));
   return max(e, vec3(0.0));
 }
 vec3 environmentSpecular(vec3 N, vec3 V) {
@@ -383,7 +387,9 @@ void main() {
 #else
   vec3 specularNormal = N;
 #endif
-  c += uEnvIntensity * (albedo * (uDiffuseScale / 3.14159265 * diffuseLength) * environmentDiffuse(N) + environmentSpecular(specularNormal, V));
+  // The spread's band-2 attenuation, 1 - 3 |N| / k, where 1 / k = s2 / (1 + s2) = 1 - |N| (NormalVariance.h).
+  float band2 = 1.0 - 3.0 * diffuseLength * (1.0 - diffuseLength);
+  c += uEnvIntensity * (albedo * (uDiffuseScale / 3.14159265) * environmentDiffuse(N, diffuseLength, band2) + environmentSpecular(specularNormal, V));
 #endif
   c *= uExposure;
   fragColor = outputColour(c);

@@ -16,6 +16,8 @@
 #include "mesh/DefaultHead.h"
 #include "mesh/TangentBake.h"
 #include "mesh/UvDistortion.h"
+#include "preview/EnvironmentLighting.h"
+#include "preview/EnvironmentPresets.h"
 #include "preview/LobeTable.h"
 #include "preview/NormalVariance.h"
 #include "preview/PreviewRenderer.h"
@@ -181,14 +183,15 @@ cv::Mat blocks(const cv::Mat& m) {
 // light), in 8-bit display levels over the highlight, with the normal map
 // filtered anisotropically (16 taps) so that the mip footprint follows the
 // pixel's on the sloping parts of the head.
-ViewErrors compareView(PreviewRenderer& r, const cv::Size& map, const glm::vec3& light, float azimuthDeg) {
+ViewErrors compareView(PreviewRenderer& r, const cv::Size& map, const glm::vec3& light, float azimuthDeg, bool environmentOnly = false) {
   PreviewSettings s;
   s.samples = 1;
   s.toneMap = false;  // radiance x exposure: averaged before the display curve
   s.background = glm::vec3(-1.0f);  // marks uncovered samples (a float target keeps it)
   s.camera = {azimuthDeg, 5.0f, 0.55f, 35.0f, 0.048f};  // looking at the head, above the bust's centre
   s.exposure = 1.0f;
-  s.lights = {PreviewLight{light, true, glm::vec3(1), 3.14159265f}};
+  s.lights = {PreviewLight{light, true, glm::vec3(1), environmentOnly ? 0.0f : 3.14159265f}};
+  s.environment.enabled = environmentOnly;  // the renderer's environment alone (the light at 0)
   s.width = 1280;
   s.height = 960;
   s.specularAntialiasing = false;  // the reference resolves the bumps itself
@@ -236,9 +239,11 @@ ViewErrors compareView(PreviewRenderer& r, const cv::Size& map, const glm::vec3&
   r.setNormalMap(bumpyNormals(map.width, map.height, 11));
   e.realizations = compareHighlights(others, reference, referenceSpecular, covered);
   e.realizationsBlocks = compareHighlights(blocks(others), blocks(reference), blocks(referenceSpecular), coveredBlocks);
-  std::printf("light (%.1f %.1f %.1f), camera %.0f deg: highlight %d px, plain mip-maps %.2f levels off (%+.2f), Toksvig %.2f (%+.2f); "
+  if (environmentOnly) std::printf("the studio environment alone: ");
+  else std::printf("light (%.1f %.1f %.1f), ", light.x, light.y, light.z);
+  std::printf("camera %.0f deg: highlight %d px, plain mip-maps %.2f levels off (%+.2f), Toksvig %.2f (%+.2f); "
               "4x4 blocks: plain %.2f (%+.2f), Toksvig %.2f (%+.2f); mean specular: supersampled %.4f, plain %.4f, Toksvig %.4f\n",
-              light.x, light.y, light.z, azimuthDeg, e.plain.pixels, e.plain.meanError, e.plain.meanSigned, e.toksvig.meanError, e.toksvig.meanSigned,
+              azimuthDeg, e.plain.pixels, e.plain.meanError, e.plain.meanSigned, e.toksvig.meanError, e.toksvig.meanSigned,
               e.plainBlocks.meanError, e.plainBlocks.meanSigned, e.toksvigBlocks.meanError, e.toksvigBlocks.meanSigned, e.specularReference,
               e.specularPlain, e.specularToksvig);
   std::printf("  the mean of %d other realizations' supersampled renders: %.2f levels off (%+.2f), 4x4 blocks %.2f (%+.2f)\n", kOtherRealizations,
@@ -287,6 +292,20 @@ TEST(SpecularAntialiasing, TheDistantHeadMatchesASupersampledRenderWherePlainMip
     EXPECT_LT(e->toksvig.meanError, e->plain.meanError);
   }
   EXPECT_LE(front.toksvig.meanError, 4.0) << "measured 3.59 levels per pixel";
+  // Lit by the studio environment alone, from the same three cameras: its
+  // irradiance's constant band does not dim with the spread (only band 1, by
+  // |N|, and band 2), and its lobes widen as the lights' do.
+  cv::Mat studio = studioEnvironment(512);
+  normaliseEnvironment(studio);
+  r.setEnvironment(prefilterEnvironment(studio, 64));
+  double toksvigSum = 0, plainSum = 0;
+  for (const float azimuth : {20.0f, 60.0f, -40.0f}) {
+    const ViewErrors e = compareView(r, map, glm::vec3(0, 0, 1), azimuth, true);
+    EXPECT_LE(e.toksvigBlocks.meanError, 3.0) << "environment, camera " << azimuth << ": measured 0.90, 0.90, 2.67 (3.59, 4.37, 4.19 with the irradiance dimmed by |N|)";
+    toksvigSum += e.toksvigBlocks.meanError;
+    plainSum += e.plainBlocks.meanError;
+  }
+  EXPECT_LT(toksvigSum, 0.7 * plainSum) << "plain mip-maps: measured 2.73, 2.81, 2.57";
 }
 
 // Close up, where the map is magnified (about three pixels a texel), there
