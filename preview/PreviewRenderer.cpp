@@ -246,7 +246,6 @@ PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
   std::string defines = "#version 330 core\n#define LIGHT_COUNT " + std::to_string(lights) + "\n";
   defines += s.specular == SpecularMode::Pixel ? "#define SPECULAR_PIXEL\n" : "#define SPECULAR_VERTEX\n";
   if (s.fineStructure) defines += "#define FINE_STRUCTURE\n";
-  if (const char* e = std::getenv("SKG_X")) defines += e;
   if (s.output == PreviewOutput::Display) defines += "#define DISPLAY_OUTPUT\n";
   if (mikkTSpace_) defines += "#define BASIS_MIKKTSPACE\n";
   if (environmentOn(s)) defines += "#define ENVIRONMENT\n";
