@@ -72,11 +72,12 @@ float lookUpDiffuseSpread(const DiffuseSpreadTable& t, float cosine, float varia
 
 PrefilteredLobeTables tabulatePrefilteredLobes(const LafortuneBrdf& brdf, int size, int layers) {
   const SplitLobes split = splitLobes(brdf);
-  return {tabulateLobes(split.mirror, size, layers), tabulateLobes(split.other, size, 1), tabulateDiffuseSpread(size, layers), widestMirrorLobe(brdf)};
+  return {tabulateLobes(split.mirror, size, layers), tabulateLobes(split.other, size, 1), widestMirrorLobe(brdf)};
 }
 
-glm::vec3 prefilteredSpecular(const PrefilteredLobeTables& t, const glm::vec3& u, const glm::vec3& v, const glm::vec3& n, float variance) {
-  const float cosine = lookUpDiffuseSpread(t.cosine, glm::dot(n, u), variance);
+glm::vec3 prefilteredSpecular(const PrefilteredLobeTables& t, const DiffuseSpreadTable& spread, const glm::vec3& u, const glm::vec3& v, const glm::vec3& n,
+                              float variance) {
+  const float cosine = lookUpDiffuseSpread(spread, glm::dot(n, u), variance);
   if (!(cosine > 0.0f)) return glm::vec3(0.0f);
   return lookUpLobes(t.mirror, u, v, n, mirrorSpreadVariance(variance, glm::dot(n, v))) * mirrorLobeCosine(t.shape, u, v, n, variance) + lookUpLobes(t.other, u, v, n) * cosine;
 }

@@ -79,18 +79,20 @@ float mirrorLobeCosine(const MirrorLobeShape& shape, const glm::vec3& u, const g
 // (columns N.u from -1, rows the layers' variances) gives it.
 float lookUpDiffuseSpread(const DiffuseSpreadTable& table, float cosine, float variance);
 
-// Everything the shader reads for the lights' specular with anti-aliasing.
+// What the shader reads for the lights' specular with anti-aliasing that
+// depends on the BRDF (rebuilt on an edit; the spread cosine's table does not).
 struct PrefilteredLobeTables {
-  LobeTable mirror;  // layered
-  LobeTable other;   // one layer
-  DiffuseSpreadTable cosine;
+  LobeTable mirror;  // the mirror lobes, layered
+  LobeTable other;   // the other lobes, one layer
   MirrorLobeShape shape;
 };
 PrefilteredLobeTables tabulatePrefilteredLobes(const LafortuneBrdf& brdf, int size = 256, int layers = kLobeTableLayers);
 
 // The shader's specular for unit u (light), v (view) about the texel's mean
 // normal direction n with spread `variance`: the lobes times their cosines,
-// per channel (the light's irradiance excluded). 0 where the spread cosine is 0.
-glm::vec3 prefilteredSpecular(const PrefilteredLobeTables& tables, const glm::vec3& u, const glm::vec3& v, const glm::vec3& n, float variance);
+// per channel (the light's irradiance excluded). 0 where the spread cosine
+// (from `cosine`, tabulateDiffuseSpread's table) is 0.
+glm::vec3 prefilteredSpecular(const PrefilteredLobeTables& tables, const DiffuseSpreadTable& cosine, const glm::vec3& u, const glm::vec3& v, const glm::vec3& n,
+                              float variance);
 
 }  // namespace skg

@@ -12,7 +12,6 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "LobeTable.h"
-#include "PrefilteredLobes.h"
 #include "NormalVariance.h"
 #include "nodes/common/Parallel.h"
 #include "PreviewShaders.h"
@@ -222,11 +221,10 @@ void PreviewRenderer::updateLobeTable(const LafortuneBrdf& brdf, bool layered) {
   }
   if (layered ? layeredLobeTablesCurrent_ : plainLobeTableCurrent_) return;
   if (layered) {
-    const SplitLobes split = splitLobes(brdf);
-    const LobeTable mirror = tabulateLobes(split.mirror, kLobeTableSize, kLobeTableLayers), other = tabulateLobes(split.other, kLobeTableSize, 1);
-    gl::uploadFloatTable3D(gl_, layeredLobeTex_, GL_TEXTURE2, mirror.size, mirror.size, mirror.layers, mirror.log2Rgba.data());
-    gl::uploadFloatTable(gl_, otherLobeTex_, GL_TEXTURE7, other.size, other.size, other.log2Rgba.data());
-    mirrorLobeShape_ = widestMirrorLobe(brdf);
+    const PrefilteredLobeTables t = tabulatePrefilteredLobes(brdf, kLobeTableSize, kLobeTableLayers);
+    gl::uploadFloatTable3D(gl_, layeredLobeTex_, GL_TEXTURE2, t.mirror.size, t.mirror.size, t.mirror.layers, t.mirror.log2Rgba.data());
+    gl::uploadFloatTable(gl_, otherLobeTex_, GL_TEXTURE7, t.other.size, t.other.size, t.other.log2Rgba.data());
+    mirrorLobeShape_ = t.shape;
     layeredLobeTablesCurrent_ = true;
   } else {
     const LobeTable t = tabulateLobes(brdf, kLobeTableSize, 1);

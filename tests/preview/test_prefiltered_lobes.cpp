@@ -40,8 +40,9 @@ Expectation expectedSpecular(const LafortuneBrdf& brdf, const glm::vec3& u, cons
 
 // The same tables with every lobe on the spread's mean clamped cosine (what
 // the mirror lobes took before they took the lit normal's).
-glm::vec3 onTheMeanNormalsCosine(const PrefilteredLobeTables& t, const glm::vec3& u, const glm::vec3& v, const glm::vec3& n, float variance) {
-  const float cosine = lookUpDiffuseSpread(t.cosine, glm::dot(n, u), variance);
+glm::vec3 onTheMeanNormalsCosine(const PrefilteredLobeTables& t, const DiffuseSpreadTable& spread, const glm::vec3& u, const glm::vec3& v, const glm::vec3& n,
+                                 float variance) {
+  const float cosine = lookUpDiffuseSpread(spread, glm::dot(n, u), variance);
   return (lookUpLobes(t.mirror, u, v, n, mirrorSpreadVariance(variance, glm::dot(n, v))) + lookUpLobes(t.other, u, v, n)) * cosine;
 }
 
@@ -85,11 +86,12 @@ TEST(PrefilteredLobes, MirrorDirectionsSpreadLessAcrossThePlaneOfTheNormalAndThe
 TEST(PrefilteredLobes, WithoutASpreadTheyAreTheLobesTimesTheCosine) {
   const LafortuneBrdf skin = LafortuneBrdf::measuredSkin();
   const PrefilteredLobeTables t = tabulatePrefilteredLobes(skin);
+  const DiffuseSpreadTable spread = tabulateDiffuseSpread();
   std::mt19937 rng(3);
   int compared = 0;
   for (int i = 0; i < 200; ++i) {
     const glm::vec3 u = upperHemisphere(rng), v = upperHemisphere(rng), n(0, 0, 1);
-    const glm::vec3 exact = lafortuneSpecular(skin, u, v, n) * std::max(0.0f, u.z), got = prefilteredSpecular(t, u, v, n, 0.0f);
+    const glm::vec3 exact = lafortuneSpecular(skin, u, v, n) * std::max(0.0f, u.z), got = prefilteredSpecular(t, spread, u, v, n, 0.0f);
     for (int c = 0; c < 3; ++c)
       if (exact[c] > 1e-3f) {
         EXPECT_NEAR(got[c], exact[c], 0.012f * exact[c]) << "u.v " << glm::dot(u, v);
@@ -109,13 +111,14 @@ TEST(PrefilteredLobes, OffTheMirrorConfigurationTheLobesTakeTheLitNormalsCosine)
   LafortuneBrdf wide = LafortuneBrdf::measuredSkin();
   wide.lobes[0] = wide.lobes[2] = {glm::vec3(0), glm::vec3(0), glm::vec3(1)};
   const PrefilteredLobeTables t = tabulatePrefilteredLobes(wide);
+  const DiffuseSpreadTable spread = tabulateDiffuseSpread();
   const glm::vec3 u = glm::normalize(glm::vec3(0.28f, 0.19f, -0.94f)), v = glm::normalize(glm::vec3(0.87f, 0.09f, 0.5f)), h = glm::normalize(u + v);
   const glm::vec3 towardsV = glm::normalize(glm::cross(glm::normalize(glm::cross(h, v)), h));
   std::mt19937 rng(5);
   for (const float tilt : {0.0f, 0.25f}) {
     const glm::vec3 n = glm::normalize(h * std::cos(tilt) + towardsV * std::sin(tilt));
     const Expectation e = expectedSpecular(wide, u, v, n, 0.27f, rng, 200000);
-    const float model = prefilteredSpecular(t, u, v, n, e.variance).y, before = onTheMeanNormalsCosine(t, u, v, n, e.variance).y;
+    const float model = prefilteredSpecular(t, spread, u, v, n, e.variance).y, before = onTheMeanNormalsCosine(t, spread, u, v, n, e.variance).y;
     const float truth = float(e.specular.y);
     std::printf("tilt %.2f rad, s2 %.3f: expected %.5f, prefiltered %.5f (%+.1f %%), on the mean normal's cosine %.5f (%+.1f %%)\n", tilt, e.variance, truth, model,
                 100.0f * (model / truth - 1.0f), before, 100.0f * (before / truth - 1.0f));
@@ -134,6 +137,7 @@ TEST(PrefilteredLobes, OffTheMirrorConfigurationTheLobesTakeTheLitNormalsCosine)
 TEST(PrefilteredLobes, OverRandomLightsAndViewsTheyMatchMonteCarloOverGaussianSlopeBumps) {
   const LafortuneBrdf skin = LafortuneBrdf::measuredSkin();
   const PrefilteredLobeTables t = tabulatePrefilteredLobes(skin);
+  const DiffuseSpreadTable spread = tabulateDiffuseSpread();
   std::mt19937 rng(7);
   struct Bucket {
     double truth = 0, error = 0, signedError = 0, errorBefore = 0, errorPlain = 0;
@@ -144,7 +148,7 @@ TEST(PrefilteredLobes, OverRandomLightsAndViewsTheyMatchMonteCarloOverGaussianSl
     if (cosUV < -0.3f) continue;  // forward scattering: next to nothing lights it from these directions
     Bucket& b = cosUV > 0.5f ? front : side;
     const Expectation e = expectedSpecular(skin, u, v, n, 0.27f, rng, 20000);
-    const glm::vec3 model = prefilteredSpecular(t, u, v, n, e.variance), before = onTheMeanNormalsCosine(t, u, v, n, e.variance);
+    const glm::vec3 model = prefilteredSpecular(t, spread, u, v, n, e.variance), before = onTheMeanNormalsCosine(t, spread, u, v, n, e.variance);
     const glm::vec3 plain = lafortuneSpecular(skin, u, v, n) * std::max(0.0f, u.z);
     for (int c = 0; c < 3; ++c) {
       b.truth += e.specular[c];
