@@ -156,11 +156,13 @@ uniform vec2 uDiffuseSpreadCoord;  // N.L to its columns: scale, offset
 float gNormalSpread = 0.0;    // the encoded variance
 float gNormalVariance = 0.0;  // s2 itself (NormalVariance.h's decoding)
 float gMirrorSpread = 0.0;    // the encoded variance the mirror lobes read (set by main)
+// NormalVariance.h's encoding of a variance, as the map's alpha holds it.
+float encodedVariance(float variance) { return log2(1.0 + variance / NORMAL_VARIANCE_KNEE) / NORMAL_VARIANCE_LOG2_RANGE; }
 // The mirror directions spread less across the plane of N and V (by N.V):
 // the lobes' layers are read at the narrowed variance (PrefilteredLobes.h, mirrorSpreadVariance).
 void setMirrorSpread(float cosNV) {
   float share = gNormalVariance / (1.0 + gNormalVariance) * max(cosNV, 0.0);
-  gMirrorSpread = log2(1.0 + share / ((1.0 - share) * NORMAL_VARIANCE_KNEE)) / NORMAL_VARIANCE_LOG2_RANGE;
+  gMirrorSpread = encodedVariance(share / (1.0 - share));
 }
 // The clamped cosine max(0, n.L) averaged over the texel's spread of
 // normals (LobeTable.h's DiffuseSpreadTable): light past the mean normal's
@@ -314,7 +316,7 @@ void main() {
   float between = minified * max(0.0, diffuseLength / max(length(t), 1e-3) - 1.0 - 0.008);
   if (between > 0.0) {
     gNormalVariance = min((1.0 + gNormalVariance) * (1.0 + between) - 1.0, 1.0);
-    gNormalSpread = log2(1.0 + gNormalVariance / NORMAL_VARIANCE_KNEE) / NORMAL_VARIANCE_LOG2_RANGE;
+    gNormalSpread = encodedVariance(gNormalVariance);
     diffuseLength = 1.0 / (1.0 + gNormalVariance);
   }
 #endif
