@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -183,7 +184,9 @@ cv::Mat blocks(const cv::Mat& m) {
 // light), in 8-bit display levels over the highlight, with the normal map
 // filtered anisotropically (16 taps) so that the mip footprint follows the
 // pixel's on the sloping parts of the head.
-ViewErrors compareView(PreviewRenderer& r, const cv::Size& map, const glm::vec3& light, float azimuthDeg, bool environmentOnly = false) {
+// `map` is the renderer's normal map, `others` other realizations of it.
+ViewErrors compareView(PreviewRenderer& r, const cv::Mat& map, const std::vector<cv::Mat>& others, const glm::vec3& light, float azimuthDeg,
+                       bool environmentOnly = false) {
   PreviewSettings s;
   s.samples = 1;
   s.toneMap = false;  // radiance x exposure: averaged before the display curve
@@ -229,16 +232,16 @@ ViewErrors compareView(PreviewRenderer& r, const cv::Size& map, const glm::vec3&
   s.specularAntialiasing = false;
   s.width = 1280;
   s.height = 960;
-  cv::Mat others(120, 160, CV_32FC3, cv::Scalar::all(0));
-  for (int k = 1; k <= kOtherRealizations; ++k) {
-    r.setNormalMap(bumpyNormals(map.width, map.height, 11 + k));
+  cv::Mat othersMean(120, 160, CV_32FC3, cv::Scalar::all(0));
+  for (const cv::Mat& other : others) {
+    r.setNormalMap(other);
     cv::Mat small;
     cv::resize(r.render(s), small, cv::Size(160, 120), 0, 0, cv::INTER_AREA);
-    others += small / double(kOtherRealizations);
+    othersMean += small / double(others.size());
   }
-  r.setNormalMap(bumpyNormals(map.width, map.height, 11));
-  e.realizations = compareHighlights(others, reference, referenceSpecular, covered);
-  e.realizationsBlocks = compareHighlights(blocks(others), blocks(reference), blocks(referenceSpecular), coveredBlocks);
+  r.setNormalMap(map);
+  e.realizations = compareHighlights(othersMean, reference, referenceSpecular, covered);
+  e.realizationsBlocks = compareHighlights(blocks(othersMean), blocks(reference), blocks(referenceSpecular), coveredBlocks);
   if (environmentOnly) std::printf("the studio environment alone: ");
   else std::printf("light (%.1f %.1f %.1f), ", light.x, light.y, light.z);
   std::printf("camera %.0f deg: highlight %d px, plain mip-maps %.2f levels off (%+.2f), Toksvig %.2f (%+.2f); "
@@ -246,7 +249,7 @@ ViewErrors compareView(PreviewRenderer& r, const cv::Size& map, const glm::vec3&
               azimuthDeg, e.plain.pixels, e.plain.meanError, e.plain.meanSigned, e.toksvig.meanError, e.toksvig.meanSigned,
               e.plainBlocks.meanError, e.plainBlocks.meanSigned, e.toksvigBlocks.meanError, e.toksvigBlocks.meanSigned, e.specularReference,
               e.specularPlain, e.specularToksvig);
-  std::printf("  the mean of %d other realizations' supersampled renders: %.2f levels off (%+.2f), 4x4 blocks %.2f (%+.2f)\n", kOtherRealizations,
+  std::printf("  the mean of %zu other realizations' supersampled renders: %.2f levels off (%+.2f), 4x4 blocks %.2f (%+.2f)\n", others.size(),
               e.realizations.meanError, e.realizations.meanSigned, e.realizationsBlocks.meanError, e.realizationsBlocks.meanSigned);
   return e;
 }
@@ -266,13 +269,15 @@ TEST(SpecularAntialiasing, TheDistantHeadMatchesASupersampledRenderWherePlainMip
   const DefaultHead charts = makeDefaultHeadWithCharts();
   const double face = summarizeDistortion(d, [&](std::size_t t) { return charts.triangleChart[t] == HeadChart::Face; }).densityP50;
   const int width = 16 * static_cast<int>(std::lround(1024.0 * std::sqrt(11184.0 / face) / 16.0));
-  const cv::Size map(width, width / 2);
-  r.setNormalMap(bumpyNormals(map.width, map.height, 11));
+  const cv::Mat map = bumpyNormals(width, width / 2, 11);
+  std::vector<cv::Mat> others;
+  for (int k = 1; k <= kOtherRealizations; ++k) others.push_back(bumpyNormals(width, width / 2, 11 + unsigned(k)));
+  r.setNormalMap(map);
   r.setAlbedo(cv::Mat(4, 4, CV_32FC3, cv::Scalar(0.45, 0.30, 0.25)));  // linear skin tone
   // Lit from the front, as the preview's studio light, from behind-side and from the side.
-  const ViewErrors front = compareView(r, map, {0.2f, 0.4f, 1.0f}, 20.0f);
-  const ViewErrors behind = compareView(r, map, {0.3f, 0.2f, -1.0f}, 60.0f);
-  const ViewErrors side = compareView(r, map, {1.0f, 0.5f, 0.2f}, -40.0f);
+  const ViewErrors front = compareView(r, map, others, {0.2f, 0.4f, 1.0f}, 20.0f);
+  const ViewErrors behind = compareView(r, map, others, {0.3f, 0.2f, -1.0f}, 60.0f);
+  const ViewErrors side = compareView(r, map, others, {1.0f, 0.5f, 0.2f}, -40.0f);
   EXPECT_GT(front.plain.pixels, 500);
   EXPECT_GT(front.plainBlocks.meanSigned, 3.5) << "plain mip-maps: brighter in the highlight (measured +5.3)";
   EXPECT_GT(front.plainBlocks.meanError, 4.0 * front.toksvigBlocks.meanError);
@@ -300,7 +305,7 @@ TEST(SpecularAntialiasing, TheDistantHeadMatchesASupersampledRenderWherePlainMip
   r.setEnvironment(prefilterEnvironment(studio, 64));
   double toksvigSum = 0, plainSum = 0;
   for (const float azimuth : {20.0f, 60.0f, -40.0f}) {
-    const ViewErrors e = compareView(r, map, glm::vec3(0, 0, 1), azimuth, true);
+    const ViewErrors e = compareView(r, map, others, glm::vec3(0, 0, 1), azimuth, true);
     EXPECT_LE(e.toksvigBlocks.meanError, 3.0) << "environment, camera " << azimuth << ": measured 0.90, 0.90, 2.67 (3.59, 4.37, 4.19 with the irradiance dimmed by |N|)";
     toksvigSum += e.toksvigBlocks.meanError;
     plainSum += e.plainBlocks.meanError;
