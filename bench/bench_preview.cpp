@@ -188,11 +188,13 @@ void BM_PrefilterEnvironment(benchmark::State& state) {
 }
 BENCHMARK(BM_PrefilterEnvironment)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The environment's lobe albedo: 1 layer, and the 16 the preview builds
+// (EnvironmentPass; the lobes seen through the normal map's spread).
 void BM_TabulateLobeAlbedo(benchmark::State& state) {
   const LafortuneBrdf skin = LafortuneBrdf::measuredSkin();
-  for (auto _ : state) benchmark::DoNotOptimize(tabulateLobeAlbedo(skin));
+  for (auto _ : state) benchmark::DoNotOptimize(tabulateLobeAlbedo(skin, 32, int(state.range(0))));
 }
-BENCHMARK(BM_TabulateLobeAlbedo)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TabulateLobeAlbedo)->Arg(1)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The table alone (LobeTable.h), on the CPU's two cores.
 void BM_TabulateLobes256(benchmark::State& state) {

@@ -7,6 +7,9 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "LobeTable.h"
+#include "NormalVariance.h"
+#include "PrefilteredLobes.h"
 #include "nodes/common/Parallel.h"
 
 namespace skg {
@@ -243,10 +246,87 @@ glm::vec3 samplePrefiltered(const PrefilteredEnvironment& env, const glm::vec3& 
   return glm::mix(read(l0), read(l1), level - float(l0));
 }
 
-LobeAlbedoTable tabulateLobeAlbedo(const LafortuneBrdf& brdf, int size) {
+namespace {
+
+float* tableRow(LobeAlbedoTable& t, int row, int k) { return &t.rgba[std::size_t((row * t.size + k) * 4)]; }
+
+// Every layer's directions, and layers 1.. of the albedo, from the albedo's
+// layer 0. The viewer is at angle t from n: v = (sin t, 0, cos t) with n = z.
+// A normal n' at polar angle a from n (density exp(k (cos a - 1)) sin a) and
+// azimuth p sees n'.v = cos a cos t + sin a sin t cos p; the sums run over
+// p in [0, pi] (the other half mirrors it: the directions' y cancels).
+// Normals facing away read the albedo at n.v = 0, as the shader's clamp does.
+void spreadLobeAlbedo(LobeAlbedoTable& t, const LafortuneBrdf& brdf) {
+  constexpr int kPolar = 24, kAzimuth = 12;
+  const int size = t.size, layers = t.layers;
+  parallelFor(cv::Range(0, layers), [&](const cv::Range& range) {
+    for (int l = range.start; l < range.end; ++l) {
+      const double variance = l > 0 ? decodeNormalVariance(float(l) / float(layers - 1)) : 0.0;
+      // The spread's normals and weights, the same for every view angle.
+      std::vector<glm::vec3> normals;
+      std::vector<double> weights;
+      if (l > 0) {
+        const double kappa = spreadConcentration(variance);
+        // Past 6 / sqrt(kappa) the density is below e^-18 of its peak.
+        const double maxPolar = std::min(double(kPi), 6.0 / std::sqrt(kappa));
+        for (int a = 0; a < kPolar; ++a) {
+          const double polar = (a + 0.5) / kPolar * maxPolar;
+          const double w = std::exp(kappa * (std::cos(polar) - 1.0)) * std::sin(polar);
+          for (int p = 0; p < kAzimuth; ++p) {
+            const double azimuth = (p + 0.5) / kAzimuth * kPi;
+            normals.emplace_back(float(std::sin(polar) * std::cos(azimuth)), float(std::sin(polar) * std::sin(azimuth)), float(std::cos(polar)));
+            weights.push_back(w);
+          }
+        }
+      }
+      for (int k = 0; k < size; ++k) {
+        const float cosView = float(k) / float(size - 1), sinView = std::sqrt(std::max(0.0f, 1.0f - cosView * cosView));
+        const glm::vec3 v(sinView, 0.0f, cosView);
+        for (int lobe = 0; lobe < 3; ++lobe) {
+          const LafortuneLobe& lb = brdf.lobes[std::size_t(lobe)];
+          const float exponent = (lb.n.x + lb.n.y + lb.n.z) / 3.0f;
+          float* dir = tableRow(t, (3 + lobe) * layers + l, k);
+          const glm::vec3 atNormal = lobeLookupDirection(lb, v, glm::vec3(0, 0, 1));
+          if (l == 0 || isMirrorLobe(lb)) {
+            // A mirror lobe keeps its albedo and direction, and widens by its
+            // exponent as the lights' lobes do (LobeTable.h's spread).
+            dir[0] = atNormal.x, dir[1] = atNormal.z;
+            dir[2] = float(0.5 * std::log2(1.0 + double(lobeSpread(lb.cxy.y, lb.cz.y)) * exponent * variance));
+            if (l > 0) std::copy_n(tableRow(t, lobe * layers, k), 4, tableRow(t, lobe * layers + l, k));
+            continue;
+          }
+          glm::dvec3 albedo(0.0), direction(0.0);
+          double total = 0.0, weight = 0.0;
+          for (std::size_t j = 0; j < normals.size(); ++j) {
+            const glm::vec3 A = t.at(lobe, std::max(glm::dot(normals[j], v), 0.0f));
+            const glm::vec3 d = lobeLookupDirection(lb, v, normals[j]);
+            const double w = weights[j];
+            total += w;
+            albedo += w * glm::dvec3(A);
+            weight += w * A.y;
+            direction += w * double(A.y) * glm::dvec3(d.x, 0.0, d.z);
+          }
+          const glm::dvec3 mean = albedo / total;
+          float* out = tableRow(t, lobe * layers + l, k);
+          out[0] = float(mean.x), out[1] = float(mean.y), out[2] = float(mean.z);
+          const glm::dvec3 m = weight > 0.0 ? direction / weight : glm::dvec3(atNormal.x, 0.0, atNormal.z);
+          const double R = std::min(1.0, glm::length(m));
+          const glm::dvec3 unit = R > 1e-9 ? m / R : glm::dvec3(0, 0, 1);
+          dir[0] = float(unit.x), dir[1] = float(unit.z), dir[2] = float(0.5 * std::log2(1.0 + exponent * (1.0 - R)));
+        }
+      }
+    }
+  });
+}
+
+}  // namespace
+
+LobeAlbedoTable tabulateLobeAlbedo(const LafortuneBrdf& brdf, int size, int layers) {
+  if (size < 2 || layers < 1) throw std::invalid_argument("tabulateLobeAlbedo: needs at least 2 samples and 1 layer");
   LobeAlbedoTable t;
   t.size = size;
-  t.rgba.assign(std::size_t(3 * size * 4), 0.0f);
+  t.layers = layers;
+  t.rgba.assign(std::size_t(6 * layers * size * 4), 0.0f);
   // Midpoint rule in (theta, phi) over the hemisphere, phi in [0, pi] twice (the lobes are even in phi):
   // 64 x 64 samples keep the sharpest skin lobe (n = 64, about 7 degrees wide) within a percent.
   constexpr int kTheta = 64, kPhi = 64;
@@ -274,20 +354,38 @@ LobeAlbedoTable tabulateLobeAlbedo(const LafortuneBrdf& brdf, int size) {
           }
         }
         const glm::dvec3 a = sum * double(2.0f * dTheta * dPhi);
-        float* out = &t.rgba[std::size_t((lobe * size + k) * 4)];
+        float* out = tableRow(t, lobe * layers, k);
         out[0] = float(a.x), out[1] = float(a.y), out[2] = float(a.z);
       }
     }
   });
+  spreadLobeAlbedo(t, brdf);
   return t;
 }
 
-glm::vec3 LobeAlbedoTable::at(int lobe, float cosView) const {
-  const float x = std::clamp(cosView, 0.0f, 1.0f) * float(size - 1);
-  const int x0 = std::min(int(x), size - 2);
+namespace {
+
+// Bilinear in (cosView, layer) within the `layers` rows from `firstRow`.
+glm::vec3 readLayers(const LobeAlbedoTable& t, int firstRow, float cosView, float spread) {
+  const float x = std::clamp(cosView, 0.0f, 1.0f) * float(t.size - 1);
+  const int x0 = std::min(int(x), t.size - 2);
   const float f = x - float(x0);
-  const float* a = &rgba[std::size_t((lobe * size + x0) * 4)];
-  return glm::mix(glm::vec3(a[0], a[1], a[2]), glm::vec3(a[4], a[5], a[6]), f);
+  auto row = [&](int layer) {
+    const float* a = &t.rgba[std::size_t(((firstRow + layer) * t.size + x0) * 4)];
+    return glm::mix(glm::vec3(a[0], a[1], a[2]), glm::vec3(a[4], a[5], a[6]), f);
+  };
+  if (t.layers == 1) return row(0);
+  const float y = std::clamp(spread, 0.0f, 1.0f) * float(t.layers - 1);
+  const int y0 = std::min(int(y), t.layers - 2);
+  return glm::mix(row(y0), row(y0 + 1), y - float(y0));
+}
+
+}  // namespace
+
+glm::vec3 LobeAlbedoTable::at(int lobe, float cosView, float spread) const { return readLayers(*this, lobe * layers, cosView, spread); }
+
+glm::vec3 LobeAlbedoTable::direction(int lobe, float cosView, float spread) const {
+  return readLayers(*this, (3 + lobe) * layers, cosView, spread);
 }
 
 glm::vec3 lobeLookupDirection(const LafortuneLobe& lobe, const glm::vec3& v, const glm::vec3& n) {

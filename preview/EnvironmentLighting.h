@@ -70,13 +70,31 @@ glm::vec3 samplePrefiltered(const PrefilteredEnvironment& env, const glm::vec3& 
 
 // Each lobe's directional albedo A_i(c) = integral over the hemisphere of
 // lobe_i(u, v) u_z du for a viewer at n.v = c, per channel: `size` samples
-// of c from 0 to 1 (texel centres on the ends), row i for lobe i, RGBA with A = 0.
+// of c from 0 to 1 (texel centres on the ends), RGBA with A = 0.
+//
+// With `layers` > 1 (specular anti-aliasing), layer l holds the lobe as seen
+// through normals spread about n as a von Mises-Fisher of the variance
+// NormalVariance.h decodes from l / (layers - 1), as a minified normal map's
+// texel holds them: the albedo averaged over the spread, E[A_i(max(n'.v, 0))],
+// and the direction the lobe is read along averaged over it with the
+// albedo's weight (green channel), in the plane of n and v: a along v's part
+// across n, b along n, and how much the directions' spread widens the read,
+// as a cube-level offset 0.5 log2(1 + m (1 - R)) (R their mean length, m the
+// lobe's mean exponent: a von Mises-Fisher of concentration 1 / (1 - R)
+// convolved with the lobe). Layer 0 is the lobe at n itself (offset 0).
+// A lobe without a mirror direction (skin's forward-scattering lobe 0) is
+// read along each normal's own horizon, which turns with the normal: at the
+// mean normal alone it reads one direction where its bumps read a wide band.
+// Rows: lobe i's albedo layer l is row i * layers + l, its direction
+// (3 + i) * layers + l.
 struct LobeAlbedoTable {
-  int size = 0;
-  std::vector<float> rgba;  // 3 rows x size
-  glm::vec3 at(int lobe, float cosView) const;  // linear between samples
+  int size = 0, layers = 1;
+  std::vector<float> rgba;  // 6 x layers rows of size texels
+  // Linear between samples and between layers; `spread` is the encoded variance in [0, 1].
+  glm::vec3 at(int lobe, float cosView, float spread = 0.0f) const;
+  glm::vec3 direction(int lobe, float cosView, float spread = 0.0f) const;  // (a, b, level offset)
 };
-LobeAlbedoTable tabulateLobeAlbedo(const LafortuneBrdf& brdf, int size = 32);
+LobeAlbedoTable tabulateLobeAlbedo(const LafortuneBrdf& brdf, int size = 32, int layers = 1);
 // The direction lobe i is read along (the peak, lifted to the horizon when below it), from the green channel's C.
 glm::vec3 lobeLookupDirection(const LafortuneLobe& lobe, const glm::vec3& toViewer, const glm::vec3& normal);
 

@@ -53,6 +53,7 @@ private:
   LafortuneBrdf lobeAlbedoBrdf_;
   int lobeAlbedoBuilds_ = 0;
   static constexpr int kLobeAlbedoSize = 32;
+  static constexpr int kLobeAlbedoLayers = 16;  // over the normal map's spread (layer 0: none)
 };
 
 }  // namespace skg

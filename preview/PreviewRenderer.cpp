@@ -41,7 +41,7 @@ cv::Mat flipForUpload(const cv::Mat& m) {
 struct PreviewRenderer::Program {
   GLuint id = 0;
   GLint viewProj, model, cameraObj, lightObj, lightE, cxy, cz, n, normalMap, albedo, diffuseScale, exposure, toneMap, lobeTable, lobeTableScale, normalRepeat, albedoRepeat;
-  GLint scattering, scatteringCoord, curvatureScale, softenLevels, lobeLayerCoord, lobeSpread, diffuseSpread, diffuseSpreadCoord;
+  GLint scattering, scatteringCoord, curvatureScale, softenLevels, lobeLayerCoord, diffuseSpread, diffuseSpreadCoord;
   GLint otherLobeTable, mirrorLobeShape;
 };
 
@@ -278,7 +278,6 @@ PreviewRenderer::Program& PreviewRenderer::program(const PreviewSettings& s) {
   p->curvatureScale = loc("uCurvatureScale");
   p->softenLevels = loc("uSoftenLevels");
   p->lobeLayerCoord = loc("uLobeLayerCoord");
-  p->lobeSpread = loc("uLobeSpread");
   p->diffuseSpread = loc("uDiffuseSpread");
   p->diffuseSpreadCoord = loc("uDiffuseSpreadCoord");
   p->otherLobeTable = loc("uOtherLobeTable");
@@ -402,13 +401,6 @@ void PreviewRenderer::draw(const PreviewSettings& s) {
     const float w = float(kDiffuseSpreadSize);
     gl_.Uniform2f(p.diffuseSpreadCoord, 0.5f * (w - 1.0f) / w, 0.5f);
     gl_.ActiveTexture(GL_TEXTURE0);
-    // The environment's lobes widen too: each by its green channel's spread x exponent (LobeTable.h).
-    std::array<float, 3> spread{};
-    for (int i = 0; i < 3; ++i) {
-      const LafortuneLobe& l = s.brdf.lobes[std::size_t(i)];
-      spread[std::size_t(i)] = lobeSpread(l.cxy.y, l.cz.y) * (l.n.x + l.n.y + l.n.z) / 3.0f;
-    }
-    gl_.Uniform1fv(p.lobeSpread, 3, spread.data());
   }
   gl_.BindVertexArray(vao_);
   // The model matrix is the identity: the camera is already in object space.

@@ -72,9 +72,7 @@ uniform vec3 uLobeShape[3];  // the lobe's green C_xy, green C_z, and its cube l
 uniform mat3 uEnvRotation;
 uniform float uEnvIntensity;
 uniform vec2 uLobeAlbedoCoord;  // n.v to the table's coordinate: scale, offset
-#ifdef TOKSVIG
-uniform float uLobeSpread[3];  // per lobe: LobeTable.h's spread x the mean exponent
-#endif
+uniform vec2 uLobeAlbedoRows;   // the table's layers per lobe, and 1 / its rows (6 x layers)
 // The irradiance at N, averaged over normals spread about it: each SH band
 // l is scaled by the spread's A_l (a von Mises-Fisher's: band 0 by 1, band 1
 // by its mean length |N|, band 2 by 1 - 3 |N| / k); 1 and 1 without a spread.
@@ -92,15 +90,22 @@ vec3 environmentSpecular(vec3 N, vec3 V) {
   vec3 vh = V - vz * N;
   vec3 s = vec3(0.0);
   for (int i = 0; i < 3; ++i) {
+    float u = vz * uLobeAlbedoCoord.x + uLobeAlbedoCoord.y;
+#if defined(TOKSVIG) && defined(SPECULAR_PIXEL)
+    // The lobe seen through the texel's spread of normals (EnvironmentLighting.h,
+    // LobeAlbedoTable): its albedo, the direction it is read along in the plane
+    // of N and V, and the level the directions' spread widens it to.
+    float layer = 0.5 + gNormalSpread * (uLobeAlbedoRows.x - 1.0);
+    vec3 a = texture(uLobeAlbedo, vec2(u, (float(i) * uLobeAlbedoRows.x + layer) * uLobeAlbedoRows.y)).rgb;
+    vec3 ab = texture(uLobeAlbedo, vec2(u, (float(3 + i) * uLobeAlbedoRows.x + layer) * uLobeAlbedoRows.y)).rgb;
+    vec3 d = ab.x * (vh / max(length(vh), 1e-6)) + ab.y * N;
+    float level = uLobeShape[i].z + ab.z;
+#else
     vec3 w = uLobeShape[i].x * vh + uLobeShape[i].y * vz * N;
     float wn = dot(w, N);
     // The peak, lifted to just above the horizon when it lies below (cube lookups need no normalising).
     vec3 d = w - wn * N + max(wn, 0.05 * length(w) + 1e-6) * N;
-    vec3 a = texture(uLobeAlbedo, vec2(vz * uLobeAlbedoCoord.x + uLobeAlbedoCoord.y, (float(i) + 0.5) / 3.0)).rgb;
-#if defined(TOKSVIG) && defined(SPECULAR_PIXEL)
-    // Widened as the lights' lobes are: the exponent n / (1 + spread n s2) is a cube level 0.5 log2(1 + spread n s2) coarser.
-    float level = uLobeShape[i].z + 0.5 * log2(1.0 + uLobeSpread[i] * gNormalVariance);
-#else
+    vec3 a = texture(uLobeAlbedo, vec2(u, (float(i) * uLobeAlbedoRows.x + 0.5) * uLobeAlbedoRows.y)).rgb;
     float level = uLobeShape[i].z;
 #endif
     s += a * textureLod(uEnvironment, uEnvRotation * d, level).rgb;

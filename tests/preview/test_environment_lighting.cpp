@@ -11,6 +11,8 @@
 #include "preview/EnvironmentLighting.h"
 #include "preview/EnvironmentPresets.h"
 #include "preview/Lafortune.h"
+#include "preview/LobeTable.h"
+#include "preview/NormalVariance.h"
 
 using namespace skg;
 
@@ -145,6 +147,67 @@ TEST(EnvironmentLighting, LobesBelowTheHorizonAreReadAtTheHorizon) {
   EXPECT_LT(d.x, -0.99f);
   EXPECT_GT(d.z, 0.0f);
   EXPECT_LT(d.z, 0.1f);  // within 6 degrees
+}
+
+// The layers seen through a spread of normals, against Monte Carlo over
+// normals drawn from the von Mises-Fisher about n (Wood 1994's inversion for
+// cos a): the forward lobe's averaged albedo, and the albedo-weighted mean of
+// the directions it is read along (its direction and mean length R, which
+// sets the level offset); the mirror lobes keep layer 0's albedo and direction
+// and widen by their exponent.
+TEST(EnvironmentLighting, LobeAlbedoLayersAverageTheLobeOverASpreadOfNormals) {
+  const LafortuneBrdf skin = LafortuneBrdf::measuredSkin();
+  constexpr int kLayers = 16;
+  const LobeAlbedoTable layered = tabulateLobeAlbedo(skin, 32, kLayers), plain = tabulateLobeAlbedo(skin, 32);
+  for (float vz : {0.2f, 0.5f, 0.8f})
+    for (int lobe = 0; lobe < 3; ++lobe) {
+      EXPECT_NEAR(glm::distance(layered.at(lobe, vz), plain.at(lobe, vz)), 0.0f, 1e-6f) << "layer 0 is the lobe at n";
+      const glm::vec3 v(std::sqrt(1.0f - vz * vz), 0.0f, vz);
+      const glm::vec3 d = lobeLookupDirection(skin.lobes[std::size_t(lobe)], v, glm::vec3(0, 0, 1)), atN = layered.direction(lobe, vz);
+      EXPECT_NEAR(atN.x, d.x, 0.02f);
+      EXPECT_NEAR(atN.y, d.z, 0.02f);
+      EXPECT_FLOAT_EQ(atN.z, 0.0f);
+    }
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  const LafortuneLobe& forward = skin.lobes[0];
+  const double exponent = (forward.n.x + forward.n.y + forward.n.z) / 3.0;
+  for (int layer : {4, 8, 12}) {
+    const float spread = float(layer) / float(kLayers - 1);
+    const double kappa = spreadConcentration(decodeNormalVariance(spread));
+    for (float vz : {0.3f, 0.6f, 0.9f}) {
+      const glm::vec3 v(std::sqrt(1.0f - vz * vz), 0.0f, vz);
+      glm::dvec3 albedo(0.0), direction(0.0);
+      double weight = 0.0;
+      constexpr int kSamples = 200000;
+      for (int k = 0; k < kSamples; ++k) {
+        const double xi = uni(rng);
+        const double c = std::clamp(1.0 + std::log(xi + (1.0 - xi) * std::exp(-2.0 * kappa)) / kappa, -1.0, 1.0);
+        const double s = std::sqrt(std::max(0.0, 1.0 - c * c)), phi = 2.0 * kPi * uni(rng);
+        const glm::vec3 n(float(s * std::cos(phi)), float(s * std::sin(phi)), float(c));
+        const glm::vec3 a = plain.at(0, std::max(glm::dot(n, v), 0.0f));
+        albedo += glm::dvec3(a);
+        weight += a.y;
+        direction += double(a.y) * glm::dvec3(lobeLookupDirection(forward, v, n));
+      }
+      const glm::vec3 mc = glm::vec3(albedo / double(kSamples)), tab = layered.at(0, vz, spread);
+      for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(tab[ch], mc[ch], 0.03f * mc[ch] + 2e-5f) << "layer " << layer << " n.v " << vz << " channel " << ch;
+      const glm::dvec3 mean = direction / weight;
+      const double R = glm::length(mean);
+      const glm::vec3 dir = layered.direction(0, vz, spread);
+      EXPECT_NEAR(std::acos(std::clamp(double(dir.x) * mean.x / R + double(dir.y) * mean.z / R, -1.0, 1.0)) * 180.0 / kPi, 0.0, 2.0)
+          << "layer " << layer << " n.v " << vz;
+      EXPECT_NEAR(dir.z, 0.5 * std::log2(1.0 + exponent * (1.0 - R)), 0.03) << "layer " << layer << " n.v " << vz;
+      EXPECT_GT(dir.z, 0.01f) << "the forward lobe's directions spread with the normals: it reads a wider band than at n";
+      // The mirror lobes: layer 0's albedo, widened by spread x exponent x variance.
+      for (int lobe = 1; lobe < 3; ++lobe) {
+        const LafortuneLobe& l = skin.lobes[std::size_t(lobe)];
+        EXPECT_NEAR(glm::distance(layered.at(lobe, vz, spread), plain.at(lobe, vz)), 0.0f, 1e-6f);
+        const double widened = 0.5 * std::log2(1.0 + lobeSpread(l.cxy.y, l.cz.y) * (l.n.x + l.n.y + l.n.z) / 3.0 * decodeNormalVariance(spread));
+        EXPECT_NEAR(layered.direction(lobe, vz, spread).z, widened, 1e-4);
+      }
+    }
+  }
 }
 
 TEST(EnvironmentLighting, BuiltInEnvironmentsAreNormalisedAndLitFromWhereTheySay) {

@@ -299,14 +299,21 @@ TEST(SpecularAntialiasing, TheDistantHeadMatchesASupersampledRenderWherePlainMip
   EXPECT_LE(front.toksvig.meanError, 4.0) << "measured 3.59 levels per pixel";
   // Lit by the studio environment alone, from the same three cameras: its
   // irradiance's constant band does not dim with the spread (only band 1, by
-  // |N|, and band 2), and its lobes widen as the lights' do.
+  // |N|, and band 2), its mirror lobes widen as the lights' do, and the
+  // forward-scattering lobe, read along each normal's own horizon, takes the
+  // albedo and direction averaged over the spread (LobeAlbedoTable's layers).
   cv::Mat studio = studioEnvironment(512);
   normaliseEnvironment(studio);
   r.setEnvironment(prefilterEnvironment(studio, 64));
   double toksvigSum = 0, plainSum = 0;
   for (const float azimuth : {20.0f, 60.0f, -40.0f}) {
     const ViewErrors e = compareView(r, map, others, glm::vec3(0, 0, 1), azimuth, true);
-    EXPECT_LE(e.toksvigBlocks.meanError, 3.0) << "environment, camera " << azimuth << ": measured 0.90, 0.90, 2.67 (3.59, 4.37, 4.19 with the irradiance dimmed by |N|)";
+    EXPECT_LE(e.toksvigBlocks.meanError, 1.5) << "environment, camera " << azimuth
+                                              << ": measured 0.85, 0.95, 0.93 (0.90, 0.90, 2.67 with the forward lobe read at the mean normal alone; "
+                                                 "3.59, 4.37, 4.19 with the irradiance dimmed by |N|)";
+    EXPECT_NEAR(e.specularToksvig, e.specularReference, 0.1 * e.specularReference)
+        << "environment, camera " << azimuth << ": measured +7 %, +4 %, +3 % (-26 % at -40 degrees with the forward lobe at the mean normal)";
+    EXPECT_LE(e.toksvig.meanError, 3.5) << "environment, camera " << azimuth << ", per pixel: measured 2.63, 3.35, 2.51 (2.71, 3.38, 4.41 before)";
     toksvigSum += e.toksvigBlocks.meanError;
     plainSum += e.plainBlocks.meanError;
   }
