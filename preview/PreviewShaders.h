@@ -60,8 +60,10 @@ vec4 outputColour(vec3 c) {
 
 // Image-based lighting (EnvironmentLighting.h): nine SH coefficients of the
 // irradiance for the diffuse, and per Lafortune lobe its directional albedo
-// (a 3-row table over n.v) times the prefiltered cube read along the lobe's
-// peak at the level of its exponent. Directions go through uEnvRotation
+// (a table over n.v) times the prefiltered cube read along the lobe's peak at
+// the level of its exponent; under specular anti-aliasing, the albedo,
+// direction and level of the lobe seen through the texel's spread of normals
+// (the table's layers, LobeAlbedoTable). Directions go through uEnvRotation
 // (object space to the environment's frame).
 inline constexpr const char* kEnvironment = R"(
 #ifdef ENVIRONMENT
