@@ -259,6 +259,11 @@ float* tableRow(LobeAlbedoTable& t, int row, int k) { return &t.rgba[std::size_t
 void spreadLobeAlbedo(LobeAlbedoTable& t, const LafortuneBrdf& brdf) {
   constexpr int kPolar = 24, kAzimuth = 12;
   const int size = t.size, layers = t.layers;
+  // Layer 0 on its own, read while the other layers are written: at() on the
+  // layered table would touch layer 1 too (at a weight of 0).
+  LobeAlbedoTable base;
+  base.size = size;
+  for (int lobe = 0; lobe < 3; ++lobe) base.rgba.insert(base.rgba.end(), tableRow(t, lobe * layers, 0), tableRow(t, lobe * layers, 0) + 4 * size);
   parallelFor(cv::Range(0, layers), [&](const cv::Range& range) {
     for (int l = range.start; l < range.end; ++l) {
       const double variance = l > 0 ? decodeNormalVariance(float(l) / float(layers - 1)) : 0.0;
@@ -292,13 +297,13 @@ void spreadLobeAlbedo(LobeAlbedoTable& t, const LafortuneBrdf& brdf) {
             // exponent as the lights' lobes do (LobeTable.h's spread).
             dir[0] = atNormal.x, dir[1] = atNormal.z;
             dir[2] = float(0.5 * std::log2(1.0 + double(lobeSpread(lb.cxy.y, lb.cz.y)) * exponent * variance));
-            if (l > 0) std::copy_n(tableRow(t, lobe * layers, k), 4, tableRow(t, lobe * layers + l, k));
+            if (l > 0) std::copy_n(&base.rgba[std::size_t((lobe * size + k) * 4)], 4, tableRow(t, lobe * layers + l, k));
             continue;
           }
           glm::dvec3 albedo(0.0), direction(0.0);
           double total = 0.0, weight = 0.0;
           for (std::size_t j = 0; j < normals.size(); ++j) {
-            const glm::vec3 A = t.at(lobe, std::max(glm::dot(normals[j], v), 0.0f));
+            const glm::vec3 A = base.at(lobe, std::max(glm::dot(normals[j], v), 0.0f));
             const glm::vec3 d = lobeLookupDirection(lb, v, normals[j]);
             const double w = weights[j];
             total += w;
