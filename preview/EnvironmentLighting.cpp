@@ -270,6 +270,7 @@ void spreadLobeAlbedo(LobeAlbedoTable& t, const LafortuneBrdf& brdf) {
       // The spread's normals and weights, the same for every view angle.
       std::vector<glm::vec3> normals;
       std::vector<double> weights;
+      double total = 0.0;
       if (l > 0) {
         const double kappa = spreadConcentration(variance);
         // Past 6 / sqrt(kappa) the density is below e^-18 of its peak.
@@ -281,6 +282,7 @@ void spreadLobeAlbedo(LobeAlbedoTable& t, const LafortuneBrdf& brdf) {
             const double azimuth = (p + 0.5) / kAzimuth * kPi;
             normals.emplace_back(float(std::sin(polar) * std::cos(azimuth)), float(std::sin(polar) * std::sin(azimuth)), float(std::cos(polar)));
             weights.push_back(w);
+            total += w;
           }
         }
       }
@@ -301,12 +303,11 @@ void spreadLobeAlbedo(LobeAlbedoTable& t, const LafortuneBrdf& brdf) {
             continue;
           }
           glm::dvec3 albedo(0.0), direction(0.0);
-          double total = 0.0, weight = 0.0;
+          double weight = 0.0;
           for (std::size_t j = 0; j < normals.size(); ++j) {
             const glm::vec3 A = base.at(lobe, std::max(glm::dot(normals[j], v), 0.0f));
             const glm::vec3 d = lobeLookupDirection(lb, v, normals[j]);
             const double w = weights[j];
-            total += w;
             albedo += w * glm::dvec3(A);
             weight += w * A.y;
             direction += w * double(A.y) * glm::dvec3(d.x, 0.0, d.z);
@@ -331,7 +332,7 @@ LobeAlbedoTable tabulateLobeAlbedo(const LafortuneBrdf& brdf, int size, int laye
   LobeAlbedoTable t;
   t.size = size;
   t.layers = layers;
-  t.rgba.assign(std::size_t(6 * layers * size * 4), 0.0f);
+  t.rgba.assign(std::size_t(t.rows() * size * 4), 0.0f);
   // Midpoint rule in (theta, phi) over the hemisphere, phi in [0, pi] twice (the lobes are even in phi):
   // 64 x 64 samples keep the sharpest skin lobe (n = 64, about 7 degrees wide) within a percent.
   constexpr int kTheta = 64, kPhi = 64;

@@ -89,7 +89,10 @@ glm::vec3 samplePrefiltered(const PrefilteredEnvironment& env, const glm::vec3& 
 // (3 + i) * layers + l.
 struct LobeAlbedoTable {
   int size = 0, layers = 1;
-  std::vector<float> rgba;  // 6 x layers rows of size texels
+  std::vector<float> rgba;  // rows() rows of size texels
+  // Albedo and direction rows, for each lobe and layer.
+  static constexpr int rowsFor(int layers) { return 6 * layers; }
+  int rows() const { return rowsFor(layers); }
   // Linear between samples and between layers; `spread` is the encoded variance in [0, 1].
   glm::vec3 at(int lobe, float cosView, float spread = 0.0f) const;
   glm::vec3 direction(int lobe, float cosView, float spread = 0.0f) const;  // (a, b, level offset)

@@ -48,7 +48,7 @@ void EnvironmentPass::upload(const PrefilteredEnvironment& env) {
 void EnvironmentPass::updateLobeAlbedo(const LafortuneBrdf& brdf) {
   if (lobeAlbedoBuilds_ > 0 && brdf == lobeAlbedoBrdf_) return;
   const LobeAlbedoTable t = tabulateLobeAlbedo(brdf, kLobeAlbedoSize, kLobeAlbedoLayers);
-  gl::uploadFloatTable(gl_, lobeAlbedo_, GL_TEXTURE4, t.size, 6 * t.layers, t.rgba.data());
+  gl::uploadFloatTable(gl_, lobeAlbedo_, GL_TEXTURE4, t.size, t.rows(), t.rgba.data());
   lobeAlbedoBrdf_ = brdf;
   ++lobeAlbedoBuilds_;
 }
@@ -82,7 +82,7 @@ void EnvironmentPass::bindForShading(unsigned program, const LafortuneBrdf& brdf
   // n.v = 0 and 1 at the first and last texel centres.
   const float n = float(kLobeAlbedoSize);
   gl_.Uniform2f(loc("uLobeAlbedoCoord"), (n - 1.0f) / n, 0.5f / n);
-  gl_.Uniform2f(loc("uLobeAlbedoRows"), float(kLobeAlbedoLayers), 1.0f / float(6 * kLobeAlbedoLayers));
+  gl_.Uniform2f(loc("uLobeAlbedoRows"), float(kLobeAlbedoLayers), 1.0f / float(LobeAlbedoTable::rowsFor(kLobeAlbedoLayers)));
 }
 
 void EnvironmentPass::drawBackground(const glm::mat4& viewProjection, const glm::vec3& camera, const EnvironmentSettings& s,

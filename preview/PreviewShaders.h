@@ -91,16 +91,19 @@ vec3 environmentSpecular(vec3 N, vec3 V) {
   float vz = clamp(dot(N, V), 0.0, 1.0);
   vec3 vh = V - vz * N;
   vec3 s = vec3(0.0);
-  for (int i = 0; i < 3; ++i) {
-    float u = vz * uLobeAlbedoCoord.x + uLobeAlbedoCoord.y;
+  float u = vz * uLobeAlbedoCoord.x + uLobeAlbedoCoord.y;
 #if defined(TOKSVIG) && defined(SPECULAR_PIXEL)
-    // The lobe seen through the texel's spread of normals (EnvironmentLighting.h,
-    // LobeAlbedoTable): its albedo, the direction it is read along in the plane
-    // of N and V, and the level the directions' spread widens it to.
-    float layer = 0.5 + gNormalSpread * (uLobeAlbedoRows.x - 1.0);
+  // The lobes seen through the texel's spread of normals (EnvironmentLighting.h,
+  // LobeAlbedoTable): each one's albedo, the direction it is read along in the
+  // plane of N and V, and the level the directions' spread widens it to.
+  float layer = 0.5 + gNormalSpread * (uLobeAlbedoRows.x - 1.0);
+  vec3 across = vh / max(length(vh), 1e-6);
+#endif
+  for (int i = 0; i < 3; ++i) {
+#if defined(TOKSVIG) && defined(SPECULAR_PIXEL)
     vec3 a = texture(uLobeAlbedo, vec2(u, (float(i) * uLobeAlbedoRows.x + layer) * uLobeAlbedoRows.y)).rgb;
     vec3 ab = texture(uLobeAlbedo, vec2(u, (float(3 + i) * uLobeAlbedoRows.x + layer) * uLobeAlbedoRows.y)).rgb;
-    vec3 d = ab.x * (vh / max(length(vh), 1e-6)) + ab.y * N;
+    vec3 d = ab.x * across + ab.y * N;
     float level = uLobeShape[i].z + ab.z;
 #else
     vec3 w = uLobeShape[i].x * vh + uLobeShape[i].y * vz * N;
